@@ -32,7 +32,7 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavuti
 
 # GLSL shaders embedded into the binary (cmake/embed_shaders.cmake), so
 # anet never reads shader files at run time.
-set(ANET_SHADERS links.vert links.frag nodes.vert nodes.frag)
+set(ANET_SHADERS links.vert links.frag nodes.vert nodes.frag faces.vert faces.frag)
 list(TRANSFORM ANET_SHADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/shaders/
      OUTPUT_VARIABLE ANET_SHADER_FILES)
 list(JOIN ANET_SHADERS "," ANET_SHADERS_CSV)
@@ -50,6 +50,7 @@ add_library(anet_core STATIC
   src/core/error.c
   src/core/rng.c
   src/scene/scene.c
+  src/scene/overlay.c
   src/sim/lattice.c
   src/sim/pattern.c
   src/sim/switching.c

@@ -1,8 +1,9 @@
 #version 330 core
 // A link as an instanced quad (triangle strip of 4 vertices, corners from
-// gl_VertexID): the segment p0-p1 in pixels, widened to half_width + 1 pixel
-// on every side, so the round caps and a 1-pixel margin for the soft edge lie
-// inside the quad. links.frag turns the distance to the segment into coverage.
+// gl_VertexID): the segment p0-p1 in pixels, widened to half_width + margin
+// on every side. Coverage falls to 0 at half_width + 1/2, so margin = 1/2
+// holds every pixel centre with coverage, and margin = 1 also every MSAA
+// sample of such a pixel. links.frag turns the distance into coverage.
 
 layout(location = 0) in vec2 a_p0;    // end points: world coordinates relative
 layout(location = 1) in vec2 a_p1;    // to the centre of the view
@@ -12,6 +13,7 @@ uniform vec2 u_scale;       // pixels per world unit, x and y
 uniform vec2 u_center;      // pixel position of the view centre
 uniform vec2 u_viewport;    // image size in pixels
 uniform float u_half_width; // half the drawn line width, pixels
+uniform float u_margin;     // reach beyond half_width: 1 pixel with MSAA, 1/2 without
 
 out vec2 v_local;         // pixels from p0: x along the segment, y across
 flat out float v_length;  // segment length, pixels
@@ -26,7 +28,7 @@ void main()
     // A link of zero length still draws as a dot of the line width.
     vec2 along = len > 1e-6 ? d / len : vec2(1.0, 0.0);
     vec2 across = vec2(-along.y, along.x);
-    float e = u_half_width + 1.0;
+    float e = u_half_width + u_margin;
     float u = (gl_VertexID & 1) == 0 ? -e : len + e;
     float v = (gl_VertexID & 2) == 0 ? -e : e;
     vec2 p = q0 + along * u + across * v;

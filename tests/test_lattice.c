@@ -216,6 +216,61 @@ static void uniform_pattern_and_dilution_order(void **state)
     free_sim(sim);
 }
 
+/* The faces are exactly the triples of mutually bonded nodes (brute force
+ * over the kept bonds), each once, counter-clockwise with the area of a
+ * unit equilateral triangle; the intact sheet has 2 (rows-1) (cols-1). */
+static void faces_are_the_bonded_triangles(void **state)
+{
+    (void)state;
+    int sizes[][2] = {{1, 3}, {2, 2}, {3, 5}, {6, 7}, {7, 6}, {9, 4}};
+    double keeps[] = {1.0, 0.8};
+    for (size_t c = 0; c < sizeof sizes / sizeof *sizes; c++)
+        for (int kk = 0; kk < 2; kk++) {
+            anet_error err;
+            anet_error_reset(&err);
+            int rows = sizes[c][0], cols = sizes[c][1];
+            anet_lattice *lat = anet_lattice_alloc(rows, cols, &err);
+            assert_non_null(lat);
+            if (keeps[kk] < 1.0)
+                anet_lattice_dilute(lat, keeps[kk], 11 + c);
+            int n = lat->n_nodes;
+            unsigned char *bond = calloc((size_t)n * n, 1);
+            for (int s = 0; s < lat->n_slots; s++)
+                if (lat->slot_kept[s]) {
+                    bond[lat->slot_a[s] * n + lat->slot_b[s]] = 1;
+                    bond[lat->slot_b[s] * n + lat->slot_a[s]] = 1;
+                }
+            int expected = 0;
+            for (int a = 0; a < n; a++)
+                for (int b = a + 1; b < n; b++)
+                    for (int d = b + 1; d < n; d++)
+                        expected += bond[a * n + b] && bond[b * n + d] && bond[a * n + d];
+            int *f = NULL;
+            int nf = anet_lattice_faces(lat, &f, &err);
+            assert_int_equal(nf, expected);
+            if (keeps[kk] == 1.0)
+                assert_int_equal(nf, rows > 1 && cols > 1 ? 2 * (rows - 1) * (cols - 1) : 0);
+            unsigned char *seen = calloc((size_t)n * n * n, 1);
+            for (int t = 0; t < nf; t++) {
+                int p = f[3 * t], q = f[3 * t + 1], r = f[3 * t + 2];
+                assert_true(bond[p * n + q] && bond[q * n + r] && bond[p * n + r]);
+                double area = 0.5 * ((lat->x0[q] - lat->x0[p]) * (lat->y0[r] - lat->y0[p]) -
+                                     (lat->x0[r] - lat->x0[p]) * (lat->y0[q] - lat->y0[p]));
+                assert_close(area, sqrt(3.0) / 4.0, 1e-12);
+                int lo = p < q ? (p < r ? p : r) : (q < r ? q : r);
+                int hi = p > q ? (p > r ? p : r) : (q > r ? q : r);
+                int mid = p + q + r - lo - hi;
+                size_t key = ((size_t)lo * n + mid) * n + hi;
+                assert_int_equal(seen[key], 0);
+                seen[key] = 1;
+            }
+            free(seen);
+            free(f);
+            free(bond);
+            anet_lattice_free(lat);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -225,6 +280,7 @@ int main(void)
         cmocka_unit_test(dilution_keeps_the_expected_fraction),
         cmocka_unit_test(geometric_patterns),
         cmocka_unit_test(uniform_pattern_and_dilution_order),
+        cmocka_unit_test(faces_are_the_bonded_triangles),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

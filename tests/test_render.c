@@ -24,6 +24,7 @@
 #include <string.h>
 
 #include "render/glctx.h"
+#include "render/colormap.h"
 #include "render/render.h"
 
 #define W   64
@@ -38,7 +39,7 @@ static const unsigned char SCAT[] = {ANET_LINK_PASSIVE, ANET_LINK_ACTIVE_ON, ANE
 
 static anet_draw_list scene(void)
 {
-    anet_draw_list dl = {6, SX, SY, 3, SA, SB, SCAT};
+    anet_draw_list dl = {6, SX, SY, 3, SA, SB, SCAT, 0, NULL, NULL, 0.0};
     return dl;
 }
 
@@ -229,7 +230,7 @@ static void test_aspect_ratio_kept(void **state)
     static const double y[] = {0.9, 0.9, 0.25, 0.75};
     static const int a[] = {0, 2}, b[] = {1, 3};
     static const unsigned char cat[] = {ANET_LINK_PASSIVE, ANET_LINK_PASSIVE};
-    anet_draw_list dl = {4, x, y, 2, a, b, cat};
+    anet_draw_list dl = {4, x, y, 2, a, b, cat, 0, NULL, NULL, 0.0};
     unsigned char *img = draw(r, &dl, W, H);
 
     int best_row = 0, best_col = 0;
@@ -306,6 +307,123 @@ static void test_same_list_same_pixels(void **state)
     anet_renderer_free(r);
 }
 
+/* A rectangle of two triangles, world = pixels, shaded by node values over
+ * [-1, 1]: uniform values give the colour map's colour of that value
+ * everywhere inside (values beyond the range clamp to the ends); values
+ * linear in x give, at each pixel centre, the map's colour of the value
+ * there (values are interpolated, not colours); outside stays white; a link
+ * drawn with them lies on top. */
+static const double RX[] = {8.0, 56.0, 56.0, 8.0};
+static const double RY[] = {8.0, 8.0, 40.0, 40.0};
+static const int RF[] = {0, 1, 2, 0, 2, 3};
+
+static void expect_rgb(const unsigned char *img, int col, int row, const unsigned char e[3],
+                       int tol, const char *what)
+{
+    const unsigned char *p = px(img, W, col, row);
+    for (int k = 0; k < 3; k++)
+        if (abs(p[k] - e[k]) > tol)
+            fail_msg("%s: pixel (col %d, row %d) = (%d, %d, %d), expected (%d, %d, %d) +- %d", what,
+                     col, row, p[0], p[1], p[2], e[0], e[1], e[2], tol);
+}
+
+static void test_faces_show_the_colour_map(void **state)
+{
+    (void)state;
+    const anet_colormap *cm = anet_colormap_lookup(NULL);
+    anet_render_desc d = scene_desc();
+    anet_renderer *r = make(&d);
+    double v[4];
+    anet_draw_list dl = {4, RX, RY, 0, NULL, NULL, NULL, 2, RF, v, 1.0};
+    unsigned char e[3];
+
+    double uniform[] = {0.5, -0.25, 0.0, 5.0, -5.0};
+    for (size_t c = 0; c < sizeof uniform / sizeof *uniform; c++) {
+        for (int i = 0; i < 4; i++)
+            v[i] = uniform[c];
+        unsigned char *img = draw(r, &dl, W, H);
+        anet_colormap_symmetric_u8(cm, uniform[c], 1.0, e);
+        for (int row = 9; row < 39; row += 3)
+            for (int col = 9; col < 55; col += 5)
+                expect_rgb(img, col, row, e, 2, "uniform value");
+        expect_white(img, 4, 4);
+        expect_white(img, 60, 44);
+        free(img);
+    }
+
+    /* v = -1 at x = 8, +1 at x = 56: v(x) = (x - 32) / 24 */
+    v[0] = v[3] = -1.0;
+    v[1] = v[2] = 1.0;
+    unsigned char *img = draw(r, &dl, W, H);
+    for (int col = 8; col < 56; col++) {
+        anet_colormap_symmetric_u8(cm, (col + 0.5 - 32.0) / 24.0, 1.0, e);
+        for (int row = 10; row < 38; row += 9) /* image row = H - 1 - pixel row from the bottom */
+            expect_rgb(img, col, row, e, 3, "value linear in x");
+    }
+    free(img);
+
+    /* a passive link across the middle, over the shaded rectangle */
+    static const double lx[] = {8.0, 56.0, 56.0, 8.0, 12.0, 52.0};
+    static const double ly[] = {8.0, 8.0, 40.0, 40.0, 24.5, 24.5};
+    static const int la[] = {4}, lb[] = {5};
+    static const unsigned char lc[] = {ANET_LINK_PASSIVE};
+    double lv[] = {0.8, 0.8, 0.8, 0.8, 0.0, 0.0};
+    anet_draw_list both = {6, lx, ly, 1, la, lb, lc, 2, RF, lv, 1.0};
+    img = draw(r, &both, W, H);
+    float passive[3] = {0.12f, 0.35f, 0.85f};
+    expect_px(img, 32, H - 1 - 24, passive, 1.0, TOL, "link over the triangles");
+    anet_colormap_symmetric_u8(cm, 0.8, 1.0, e);
+    expect_rgb(img, 32, H - 1 - 30, e, 2, "triangles beside the link");
+    free(img);
+    anet_renderer_free(r);
+}
+
+/* Without MSAA (samples = 1) the links' coverage anti-aliasing gives the
+ * image MSAA gives, within 1/255 (docs/rendering.md): 60 links at random
+ * angles and lengths, random widths from 0.5 to 4 pixels, with nodes. */
+static void test_single_sample_matches_msaa(void **state)
+{
+    (void)state;
+    enum { N = 120, L = 60 };
+    double x[N], y[N];
+    int a[L], b[L];
+    unsigned char cat[L];
+    uint64_t s = 12345;
+    for (int i = 0; i < N; i++) {
+        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+        x[i] = 2.0 + 60.0 * (double)(s >> 11) / 9007199254740992.0;
+        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+        y[i] = 2.0 + 44.0 * (double)(s >> 11) / 9007199254740992.0;
+    }
+    for (int l = 0; l < L; l++) {
+        a[l] = 2 * l;
+        b[l] = 2 * l + 1;
+        cat[l] = (unsigned char)(l % 3);
+    }
+    anet_draw_list dl = {N, x, y, L, a, b, cat, 0, NULL, NULL, 0.0};
+    static const float widths[] = {0.5f, 1.0f, 2.0f, 3.3f, 4.0f};
+    for (size_t k = 0; k < sizeof widths / sizeof *widths; k++) {
+        unsigned char *img[2];
+        for (int m = 0; m < 2; m++) {
+            anet_render_desc d = scene_desc();
+            d.samples = m == 0 ? 1 : 4;
+            d.link_width = widths[k];
+            d.node_radius = widths[k];
+            anet_renderer *r = make(&d);
+            img[m] = draw(r, &dl, W, H);
+            anet_renderer_free(r);
+        }
+        int worst = 0;
+        for (size_t i = 0; i < (size_t)W * H * 4; i++)
+            if (abs(img[0][i] - img[1][i]) > worst)
+                worst = abs(img[0][i] - img[1][i]);
+        if (worst > 1)
+            fail_msg("width %g: samples 1 and 4 differ by %d/255", widths[k], worst);
+        free(img[0]);
+        free(img[1]);
+    }
+}
+
 static void test_bad_input(void **state)
 {
     (void)state;
@@ -351,7 +469,29 @@ static void test_bad_input(void **state)
     anet_error_reset(&err);
     assert_int_equal(anet_renderer_draw(r, &dl, img, &err), ANET_EINPUT);
     assert_non_null(strstr(err.text, "link 2"));
+    /* triangles: a corner outside the nodes, a value that is not finite, a
+     * range that is not > 0, an unknown colour map */
+    double vals[4] = {0.0, 0.0, 0.0, 0.0};
+    static const int bad_f[] = {0, 1, 4};
+    anet_draw_list fl = {4, RX, RY, 0, NULL, NULL, NULL, 1, bad_f, vals, 1.0};
+    anet_error_reset(&err);
+    assert_int_equal(anet_renderer_draw(r, &fl, img, &err), ANET_EINPUT);
+    assert_non_null(strstr(err.text, "triangle 0 has corner 4"));
+    fl.faces = RF;
+    vals[2] = NAN;
+    anet_error_reset(&err);
+    assert_int_equal(anet_renderer_draw(r, &fl, img, &err), ANET_EINPUT);
+    assert_non_null(strstr(err.text, "node 2 has value nan"));
+    vals[2] = 0.0;
+    fl.value_range = 0.0;
+    anet_error_reset(&err);
+    assert_int_equal(anet_renderer_draw(r, &fl, img, &err), ANET_EINPUT);
+    assert_non_null(strstr(err.text, "value range 0"));
     free(img);
+    d.colormap = "rainbow";
+    anet_error_reset(&err);
+    assert_null(anet_renderer_alloc(&d, &err));
+    assert_non_null(strstr(err.text, "unknown colour map 'rainbow'"));
     dl = scene();
     free(draw(r, &dl, W, H));
     anet_renderer_free(r);
@@ -449,6 +589,8 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_aspect_ratio_kept),
         cmocka_unit_test(test_renderers_in_sequence),
         cmocka_unit_test(test_same_list_same_pixels),
+        cmocka_unit_test(test_faces_show_the_colour_map),
+        cmocka_unit_test(test_single_sample_matches_msaa),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_bad_gallium_driver_is_an_error),
         cmocka_unit_test(test_info_and_default_view),

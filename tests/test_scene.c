@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/status.h"
+#include "render/text.h"
 #include "scene/scene.h"
 #include "testutil.h"
 
@@ -103,6 +104,21 @@ static void expect_set_error(const char *text, const char *set, ...)
 
 /* ------------------------------------------------------------------------ */
 
+/* The defaults a snapshot and the movie share (overlay: the kind's own). */
+static void check_picture_defaults(const anet_scene_picture *p, const char *overlay)
+{
+    assert_true(p->link_width == 2.0);
+    assert_true(p->node_radius == 0.0);
+    assert_int_equal(p->view, ANET_VIEW_SHEET);
+    assert_true(p->margin == 0.05);
+    assert_int_equal(p->samples, 0);
+    assert_true(p->range == 0.0);
+    assert_int_equal(p->colorbar, 1);
+    assert_string_equal(p->overlay, overlay);
+    assert_string_equal(p->font, ANET_TEXT_DEFAULT_FONT);
+    assert_int_equal(p->font_size, 20);
+}
+
 static void check_movie_defaults(const anet_scene_movie *mv)
 {
     assert_string_equal(mv->file, "movie.mp4");
@@ -110,15 +126,12 @@ static void check_movie_defaults(const anet_scene_movie *mv)
     assert_true(mv->from == 0.0);
     assert_true(mv->to == -1.0);
     assert_int_equal(mv->fps, 30);
-    assert_int_equal(mv->width, 1280);
-    assert_int_equal(mv->height, 720);
+    assert_int_equal(mv->pic.width, 1280);
+    assert_int_equal(mv->pic.height, 720);
     assert_int_equal(mv->color, 0);
     assert_int_equal(mv->crf, 20);
     assert_string_equal(mv->preset, "veryfast");
-    assert_true(mv->link_width == 2.0);
-    assert_true(mv->node_radius == 0.0);
-    assert_int_equal(mv->view, ANET_VIEW_SHEET);
-    assert_true(mv->margin == 0.05);
+    check_picture_defaults(&mv->pic, "t = {t}   f = {f}   Rg = {rg}");
 }
 
 static void check_heatmap_defaults(const anet_scene_heatmap *hm)
@@ -126,10 +139,13 @@ static void check_heatmap_defaults(const anet_scene_heatmap *hm)
     assert_true(hm->at == -1.0);
     assert_int_equal(hm->layout, ANET_LAYOUT_LATTICE);
     assert_int_equal(hm->scale, 8);
-    assert_true(hm->range == 0.0);
+    assert_true(hm->pic.range == 0.0);
     assert_int_equal(hm->colormap, 0);
-    assert_int_equal(hm->colorbar, 1);
+    assert_int_equal(hm->pic.colorbar, 1);
     assert_int_equal(hm->title, 1);
+    assert_int_equal(hm->pic.width, 720);
+    assert_int_equal(hm->pic.height, 640);
+    assert_int_equal(hm->pic.font_size, 14);
 }
 
 static void check_defaults(const anet_scene *s)
@@ -184,8 +200,8 @@ static void test_default_scene(void **state)
     assert_string_equal(s->outputs.movie.file, "Mov1.mp4");
     assert_true(s->outputs.movie.every == 5.0);
     assert_int_equal(s->outputs.movie.fps, 30);
-    assert_int_equal(s->outputs.movie.width, 1280);
-    assert_int_equal(s->outputs.movie.height, 720);
+    assert_int_equal(s->outputs.movie.pic.width, 1280);
+    assert_int_equal(s->outputs.movie.pic.height, 720);
     /* and maps the stress of the final shape */
     assert_int_equal(s->n_heatmaps, 1);
     assert_string_equal(s->heatmaps[0].file, "stress.png");
@@ -420,12 +436,9 @@ static void check_snapshot_defaults(const anet_scene_snapshot *sn)
 {
     assert_true(sn->at == -1.0);
     assert_int_equal(sn->color, 0);
-    assert_int_equal(sn->width, 1280);
-    assert_int_equal(sn->height, 720);
-    assert_true(sn->link_width == 2.0);
-    assert_true(sn->node_radius == 0.0);
-    assert_int_equal(sn->view, ANET_VIEW_SHEET);
-    assert_true(sn->margin == 0.05);
+    assert_int_equal(sn->pic.width, 1280);
+    assert_int_equal(sn->pic.height, 720);
+    check_picture_defaults(&sn->pic, "");
 }
 
 static void test_snapshots(void **state)
@@ -449,7 +462,9 @@ static void test_snapshots(void **state)
         "  { file = \"a.png\"; at = \"end\"; color = \"links\"; width = 1280; height = 720;\n"
         "    link_width = 2.0; node_radius = 0.0; view = \"sheet\"; margin = 0.05; },\n"
         "  { file = \"b.png\"; at = 100; width = 16; height = 8192; link_width = 64;\n"
-        "    node_radius = 1.5; view = \"fit\"; margin = 1; }\n"
+        "    node_radius = 1.5; view = \"fit\"; margin = 1; color = \"both\"; samples = 2;\n"
+        "    range = 1.5; colorbar = false; overlay = \"{{t}} = {t}, {step}\"; font = \"f.ttf\";\n"
+        "    font_size = 9; }\n"
         "); };\n",
         NULL, 0);
     assert_int_equal(s->n_snapshots, 2);
@@ -458,12 +473,19 @@ static void test_snapshots(void **state)
     const anet_scene_snapshot *b = &s->snapshots[1];
     assert_string_equal(b->file, "b.png");
     assert_true(b->at == 100.0);
-    assert_int_equal(b->width, 16);
-    assert_int_equal(b->height, 8192);
-    assert_true(b->link_width == 64.0);
-    assert_true(b->node_radius == 1.5);
-    assert_int_equal(b->view, ANET_VIEW_FIT);
-    assert_true(b->margin == 1.0);
+    assert_int_equal(b->pic.width, 16);
+    assert_int_equal(b->pic.height, 8192);
+    assert_true(b->pic.link_width == 64.0);
+    assert_true(b->pic.node_radius == 1.5);
+    assert_int_equal(b->pic.view, ANET_VIEW_FIT);
+    assert_true(b->pic.margin == 1.0);
+    assert_int_equal(b->color, ANET_COLOR_BOTH);
+    assert_int_equal(b->pic.samples, 2);
+    assert_true(b->pic.range == 1.5);
+    assert_int_equal(b->pic.colorbar, 0);
+    assert_string_equal(b->pic.overlay, "{{t}} = {t}, {step}");
+    assert_string_equal(b->pic.font, "f.ttf");
+    assert_int_equal(b->pic.font_size, 9);
     assert_int_equal(b->line, 4);
     anet_scene_free(s);
 
@@ -519,11 +541,17 @@ static void test_error_snapshots(void **state)
                  "outputs.snapshot.[0].view: unknown view \"shet\": must be one of \"sheet\", "
                  "\"fit\" (did you mean 'sheet'?)",
                  NULL);
-    expect_error("outputs = { snapshot = ( { file = \"a.png\"; color = \"stress\"; } ); };\n",
-                 "outputs.snapshot.[0].color: \"stress\" is not available yet: only \"links\"",
-                 NULL);
-    expect_error("outputs = { snapshot = ( { file = \"a.png\"; color = \"both\"; } ); };\n",
-                 "outputs.snapshot.[0].color: \"both\" is not available yet: only \"links\"", NULL);
+    expect_error(
+        "outputs = { snapshot = ( { file = \"a.png\";\n  overlay = \"t = {time}\"; } ); };\n",
+        "t.scene:2: outputs.snapshot.[0].overlay: unknown placeholder '{time}' at "
+        "character 5: known are {t}, {f}, {rg}, {step}, {n_on}",
+        NULL);
+    expect_error("outputs = { snapshot = ( { file = \"a.png\"; overlay = \"a } b\"; } ); };\n",
+                 "outputs.snapshot.[0].overlay: a '}' without its '{' at character 3", NULL);
+    expect_error("outputs = { snapshot = ( { file = \"a.png\"; samples = 17; } ); };\n",
+                 "outputs.snapshot.[0].samples: 17 is out of range: must be in [0, 16]", NULL);
+    expect_error("outputs = { snapshot = ( { file = \"a.png\"; range = 0.0; } ); };\n",
+                 "outputs.snapshot.[0].range: 0 is out of range: must be > 0 or \"auto\"", NULL);
     expect_error("outputs = { snapshot = ( { file = \"a.png\"; color = \"link\"; } ); };\n",
                  "outputs.snapshot.[0].color: unknown color \"link\"", "did you mean 'links'?",
                  NULL);
@@ -599,14 +627,14 @@ static void test_movie(void **state)
     assert_true(mv->from == 100.0);
     assert_true(mv->to == 100.0);
     assert_int_equal(mv->fps, 240);
-    assert_int_equal(mv->width, 1281);
-    assert_int_equal(mv->height, 721);
+    assert_int_equal(mv->pic.width, 1281);
+    assert_int_equal(mv->pic.height, 721);
     assert_int_equal(mv->crf, 51);
     assert_string_equal(mv->preset, "veryslow");
-    assert_true(mv->link_width == 64.0);
-    assert_true(mv->node_radius == 1.5);
-    assert_int_equal(mv->view, ANET_VIEW_FIT);
-    assert_true(mv->margin == 1.0);
+    assert_true(mv->pic.link_width == 64.0);
+    assert_true(mv->pic.node_radius == 1.5);
+    assert_int_equal(mv->pic.view, ANET_VIEW_FIT);
+    assert_true(mv->pic.margin == 1.0);
     assert_int_equal(s->n_snapshots, 1);
     anet_scene_free(s);
 
@@ -678,10 +706,14 @@ static void test_error_movie(void **state)
     expect_error("outputs = { movie = { to = \"start\"; }; };\n",
                  "outputs.movie.to: expected a time >= 0 or \"end\", got \"start\"", NULL);
     /* the snapshots' enums */
-    expect_error("outputs = { movie = { color = \"stress\"; }; };\n",
-                 "outputs.movie.color: \"stress\" is not available yet: only \"links\"", NULL);
-    expect_error("outputs = { movie = { color = \"both\"; }; };\n",
-                 "outputs.movie.color: \"both\" is not available yet: only \"links\"", NULL);
+    expect_error("outputs = { movie = { color = \"stres\"; }; };\n",
+                 "outputs.movie.color: unknown color \"stres\": must be one of \"links\", "
+                 "\"stress\", \"both\" (did you mean 'stress'?)",
+                 NULL);
+    expect_error("outputs = { movie = { overlay = \"Rg = {rg\"; }; };\n",
+                 "outputs.movie.overlay: unknown placeholder '{rg' at character 6", NULL);
+    expect_error("outputs = { movie = { font_size = 2; }; };\n",
+                 "outputs.movie.font_size: 2 is out of range: must be in [4, 200]", NULL);
     expect_error("outputs = { movie = { view = \"shet\"; }; };\n",
                  "outputs.movie.view: unknown view \"shet\": must be one of \"sheet\", \"fit\" "
                  "(did you mean 'sheet'?)",
@@ -756,13 +788,13 @@ static void test_heatmaps(void **state)
     assert_string_equal(b->file, "b.png");
     assert_true(b->at == 100.0);
     assert_int_equal(b->scale, 64);
-    assert_true(b->range == 2.5);
-    assert_int_equal(b->colorbar, 0);
+    assert_true(b->pic.range == 2.5);
+    assert_int_equal(b->pic.colorbar, 0);
     assert_int_equal(b->title, 0);
     assert_int_equal(b->line, 5);
     assert_true(s->heatmaps[2].at == 0.0);
     assert_int_equal(s->heatmaps[2].scale, 1);
-    assert_true(s->heatmaps[2].range == 1e-3);
+    assert_true(s->heatmaps[2].pic.range == 1e-3);
     anet_scene_free(s);
 
     /* beside a snapshot and a movie, each with a file of its own */
@@ -797,14 +829,14 @@ static void test_error_heatmaps(void **state)
                  "t.scene:3: outputs.heatmap.[0]: missing key 'file' (it has no default)", NULL);
     expect_error("outputs = { heatmap = ( { file = \"\"; } ); };\n",
                  "outputs.heatmap.[0].file:", "empty", NULL);
-    /* layout: "network" is planned, "lattic" a near miss */
-    expect_error("outputs = { heatmap = ( { file = \"h.png\";\n  layout = \"network\"; } ); };\n",
-                 "t.scene:2: outputs.heatmap.[0].layout: \"network\" is not available yet: only "
-                 "\"lattice\"",
+    /* layout: "lattic" a near miss; the network map's size */
+    expect_error("outputs = { heatmap = ( { file = \"h.png\";\n  layout = \"network\"; "
+                 "width = 8; } ); };\n",
+                 "t.scene:2: outputs.heatmap.[0].width: 8 is out of range: must be in [16, 8192]",
                  NULL);
     expect_error("outputs = { heatmap = ( { file = \"h.png\"; layout = \"lattic\"; } ); };\n",
                  "outputs.heatmap.[0].layout: unknown layout \"lattic\": must be one of "
-                 "\"lattice\" (did you mean 'lattice'?)",
+                 "\"lattice\", \"network\" (did you mean 'lattice'?)",
                  NULL);
     expect_error("outputs = { heatmap = ( { file = \"h.png\"; colormap = \"viridis\"; } ); };\n",
                  "outputs.heatmap.[0].colormap: unknown colormap \"viridis\": must be one of "
@@ -907,8 +939,8 @@ static void test_set_heatmaps(void **state)
     assert_int_equal(s->n_heatmaps, 1);
     const anet_scene_heatmap *hm = &s->heatmaps[0];
     assert_string_equal(hm->file, "stress.png");
-    assert_true(hm->range == 2.5);
-    assert_int_equal(hm->colorbar, 0);
+    assert_true(hm->pic.range == 2.5);
+    assert_int_equal(hm->pic.colorbar, 0);
     assert_int_equal(hm->title, 0);
     assert_int_equal(hm->scale, 3);
     assert_true(hm->at == 100.0);
@@ -936,7 +968,7 @@ static void test_set_heatmaps(void **state)
     check_heatmap_defaults(&s->heatmaps[0]);
     assert_int_equal(s->heatmaps[0].line, 0);
     assert_string_equal(s->heatmaps[1].file, "second.png");
-    assert_int_equal(s->heatmaps[1].colorbar, 0);
+    assert_int_equal(s->heatmaps[1].pic.colorbar, 0);
     assert_int_equal(s->heatmaps[1].scale, 16);
     assert_false(s->outputs.state.enabled);
     anet_scene_free(s);
@@ -964,10 +996,10 @@ static void test_set_heatmaps(void **state)
     expect_set_error(NULL, "outputs.heatmap.[0].range=-1",
                      "outputs.heatmap.[0].range: -1 is out of range: must be > 0 or \"auto\"",
                      NULL);
-    expect_set_error(NULL, "outputs.heatmap.[0].layout=network",
-                     "--set 'outputs.heatmap.[0].layout=network': outputs.heatmap.[0].layout: "
-                     "\"network\" is not available yet: only \"lattice\"",
-                     NULL);
+    expect_set_error(NULL, "outputs.heatmap.[0].layout=networks",
+                     "--set 'outputs.heatmap.[0].layout=networks': outputs.heatmap.[0].layout: "
+                     "unknown layout \"networks\"",
+                     "did you mean 'network'?", NULL);
     expect_set_error(NULL, "outputs.heatmap.[0].scale=0",
                      "outputs.heatmap.[0].scale: 0 is out of range: must be in [1, 64]", NULL);
     expect_set_error(NULL, "outputs.heatmap.[2].scale=4",
@@ -1107,7 +1139,7 @@ static void test_set_snapshots(void **state)
     anet_scene *s = load_ok(two, at, 2);
     assert_int_equal(s->n_snapshots, 2);
     assert_true(s->snapshots[0].at == 100.0);
-    assert_int_equal(s->snapshots[0].width, 640);
+    assert_int_equal(s->snapshots[0].pic.width, 640);
     assert_string_equal(s->snapshots[0].file, "a.png");
     assert_int_equal(s->snapshots[0].line, 2);
     assert_true(s->snapshots[1].at == -1.0);
@@ -1128,8 +1160,8 @@ static void test_set_snapshots(void **state)
     assert_true(s->snapshots[0].at == 50.0);
     assert_int_equal(s->snapshots[0].line, 0);
     assert_string_equal(s->snapshots[1].file, "second.png");
-    assert_int_equal(s->snapshots[1].width, 320);
-    assert_int_equal(s->snapshots[1].view, ANET_VIEW_SHEET);
+    assert_int_equal(s->snapshots[1].pic.width, 320);
+    assert_int_equal(s->snapshots[1].pic.view, ANET_VIEW_SHEET);
     assert_string_equal(s->snapshots[2].file, "third.png");
     check_snapshot_defaults(&s->snapshots[2]);
     /* the scene's other outputs are kept */
@@ -1141,7 +1173,7 @@ static void test_set_snapshots(void **state)
     s = load_ok(two, item, 1);
     assert_int_equal(s->n_snapshots, 2);
     assert_string_equal(s->snapshots[0].file, "c.png");
-    assert_int_equal(s->snapshots[0].width, 1280);
+    assert_int_equal(s->snapshots[0].pic.width, 1280);
     assert_string_equal(s->snapshots[1].file, "b.png");
     anet_scene_free(s);
     const char *whole[] = {"outputs.snapshot=( { file = \"only.png\"; at = 3.0; } )"};
@@ -1173,7 +1205,9 @@ static void test_set_snapshots(void **state)
     expect_set_error(two, "outputs.snapshot.[0].view=shet",
                      "--set 'outputs.snapshot.[0].view=shet': outputs.snapshot.[0].view:",
                      "did you mean 'sheet'?", NULL);
-    expect_set_error(two, "outputs.snapshot.[0].color=stress", "not available yet: only \"links\"",
+    expect_set_error(two, "outputs.snapshot.[0].overlay={x}",
+                     "--set 'outputs.snapshot.[0].overlay={x}': outputs.snapshot.[0].overlay: "
+                     "unknown placeholder '{x}'",
                      NULL);
     expect_set_error(two, "outputs.snapshot.[0].height=9000",
                      "outputs.snapshot.[0].height: 9000 is out of range", NULL);
@@ -1227,7 +1261,7 @@ static void test_set_movie(void **state)
     assert_string_equal(s->outputs.movie.preset, "slow");
     assert_true(s->outputs.movie.to == -1.0);
     assert_string_equal(s->outputs.movie.file, "b.mp4");
-    assert_int_equal(s->outputs.movie.view, ANET_VIEW_FIT);
+    assert_int_equal(s->outputs.movie.pic.view, ANET_VIEW_FIT);
     assert_int_equal(s->outputs.movie.crf, 0);
     assert_int_equal(s->outputs.movie.fps, 60);
     assert_true(s->outputs.movie.from == 10.0);
@@ -1320,6 +1354,22 @@ static void test_set_errors(void **state)
 /* ------------------------------------------------------------------------ */
 /* Write -> load                                                             */
 
+static void same_picture(const anet_scene_picture *x, const anet_scene_picture *y)
+{
+    assert_int_equal(x->width, y->width);
+    assert_int_equal(x->height, y->height);
+    assert_true(x->link_width == y->link_width);
+    assert_true(x->node_radius == y->node_radius);
+    assert_int_equal(x->view, y->view);
+    assert_true(x->margin == y->margin);
+    assert_int_equal(x->samples, y->samples);
+    assert_true(x->range == y->range);
+    assert_int_equal(x->colorbar, y->colorbar);
+    assert_string_equal(x->overlay, y->overlay);
+    assert_string_equal(x->font, y->font);
+    assert_int_equal(x->font_size, y->font_size);
+}
+
 static void assert_scene_equal(const anet_scene *a, const anet_scene *b)
 {
     assert_string_equal(a->description, b->description);
@@ -1373,12 +1423,7 @@ static void assert_scene_equal(const anet_scene *a, const anet_scene *b)
         assert_string_equal(x->file, y->file);
         assert_true(x->at == y->at);
         assert_int_equal(x->color, y->color);
-        assert_int_equal(x->width, y->width);
-        assert_int_equal(x->height, y->height);
-        assert_true(x->link_width == y->link_width);
-        assert_true(x->node_radius == y->node_radius);
-        assert_int_equal(x->view, y->view);
-        assert_true(x->margin == y->margin);
+        same_picture(&x->pic, &y->pic);
     }
     assert_int_equal(a->n_heatmaps, b->n_heatmaps);
     for (int i = 0; i < a->n_heatmaps; i++) {
@@ -1387,9 +1432,8 @@ static void assert_scene_equal(const anet_scene *a, const anet_scene *b)
         assert_true(x->at == y->at);
         assert_int_equal(x->layout, y->layout);
         assert_int_equal(x->scale, y->scale);
-        assert_true(x->range == y->range);
+        same_picture(&x->pic, &y->pic);
         assert_int_equal(x->colormap, y->colormap);
-        assert_int_equal(x->colorbar, y->colorbar);
         assert_int_equal(x->title, y->title);
     }
     const anet_scene_movie *ma = &a->outputs.movie, *mb = &b->outputs.movie;
@@ -1399,15 +1443,10 @@ static void assert_scene_equal(const anet_scene *a, const anet_scene *b)
     assert_true(ma->from == mb->from);
     assert_true(ma->to == mb->to);
     assert_int_equal(ma->fps, mb->fps);
-    assert_int_equal(ma->width, mb->width);
-    assert_int_equal(ma->height, mb->height);
+    same_picture(&ma->pic, &mb->pic);
     assert_int_equal(ma->color, mb->color);
     assert_int_equal(ma->crf, mb->crf);
     assert_string_equal(ma->preset, mb->preset);
-    assert_true(ma->link_width == mb->link_width);
-    assert_true(ma->node_radius == mb->node_radius);
-    assert_int_equal(ma->view, mb->view);
-    assert_true(ma->margin == mb->margin);
 }
 
 static anet_scene *round_trip(const anet_scene *a)
@@ -1426,6 +1465,16 @@ static anet_scene *round_trip(const anet_scene *a)
     assert_scene_equal(a, b);
     return b;
 }
+
+/* The picture keys of a heat map at their defaults, as written. */
+#define HEATMAP_PICTURE_DEFAULTS                                                                   \
+    "            font = \"" ANET_TEXT_DEFAULT_FONT "\";\n"                                         \
+    "            font_size = 14;\n"                                                                \
+    "            width = 720;\n"                                                                   \
+    "            height = 640;\n"                                                                  \
+    "            view = \"sheet\";\n"                                                              \
+    "            margin = 0.05;\n"                                                                 \
+    "            samples = 0;\n"
 
 static void test_write_round_trip(void **state)
 {
@@ -1465,11 +1514,11 @@ static void test_write_round_trip(void **state)
     assert_int_equal(a->stages[0].kind, ANET_FORCE_SWEEP);
     assert_int_equal(a->n_snapshots, 2);
     assert_string_equal(a->snapshots[0].file, "final \"shape\".png");
-    assert_int_equal(a->snapshots[1].view, ANET_VIEW_FIT);
+    assert_int_equal(a->snapshots[1].pic.view, ANET_VIEW_FIT);
     assert_true(a->outputs.movie.enabled);
     assert_true(a->outputs.movie.to == 2000.0);
     assert_int_equal(a->n_heatmaps, 2);
-    assert_true(a->heatmaps[1].range == 1e-300);
+    assert_true(a->heatmaps[1].pic.range == 1e-300);
     anet_scene *b = round_trip(a);
     /* and again: writing is stable */
     anet_scene *c = round_trip(b);
@@ -1507,6 +1556,12 @@ static void test_write_round_trip(void **state)
                                      "        node_radius = 0.0;\n"
                                      "        view = \"sheet\";\n"
                                      "        margin = 0.05;\n"
+                                     "        samples = 0;\n"
+                                     "        range = \"auto\";\n"
+                                     "        colorbar = true;\n"
+                                     "        overlay = \"t = {t}   f = {f}   Rg = {rg}\";\n"
+                                     "        font = \"" ANET_TEXT_DEFAULT_FONT "\";\n"
+                                     "        font_size = 20;\n"
                                      "    };\n"));
     free(text_out);
     anet_scene_free(a);
@@ -1520,28 +1575,27 @@ static void test_write_round_trip(void **state)
                 NULL, 0);
     assert_int_equal(anet_scene_write(a, mem), ANET_OK);
     fclose(mem);
-    assert_non_null(strstr(text_out, "    heatmap = (\n"
-                                     "        {\n"
-                                     "            file = \"h.png\";\n"
-                                     "            at = \"end\";\n"
-                                     "            layout = \"lattice\";\n"
-                                     "            scale = 8;\n"
-                                     "            range = \"auto\";\n"
-                                     "            colormap = \"blue-white-red\";\n"
-                                     "            colorbar = true;\n"
-                                     "            title = true;\n"
-                                     "        },\n"
-                                     "        {\n"
-                                     "            file = \"g.png\";\n"
-                                     "            at = 5.0;\n"
-                                     "            layout = \"lattice\";\n"
-                                     "            scale = 8;\n"
-                                     "            range = 2.0;\n"
-                                     "            colormap = \"blue-white-red\";\n"
-                                     "            colorbar = false;\n"
-                                     "            title = true;\n"
-                                     "        }\n"
-                                     "    );\n"));
+    assert_non_null(strstr(text_out,
+                           "    heatmap = (\n"
+                           "        {\n"
+                           "            file = \"h.png\";\n"
+                           "            at = \"end\";\n"
+                           "            layout = \"lattice\";\n"
+                           "            scale = 8;\n"
+                           "            range = \"auto\";\n"
+                           "            colormap = \"blue-white-red\";\n"
+                           "            colorbar = true;\n"
+                           "            title = true;\n" HEATMAP_PICTURE_DEFAULTS "        },\n"
+                           "        {\n"
+                           "            file = \"g.png\";\n"
+                           "            at = 5.0;\n"
+                           "            layout = \"lattice\";\n"
+                           "            scale = 8;\n"
+                           "            range = 2.0;\n"
+                           "            colormap = \"blue-white-red\";\n"
+                           "            colorbar = false;\n"
+                           "            title = true;\n" HEATMAP_PICTURE_DEFAULTS "        }\n"
+                           "    );\n"));
     b = round_trip(a);
     anet_scene_free(b);
     free(text_out);
@@ -1725,23 +1779,65 @@ static void test_docs_in_sync(void **state)
     free(ref);
 }
 
+/* The overlay template: placeholders replaced with fixed decimals, doubled
+ * braces literal, {rg} detected, bad templates refused with the reason. */
+static void test_overlay_template(void **state)
+{
+    (void)state;
+    anet_overlay_values v = {1250.04, 3.0, 12.34567, 125004, 17};
+    char out[256], why[256];
+    int rg = -1;
+    assert_int_equal(anet_overlay_check("{{t}} = {t}, f = {f}, Rg = {rg}, {step}, {n_on} on", &rg,
+                                        why, sizeof why),
+                     0);
+    assert_int_equal(rg, 1);
+    anet_overlay_format("{{t}} = {t}, f = {f}, Rg = {rg}, {step}, {n_on} on", &v, out, sizeof out);
+    assert_string_equal(out, "{t} = 1250.0, f = 3, Rg = 12.346, 125004, 17 on");
+    assert_int_equal(anet_overlay_check("t = {t}", &rg, why, sizeof why), 0);
+    assert_int_equal(rg, 0);
+    anet_overlay_format("", &v, out, sizeof out);
+    assert_string_equal(out, "");
+    anet_overlay_format("t = {t} and more", &v, out, 9);
+    assert_string_equal(out, "t = 1250");
+    assert_int_equal(anet_overlay_check("x {T}", NULL, why, sizeof why), -1);
+    assert_non_null(strstr(why, "unknown placeholder '{T}' at character 3"));
+    assert_int_equal(anet_overlay_check("{t", NULL, why, sizeof why), -1);
+    assert_int_equal(anet_overlay_check("}", NULL, why, sizeof why), -1);
+    assert_non_null(strstr(why, "'}' without its '{'"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_default_scene),       cmocka_unit_test(test_empty_file_is_defaults),
-        cmocka_unit_test(test_parse_file),          cmocka_unit_test(test_large_seeds),
-        cmocka_unit_test(test_error_syntax),        cmocka_unit_test(test_error_missing_file),
-        cmocka_unit_test(test_error_unknown_key),   cmocka_unit_test(test_error_type),
-        cmocka_unit_test(test_error_range),         cmocka_unit_test(test_error_enum),
-        cmocka_unit_test(test_error_protocol),      cmocka_unit_test(test_snapshots),
-        cmocka_unit_test(test_error_snapshots),     cmocka_unit_test(test_movie),
-        cmocka_unit_test(test_error_movie),         cmocka_unit_test(test_heatmaps),
-        cmocka_unit_test(test_error_heatmaps),      cmocka_unit_test(test_set_heatmaps),
-        cmocka_unit_test(test_set_scalar),          cmocka_unit_test(test_set_protocol),
-        cmocka_unit_test(test_set_snapshots),       cmocka_unit_test(test_set_movie),
-        cmocka_unit_test(test_set_errors),          cmocka_unit_test(test_write_round_trip),
-        cmocka_unit_test(test_forces_sweep),        cmocka_unit_test(test_forces_hysteresis),
-        cmocka_unit_test(test_forces_other_stages), cmocka_unit_test(test_docs_in_sync),
+        cmocka_unit_test(test_overlay_template),
+        cmocka_unit_test(test_default_scene),
+        cmocka_unit_test(test_empty_file_is_defaults),
+        cmocka_unit_test(test_parse_file),
+        cmocka_unit_test(test_large_seeds),
+        cmocka_unit_test(test_error_syntax),
+        cmocka_unit_test(test_error_missing_file),
+        cmocka_unit_test(test_error_unknown_key),
+        cmocka_unit_test(test_error_type),
+        cmocka_unit_test(test_error_range),
+        cmocka_unit_test(test_error_enum),
+        cmocka_unit_test(test_error_protocol),
+        cmocka_unit_test(test_snapshots),
+        cmocka_unit_test(test_error_snapshots),
+        cmocka_unit_test(test_movie),
+        cmocka_unit_test(test_error_movie),
+        cmocka_unit_test(test_heatmaps),
+        cmocka_unit_test(test_error_heatmaps),
+        cmocka_unit_test(test_set_heatmaps),
+        cmocka_unit_test(test_set_scalar),
+        cmocka_unit_test(test_set_protocol),
+        cmocka_unit_test(test_set_snapshots),
+        cmocka_unit_test(test_set_movie),
+        cmocka_unit_test(test_set_errors),
+        cmocka_unit_test(test_write_round_trip),
+        cmocka_unit_test(test_forces_sweep),
+        cmocka_unit_test(test_forces_hysteresis),
+        cmocka_unit_test(test_forces_other_stages),
+        cmocka_unit_test(test_docs_in_sync),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -247,12 +247,39 @@ static double mean_difference(const unsigned char *a, const unsigned char *b, in
     return sum / (3.0 * n);
 }
 
+/* Runs sim's scene into root/sub (its path into dir): the run's status. */
+static int run_in(anet_sim *sim, const char *sub, char *dir, size_t n, anet_error *err)
+{
+    anet_error_reset(err);
+    snprintf(dir, n, "%s/%s", root, sub);
+    anet_run_desc desc = {dir, "test", NULL, NULL};
+    return anet_run_scene(sim->scene, sim, &desc, err);
+}
+
+static void run_ok(anet_sim *sim, const char *sub, char *dir, size_t n)
+{
+    anet_error err;
+    if (run_in(sim, sub, dir, n, &err) != ANET_OK)
+        fail_msg("run: %s", err.text);
+}
+
+static void read_png(const char *dir, const char *file, anet_png_image *img)
+{
+    char path[700];
+    anet_error err;
+    anet_error_reset(&err);
+    snprintf(path, sizeof path, "%s/%s", dir, file);
+    if (anet_png_read(path, img, &err) != ANET_OK)
+        fail_msg("%s", err.text);
+}
+
 /* A movie decoded back: H.264, yuv420p, a frame every `every` from 0 to the
  * end (frames follow simulated time), duration frames/fps, and its first
  * frame the snapshot at t = 0 drawn with the same settings: closer to it
  * than to the last snapshot, and within the loss of 4:2:0 chroma
  * subsampling (measured on the snapshot itself) plus 3/255 for the encoder
- * at crf 20. Thin coloured lines on white make 4:2:0 lossy. */
+ * at crf 20. Thin coloured lines on white make 4:2:0 lossy. The snapshots
+ * carry the movie's default overlay text, so its frames and they match. */
 static void movie_written(void **state)
 {
     (void)state;
@@ -263,16 +290,17 @@ static void movie_written(void **state)
         "activity.phi=0.25",
         "dynamics.dt=0.02",
         "protocol=({time=3.0;})",
-        "outputs.movie={file=\"m.mp4\"; every=0.25; fps=10; width=160; height=120;}",
-        "outputs.snapshot=({file=\"t0.png\"; at=0.0; width=160; height=120;},"
-        " {file=\"end.png\"; width=160; height=120;})"};
+        "outputs.movie={file=\"m.mp4\"; every=0.25; fps=10; width=160; height=120; "
+        "font_size=12;}",
+        "outputs.snapshot=({file=\"t0.png\"; at=0.0; width=160; height=120; font_size=12;"
+        " overlay=\"t = {t}   f = {f}   Rg = {rg}\";},"
+        " {file=\"end.png\"; width=160; height=120; font_size=12;"
+        " overlay=\"t = {t}   f = {f}   Rg = {rg}\";})"};
     anet_sim *sim = make_sim(sets, 8);
     anet_error err;
     anet_error_reset(&err);
     char dir[512], path[600];
-    snprintf(dir, sizeof dir, "%s/movie", root);
-    anet_run_desc desc = {dir, "test", NULL, NULL};
-    assert_int_equal(anet_run_scene(sim->scene, sim, &desc, &err), ANET_OK);
+    run_ok(sim, "movie", dir, sizeof dir);
     snprintf(path, sizeof path, "%s/m.mp4", dir);
     decoded d;
     assert_int_equal(decode(path, &d), 0);
@@ -345,12 +373,213 @@ static void heatmap_written(void **state)
     free_sim(sim);
 }
 
+/* The stretched sheet of heatmap_written, on the network: every triangle
+ * whose three nodes are interior has sigma_mean = 3 e (1 + e) at its
+ * corners, the automatic range, so it is the map's red end throughout; at
+ * least 90% of their area (pixels, from the fit view's scale) is that red,
+ * and the red end covers no more than the sheet and the colour bar. */
+static int is_red_end(const unsigned char *q)
+{
+    return q[0] > 150 && q[1] < 60 && q[2] < 80;
+}
+
+static anet_sim *stretched(const char **sets, int n, double e)
+{
+    anet_sim *sim = make_sim(sets, n);
+    for (int i = 0; i < sim->lat->n_nodes; i++) {
+        sim->x[i] = (1 + e) * sim->lat->x0[i];
+        sim->y[i] = (1 + e) * sim->lat->y0[i];
+    }
+    return sim;
+}
+
+static void network_heatmap_written(void **state)
+{
+    (void)state;
+    const int rows = 9, cols = 10, W = 400, H = 300;
+    const double e = 0.1;
+    const char *sets[] = {"network.rows=9", "network.cols=10", "activity.phi=0.0",
+                          "protocol=({time=0.01;})",
+                          "outputs.heatmap=({file=\"n.png\"; at=0.0; layout=\"network\"; "
+                          "width=400; height=300; view=\"fit\"; margin=0.05;})"};
+    anet_sim *sim = stretched(sets, 5, e);
+    char dir[512];
+    run_ok(sim, "heatnet", dir, sizeof dir);
+    anet_png_image img = {0};
+    read_png(dir, "n.png", &img);
+    assert_non_null(text_of(&img, "anet:range"));
+    assert_close(atof(text_of(&img, "anet:range")), 3 * e * (1 + e), 1e-9);
+    assert_non_null(text_of(&img, "anet:renderer"));
+    assert_true(img.width > W && img.height > H); /* the map, its colour bar and title */
+    /* the fit view of the stretched sheet: box (1+e) [0, cols - 1/2] x [0, (rows-1) sqrt3/2] */
+    double bw = (1 + e) * (cols - 0.5), bh = (1 + e) * (rows - 1) * sqrt(3.0) / 2;
+    double pad = 0.05 * fmax(bw, bh);
+    double scale = fmin(W / (bw + 2 * pad), H / (bh + 2 * pad));
+    double tri = (1 + e) * (1 + e) * sqrt(3.0) / 4 * scale * scale;
+    double interior = 2.0 * (rows - 3) * (cols - 3) * tri,
+           all = 2.0 * (rows - 1) * (cols - 1) * tri;
+    int red = 0;
+    for (int i = 0; i < img.width * img.height; i++)
+        red += is_red_end(img.rgba + 4 * i);
+    print_message("network heat map %dx%d: %d red-end pixels (interior triangles %.0f, all %.0f)\n",
+                  img.width, img.height, red, interior, all);
+    /* the colour bar (16 px wide, as tall as the map) adds a little red end */
+    assert_true(red >= 0.9 * interior);
+    assert_true(red <= all + 0.25 * img.height * 16);
+    anet_png_image_free(&img);
+    free_sim(sim);
+}
+
+/* Snapshots coloured by stress: "stress" shades the triangles and draws no
+ * links, "both" draws the links over them; without a colour bar the
+ * stretched sheet (no negative value) has no blue pixel except the links.
+ * The overlay writes its text at the top left (dark pixels there), and
+ * nowhere else in an otherwise identical image. */
+static void stress_snapshots_and_overlay(void **state)
+{
+    (void)state;
+    const char *sets[] = {
+        "network.rows=9", "network.cols=10", "activity.phi=0.0", "protocol=({time=0.01;})",
+        "outputs.snapshot=({file=\"s.png\"; at=0.0; width=320; height=240; color=\"stress\"; "
+        "colorbar=false;},"
+        " {file=\"b.png\"; at=0.0; width=320; height=240; color=\"both\"; colorbar=false;},"
+        " {file=\"c.png\"; at=0.0; width=320; height=240; color=\"both\"; colorbar=true;},"
+        " {file=\"t.png\"; at=0.0; width=320; height=240; color=\"both\"; colorbar=false; "
+        "overlay=\"t = {t}, Rg = {rg}\";})"};
+    anet_sim *sim = stretched(sets, 5, 0.1);
+    char dir[512];
+    run_ok(sim, "stress", dir, sizeof dir);
+    anet_png_image s = {0}, b = {0}, c = {0}, t = {0};
+    read_png(dir, "s.png", &s);
+    read_png(dir, "b.png", &b);
+    read_png(dir, "c.png", &c);
+    read_png(dir, "t.png", &t);
+    int n = 320 * 240, red_s = 0, blue_s = 0, red_b = 0, blue_b = 0, blue_c = 0;
+    for (int i = 0; i < n; i++) {
+        red_s += is_red_end(s.rgba + 4 * i);
+        red_b += is_red_end(b.rgba + 4 * i);
+        blue_s += s.rgba[4 * i + 2] > s.rgba[4 * i] + 60;
+        blue_b += b.rgba[4 * i + 2] > b.rgba[4 * i] + 60;
+        blue_c += c.rgba[4 * i + 2] > c.rgba[4 * i] + 60;
+    }
+    print_message("stress: %d red-end, %d blue; both: %d red-end, %d blue; with bar %d blue\n",
+                  red_s, blue_s, red_b, blue_b, blue_c);
+    assert_true(red_s > 1000);
+    assert_int_equal(blue_s, 0);
+    assert_true(blue_b > 500);    /* the passive links */
+    assert_true(red_b < red_s);   /* the links cover some of it */
+    assert_true(blue_c > blue_b); /* the bar's blue half */
+    assert_non_null(text_of(&s, "anet:range"));
+    /* the overlay: dark text pixels in the top-left corner only */
+    int dark_t = 0, dark_b = 0, differ_elsewhere = 0;
+    for (int y = 0; y < 240; y++)
+        for (int x = 0; x < 320; x++) {
+            const unsigned char *p = t.rgba + 4 * (y * 320 + x), *q = b.rgba + 4 * (y * 320 + x);
+            int corner = x < 300 && y < 12 + 40;
+            if (corner) {
+                dark_t += p[0] < 90 && p[1] < 90 && p[2] < 90;
+                dark_b += q[0] < 90 && q[1] < 90 && q[2] < 90;
+            } else
+                differ_elsewhere += memcmp(p, q, 3) != 0;
+        }
+    print_message("overlay: %d dark pixels (%d without it), %d differ elsewhere\n", dark_t, dark_b,
+                  differ_elsewhere);
+    assert_true(dark_t > 40);
+    assert_int_equal(dark_b, 0);
+    assert_int_equal(differ_elsewhere, 0);
+    anet_png_image_free(&s);
+    anet_png_image_free(&b);
+    anet_png_image_free(&c);
+    anet_png_image_free(&t);
+    free_sim(sim);
+}
+
+/* The camera: view = "sheet" stays on the undeformed sheet, so a sheet
+ * shrunk to half its size covers half the height it does there; "fit"
+ * follows it and fills the height up to the margin either way. */
+static void ink_rows(const anet_png_image *img, int *top, int *bottom)
+{
+    *top = img->height;
+    *bottom = -1;
+    for (int y = 0; y < img->height; y++)
+        for (int x = 0; x < img->width; x++) {
+            const unsigned char *p = img->rgba + 4 * (y * img->width + x);
+            if (p[0] < 200 || p[1] < 200 || p[2] < 200) {
+                *top = y < *top ? y : *top;
+                *bottom = y > *bottom ? y : *bottom;
+            }
+        }
+}
+
+static void camera_views(void **state)
+{
+    (void)state;
+    const char *sets[] = {"network.rows=9", "network.cols=10", "activity.phi=0.0",
+                          "protocol=({time=0.01;})",
+                          "outputs.snapshot=({file=\"s.png\"; at=0.0; width=320; height=240;"
+                          " view=\"sheet\"; margin=0.1; link_width=1.0;},"
+                          " {file=\"f.png\"; at=0.0; width=320; height=240; view=\"fit\";"
+                          " margin=0.1; link_width=1.0;})"};
+    double heights[2][2];
+    for (int k = 0; k < 2; k++) {
+        double shrink = k == 0 ? 1.0 : 0.5;
+        anet_sim *sim = stretched(sets, 5, shrink - 1.0);
+        char dir[512];
+        run_ok(sim, k == 0 ? "cam1" : "cam2", dir, sizeof dir);
+        const char *files[] = {"s.png", "f.png"};
+        for (int v = 0; v < 2; v++) {
+            anet_png_image img = {0};
+            read_png(dir, files[v], &img);
+            int top, bottom;
+            ink_rows(&img, &top, &bottom);
+            heights[k][v] = bottom - top + 1;
+            anet_png_image_free(&img);
+        }
+        free_sim(sim);
+    }
+    print_message("ink heights: sheet view %.0f -> %.0f px, fit view %.0f -> %.0f px\n",
+                  heights[0][0], heights[1][0], heights[0][1], heights[1][1]);
+    assert_close(heights[1][0] / heights[0][0], 0.5, 0.05);
+    assert_close(heights[1][1] / heights[0][1], 1.0, 0.02);
+    assert_close(heights[0][0], heights[0][1], 1.0);
+}
+
+/* A font that cannot be opened is a clear error naming the key, before the
+ * run writes anything: no image, no resolved scene, no CSV. */
+static void missing_font(void **state)
+{
+    (void)state;
+    const char *sets[] = {"network.rows=4", "network.cols=4", "protocol=({time=0.5;})",
+                          "outputs.observables={file=\"o.csv\"; every=0.1;}",
+                          "outputs.snapshot=({file=\"x.png\"; overlay=\"t = {t}\";"
+                          " font=\"/no/such/font.ttf\";})"};
+    anet_sim *sim = make_sim(sets, 5);
+    anet_error err;
+    char dir[512], path[700];
+    assert_int_equal(run_in(sim, "nofont", dir, sizeof dir, &err), ANET_EIO);
+    print_message("%s\n", err.text);
+    assert_non_null(strstr(err.text, "outputs.snapshot.[0].font"));
+    assert_non_null(strstr(err.text, "/no/such/font.ttf"));
+    assert_non_null(strstr(err.text, "cannot open"));
+    const char *files[] = {"x.png", "o.csv", "resolved.scene"};
+    for (int i = 0; i < 3; i++) {
+        snprintf(path, sizeof path, "%s/%s", dir, files[i]);
+        assert_int_equal(access(path, F_OK), -1);
+    }
+    assert_true(no_temporaries(dir));
+    free_sim(sim);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(snapshots_written),
         cmocka_unit_test(bad_snapshot_outputs),
         cmocka_unit_test(movie_written),
+        cmocka_unit_test(network_heatmap_written),
+        cmocka_unit_test(stress_snapshots_and_overlay),
+        cmocka_unit_test(camera_views),
+        cmocka_unit_test(missing_font),
         cmocka_unit_test(heatmap_written),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -78,6 +78,7 @@ typedef struct {
     anet_renderer *r;
     int width, height;
     anet_movie_desc md;
+    int samples;
     char path[64];
 } movie_bench;
 
@@ -111,7 +112,14 @@ static void movie_categories(const movie_bench *mb, unsigned char *cat)
 static int movie_draw(movie_bench *mb, const double *x, const double *y, const unsigned char *cat,
                       unsigned char *rgba, anet_error *err)
 {
-    anet_draw_list dl = {mb->sim->lat->n_nodes, x, y, mb->n_links, mb->a, mb->b, cat};
+    anet_draw_list dl = {0};
+    dl.n_nodes = mb->sim->lat->n_nodes;
+    dl.x = x;
+    dl.y = y;
+    dl.n_links = mb->n_links;
+    dl.a = mb->a;
+    dl.b = mb->b;
+    dl.category = cat;
     return anet_renderer_draw(mb->r, &dl, rgba, err);
 }
 
@@ -126,8 +134,8 @@ static int movie_bench_setup(movie_bench *mb, anet_error *err)
     const anet_scene_movie *mv = &mb->scene->outputs.movie;
     /* the default scene's movie; its documented defaults if it had none */
     int on = mv->enabled;
-    mb->width = on ? mv->width : 1280;
-    mb->height = on ? mv->height : 720;
+    mb->width = on ? mv->pic.width : 1280;
+    mb->height = on ? mv->pic.height : 720;
     mb->md = (anet_movie_desc){
         mb->width, mb->height, on ? mv->fps : 30, on ? mv->crf : 20, on ? mv->preset : "veryfast",
         0};
@@ -163,8 +171,11 @@ static int movie_bench_setup(movie_bench *mb, anet_error *err)
     anet_render_desc rd = {0};
     rd.width = mb->width;
     rd.height = mb->height;
-    rd.link_width = (float)(on ? mv->link_width : 2.0);
-    rd.node_radius = (float)(on ? mv->node_radius : 0.0);
+    /* samples "auto" is 1 for a movie of the links (src/run/images.c) */
+    rd.samples = on && mv->pic.samples > 0 ? mv->pic.samples : 1;
+    mb->samples = rd.samples;
+    rd.link_width = (float)(on ? mv->pic.link_width : 2.0);
+    rd.node_radius = (float)(on ? mv->pic.node_radius : 0.0);
     anet_render_default_colors(&rd);
     double x0 = lat->x0[0], x1 = x0, y0 = lat->y0[0], y1 = y0;
     for (int i = 1; i < lat->n_nodes; i++) {
@@ -174,7 +185,7 @@ static int movie_bench_setup(movie_bench *mb, anet_error *err)
         y1 = lat->y0[i] > y1 ? lat->y0[i] : y1;
     }
     double side = x1 - x0 > y1 - y0 ? x1 - x0 : y1 - y0;
-    double pad = (on ? mv->margin : 0.05) * (side > 1 ? side : 1);
+    double pad = (on ? mv->pic.margin : 0.05) * (side > 1 ? side : 1);
     rd.view[0] = x0 - pad;
     rd.view[1] = x1 + pad;
     rd.view[2] = y0 - pad;
@@ -311,7 +322,7 @@ static int bench_movie(void)
            "between frames after %d\n",
            mb.scene->description, lat->n_nodes, mb.n_links, mb.sim->n_links, MOVIE_STRIDE,
            MOVIE_WARMUP);
-    printf("renderer: %s\n", anet_renderer_info(mb.r));
+    printf("renderer: %s; samples %d\n", anet_renderer_info(mb.r), mb.samples);
     printf("cpus: %ld\n", sysconf(_SC_NPROCESSORS_ONLN));
     printf("timing: wall clock, best of %d repetitions (median in brackets)\n", MOVIE_REPS);
     printf("movie_fps: %.1f (%.1f)\n", n / t_pipe[0], n / t_pipe[MOVIE_REPS / 2]);

@@ -98,29 +98,39 @@ int anet_cmd_info(int argc, char **argv)
     if (out->state.enabled)
         printf("computes: %s: positions, sigma_mean and link states at %d time(s)\n",
                out->state.file, out->state.n_at);
+    static const char *const shows[] = {"the links", "the stress on the network",
+                                        "the stress on the network with the links"};
     if (out->movie.enabled) {
         const anet_scene_movie *mv = &out->movie;
         long frames = (long)anet_images_movie_frames(scene, sim);
-        printf("computes: %s: %ld frames of %d x %d (every %g from t = %g), %.1f s at %d fps\n",
-               mv->file, frames, mv->width, mv->height, mv->every, mv->from,
+        int w = mv->pic.width & ~1, h = mv->pic.height & ~1;
+        printf("computes: %s: %ld frames of %d x %d showing %s (every %g from t = %g), %.1f s "
+               "at %d fps\n",
+               mv->file, frames, w, h, shows[mv->color], mv->every, mv->from,
                (double)frames / mv->fps, mv->fps);
+        char note[256];
+        if (anet_images_movie_note(scene, note, sizeof note))
+            printf("note: %s\n", note);
     }
     for (int i = 0; i < scene->n_snapshots; i++) {
         const anet_scene_snapshot *sn = &scene->snapshots[i];
-        if (sn->at < 0)
-            printf("computes: %s: a %d x %d PNG of the links at the end\n", sn->file, sn->width,
-                   sn->height);
-        else
-            printf("computes: %s: a %d x %d PNG of the links at t = %g\n", sn->file, sn->width,
-                   sn->height, sn->at);
+        char at[64];
+        snprintf(at, sizeof at, sn->at < 0 ? "the end" : "t = %g", sn->at);
+        printf("computes: %s: a %d x %d PNG of %s at %s\n", sn->file, sn->pic.width, sn->pic.height,
+               shows[sn->color], at);
     }
     for (int i = 0; i < scene->n_heatmaps; i++) {
         const anet_scene_heatmap *hm = &scene->heatmaps[i];
         char at[64];
         snprintf(at, sizeof at, hm->at < 0 ? "the end" : "t = %g", hm->at);
-        printf("computes: %s: a heat map of sigma_mean on the lattice (%d x %d cells of %d px) "
-               "at %s\n",
-               hm->file, lat->cols, lat->rows, hm->scale, at);
+        if (hm->layout == ANET_LAYOUT_NETWORK)
+            printf("computes: %s: a heat map of sigma_mean on the deformed network (%d x %d "
+                   "px) at %s\n",
+                   hm->file, hm->pic.width, hm->pic.height, at);
+        else
+            printf("computes: %s: a heat map of sigma_mean on the lattice (%d x %d cells of %d "
+                   "px) at %s\n",
+                   hm->file, lat->cols, lat->rows, hm->scale, at);
     }
     if (!out->observables.enabled && !out->summary.enabled && !out->state.enabled &&
         scene->n_snapshots == 0 && !out->movie.enabled && scene->n_heatmaps == 0)

@@ -1,6 +1,7 @@
 #include <stdio.h>
 
 #include "cli/cli.h"
+#include "run/images.h"
 #include "run/run.h"
 #include "sim/sim.h"
 
@@ -19,6 +20,9 @@ int anet_cmd_run(int argc, char **argv)
     anet_cli_progress_init(&prog, o.quiet);
     anet_run_desc desc = {o.outdir, anet_cli_command_line(argc, argv), anet_cli_progress_update,
                           &prog};
+    char note[256];
+    if (!o.quiet && anet_images_movie_note(scene, note, sizeof note))
+        fprintf(stderr, "anet: note: %s\n", note);
     double t0 = anet_cli_now();
     int rc = anet_run_scene(scene, sim, &desc, &err);
     double wall = anet_cli_now() - t0;

@@ -294,7 +294,8 @@ static unsigned char *compose(const anet_heatmap_desc *d, const anet_colormap *c
                               double range, int margin, anet_text *font, int *width, int *height,
                               anet_heatmap_layout *lay, anet_error *err)
 {
-    int map_w = d->cols * scale, map_h = d->rows * scale;
+    int map_w = d->map != NULL ? d->map_w : d->cols * scale;
+    int map_h = d->map != NULL ? d->map_h : d->rows * scale;
     int has_title = d->title != NULL && d->title[0] != '\0';
     anet_text_extent te = {0};
     if (has_title && anet_text_measure(font, d->title, &te, err) != ANET_OK)
@@ -351,9 +352,15 @@ static unsigned char *compose(const anet_heatmap_desc *d, const anet_colormap *c
         return NULL;
     }
     memset(rgba, 255, stride * (size_t)h); /* white, opaque */
-    int st =
-        anet_raster_heatmap_lattice(rgba + (size_t)map_y * stride + 4 * (size_t)map_x, (int)stride,
-                                    d->rows, d->cols, d->values, scale, range, cm, err);
+    int st = ANET_OK;
+    if (d->map != NULL)
+        for (int j = 0; j < map_h; j++)
+            memcpy(rgba + (size_t)(map_y + j) * stride + 4 * (size_t)map_x,
+                   d->map + (size_t)j * 4 * (size_t)map_w, 4 * (size_t)map_w);
+    else
+        st = anet_raster_heatmap_lattice(rgba + (size_t)map_y * stride + 4 * (size_t)map_x,
+                                         (int)stride, d->rows, d->cols, d->values, scale, range, cm,
+                                         err);
     if (st == ANET_OK) {
         draw_outline(rgba, l.width, l.height, (int)stride, map_x - 1, map_y - 1, map_x + map_w,
                      map_y + map_h, frame_rgb);
@@ -378,19 +385,29 @@ static unsigned char *compose(const anet_heatmap_desc *d, const anet_colormap *c
 unsigned char *anet_raster_heatmap_image(const anet_heatmap_desc *d, int *width, int *height,
                                          anet_heatmap_layout *lay, anet_error *err)
 {
-    if (d == NULL || width == NULL || height == NULL || d->values == NULL) {
+    if (d == NULL || width == NULL || height == NULL ||
+        (d->values == NULL && (d->map == NULL || d->range == 0.0))) {
         anet_error_set(err, ANET_EINPUT, "heat map: NULL argument");
         return NULL;
     }
     int scale = d->scale == 0 ? 1 : d->scale;
-    if (d->rows < 1 || d->cols < 1 || scale < 1) {
+    if (d->map != NULL) {
+        if (d->map_w < 1 || d->map_h < 1 || d->map_w > ANET_RASTER_MAX_SIDE ||
+            d->map_h > ANET_RASTER_MAX_SIDE) {
+            anet_error_set(err, ANET_EINPUT,
+                           "heat map: map of %d x %d pixels: each side must be "
+                           "in [1, %d]",
+                           d->map_w, d->map_h, ANET_RASTER_MAX_SIDE);
+            return NULL;
+        }
+    } else if (d->rows < 1 || d->cols < 1 || scale < 1) {
         anet_error_set(err, ANET_EINPUT,
                        "heat map: %d x %d nodes at scale %d: need at least 1 x 1 at 1", d->rows,
                        d->cols, d->scale);
         return NULL;
     }
-    if ((int64_t)d->cols * scale > ANET_RASTER_MAX_SIDE ||
-        (int64_t)d->rows * scale > ANET_RASTER_MAX_SIDE) {
+    if (d->map == NULL && ((int64_t)d->cols * scale > ANET_RASTER_MAX_SIDE ||
+                           (int64_t)d->rows * scale > ANET_RASTER_MAX_SIDE)) {
         anet_error_set(err, ANET_EINPUT,
                        "heat map: %d x %d nodes at scale %d exceed %d pixels a side", d->rows,
                        d->cols, scale, ANET_RASTER_MAX_SIDE);

@@ -104,6 +104,12 @@ typedef struct {
     int bar_width;        /* colour strip width, pixels; 0: 16 */
     int bar_min_height;   /* the strip is as tall as the map, at least this; 0: 160 */
     int no_colorbar;      /* 1: the map alone (and its title), no colour bar */
+    /* optional: a map drawn elsewhere (the network layout, drawn by the
+     * renderer) in place of the lattice cells: map_w x map_h RGBA8 pixels,
+     * top row first, 4 * map_w bytes a row. rows, cols and scale are then
+     * not used, nor values when range > 0. */
+    const unsigned char *map;
+    int map_w, map_h;
 } anet_heatmap_desc;
 
 /* Where the parts of a composed heat-map image lie (image pixels). */

@@ -22,6 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "render/colormap.h"
 #include "render/gl.h"
 #include "render/glctx.h"
 #include "render/shaders.h"
@@ -31,10 +32,12 @@
 #define DEFAULT_WIDTH   2.0f  /* link width in pixels when desc->link_width is 0 */
 #define LINK_FLOATS     7     /* per link instance: x0, y0, x1, y1, r, g, b */
 #define NODE_FLOATS     5     /* per node instance: x, y, r, g, b */
+#define FACE_FLOATS     3     /* per node vertex of the triangles: x, y, value */
 
 typedef struct {
     GLuint prog;
     GLint u_scale, u_center, u_viewport, u_size, u_alpha; /* u_size: half width or radius */
+    GLint u_margin;                                       /* quad margin beyond the soft edge */
     GLuint vao, vbo;
 } pass;
 
@@ -47,10 +50,16 @@ struct anet_renderer {
     float link_width, node_radius;
     float passive[3], active_on[3], active_off[3], node[3], background[3];
     double view[4];
-    pass links, nodes;
+    pass links, nodes, faces;
+    GLuint faces_ebo, cmap_tex;
+    GLint u_range, u_cmap, u_entries;
+    const anet_colormap *cmap;
+    float margin; /* pixels the quads reach beyond the soft edge (docs/rendering.md) */
     GLuint fbo_ms, rb_ms, fbo_res, rb_res;
     float *inst; /* instance staging, inst_cap floats */
     size_t inst_cap;
+    GLuint *idx; /* triangle index staging, idx_cap entries */
+    size_t idx_cap;
     unsigned char *row; /* one image row, for the flip */
     char info[512];
 };
@@ -237,10 +246,12 @@ fail:
     return 0;
 }
 
-/* A program, its uniforms and an instance buffer whose layout is the given
- * attribute sizes (floats), one per location, interleaved. */
+/* A program, its uniforms and a buffer whose layout is the given attribute
+ * sizes (floats), one per location, interleaved: per instance (divisor 1)
+ * or per vertex (divisor 0). */
 static int make_pass(anet_renderer *r, pass *p, const char *vs, const char *fs, const char *name,
-                     const char *size_uniform, const int *sizes, int n_attr, anet_error *err)
+                     const char *size_uniform, const int *sizes, int n_attr, GLuint divisor,
+                     anet_error *err)
 {
     const anet_gl *gl = &r->gl;
     p->prog = program(r, vs, fs, name, err);
@@ -251,6 +262,7 @@ static int make_pass(anet_renderer *r, pass *p, const char *vs, const char *fs, 
     p->u_viewport = gl->GetUniformLocation(p->prog, "u_viewport");
     p->u_size = gl->GetUniformLocation(p->prog, size_uniform);
     p->u_alpha = gl->GetUniformLocation(p->prog, "u_alpha");
+    p->u_margin = gl->GetUniformLocation(p->prog, "u_margin");
 
     gl->GenVertexArrays(1, &p->vao);
     gl->GenBuffers(1, &p->vbo);
@@ -264,12 +276,12 @@ static int make_pass(anet_renderer *r, pass *p, const char *vs, const char *fs, 
         gl->EnableVertexAttribArray((GLuint)i);
         gl->VertexAttribPointer((GLuint)i, sizes[i], GL_FLOAT, GL_FALSE,
                                 stride * (GLsizei)sizeof(float), (const void *)(uintptr_t)offset);
-        gl->VertexAttribDivisor((GLuint)i, 1);
+        gl->VertexAttribDivisor((GLuint)i, divisor);
         offset += (size_t)sizes[i] * sizeof(float);
     }
     gl->BindVertexArray(0);
     gl->BindBuffer(GL_ARRAY_BUFFER, 0);
-    return check_gl(r, "setting up the instance buffers", err);
+    return check_gl(r, "setting up the vertex buffers", err);
 }
 
 /* A framebuffer with one RGBA8 colour renderbuffer of `samples` samples (0:
@@ -293,6 +305,31 @@ static int make_target(anet_renderer *r, GLuint *fbo, GLuint *rb, int samples, a
     return check_gl(r, "creating the framebuffers", err);
 }
 
+/* The colour map as a one-row RGB float texture of its n entries, linear
+ * filtering, clamped at the ends (shaders/faces.frag), and the triangles'
+ * index buffer, bound to their vertex array. */
+static int make_colormap(anet_renderer *r, anet_error *err)
+{
+    const anet_gl *gl = &r->gl;
+    gl->GenTextures(1, &r->cmap_tex);
+    gl->BindTexture(GL_TEXTURE_2D, r->cmap_tex);
+    gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, r->cmap->n, 1, 0, GL_RGB, GL_FLOAT, r->cmap->rgb);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl->BindTexture(GL_TEXTURE_2D, 0);
+    r->u_cmap = gl->GetUniformLocation(r->faces.prog, "u_cmap");
+    r->u_entries = gl->GetUniformLocation(r->faces.prog, "u_entries");
+    r->u_range = r->faces.u_size;
+    gl->GenBuffers(1, &r->faces_ebo);
+    gl->BindVertexArray(r->faces.vao);
+    gl->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->faces_ebo);
+    gl->BindVertexArray(0);
+    gl->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+    return check_gl(r, "setting up the colour map", err);
+}
+
 /* ---- alloc / free -------------------------------------------------------- */
 
 void anet_renderer_free(anet_renderer *r)
@@ -311,12 +348,18 @@ void anet_renderer_free(anet_renderer *r)
             gl->DeleteVertexArrays(1, &r->nodes.vao);
             gl->DeleteBuffers(1, &r->links.vbo);
             gl->DeleteBuffers(1, &r->nodes.vbo);
+            gl->DeleteVertexArrays(1, &r->faces.vao);
+            gl->DeleteBuffers(1, &r->faces.vbo);
+            gl->DeleteBuffers(1, &r->faces_ebo);
+            gl->DeleteTextures(1, &r->cmap_tex);
             gl->DeleteProgram(r->links.prog);
             gl->DeleteProgram(r->nodes.prog);
+            gl->DeleteProgram(r->faces.prog);
         }
         r->backend->destroy(r->ctx);
     }
     free(r->inst);
+    free(r->idx);
     free(r->row);
     free(r);
 }
@@ -338,12 +381,19 @@ anet_renderer *anet_renderer_alloc(const anet_render_desc *desc, anet_error *err
         return NULL;
     }
 
+    const anet_colormap *cmap = anet_colormap_lookup(desc->colormap);
+    if (cmap == NULL) {
+        anet_error_set(err, ANET_EINPUT, "render: unknown colour map '%s'", desc->colormap);
+        return NULL;
+    }
+
     anet_renderer *r = calloc(1, sizeof *r);
     if (r == NULL) {
         anet_error_set(err, ANET_ENOMEM, "render: no memory for a renderer");
         return NULL;
     }
     r->backend = backend;
+    r->cmap = cmap;
     r->width = desc->width;
     r->height = desc->height;
     r->link_width = desc->link_width > 0.0f ? desc->link_width : DEFAULT_WIDTH;
@@ -406,14 +456,24 @@ anet_renderer *anet_renderer_alloc(const anet_render_desc *desc, anet_error *err
         r->samples = desc->samples;
     if (r->samples < 2)
         r->samples = 0; /* one sample is a plain single-sample buffer */
+    /* With MSAA, every sample of a pixel whose centre has coverage must lie
+     * inside the quad: a 1-pixel margin. Without, pixel centres are all
+     * that is sampled and coverage is 0 half a pixel beyond the edge. */
+    r->margin = r->samples > 0 ? 1.0f : 0.5f;
 
     static const int link_attrs[] = {2, 2, 3}; /* a_p0, a_p1, a_color */
     static const int node_attrs[] = {2, 3};    /* a_center, a_color */
+    static const int face_attrs[] = {2, 1};    /* a_pos, a_value */
     if (make_pass(r, &r->links, anet_shader_links_vert, anet_shader_links_frag, "links",
-                  "u_half_width", link_attrs, 3, err) != ANET_OK)
+                  "u_half_width", link_attrs, 3, 1, err) != ANET_OK)
         goto fail;
     if (make_pass(r, &r->nodes, anet_shader_nodes_vert, anet_shader_nodes_frag, "nodes", "u_radius",
-                  node_attrs, 2, err) != ANET_OK)
+                  node_attrs, 2, 1, err) != ANET_OK)
+        goto fail;
+    if (make_pass(r, &r->faces, anet_shader_faces_vert, anet_shader_faces_frag, "faces", "u_range",
+                  face_attrs, 2, 0, err) != ANET_OK)
+        goto fail;
+    if (make_colormap(r, err) != ANET_OK)
         goto fail;
     if (make_target(r, &r->fbo_ms, &r->rb_ms, r->samples, err) != ANET_OK)
         goto fail;
@@ -453,6 +513,25 @@ static int check_draw_list(const anet_draw_list *dl, anet_error *err)
             return anet_error_set(err, ANET_EINPUT, "render: link %d has category %d", l,
                                   (int)dl->category[l]);
     }
+    if (dl->n_faces < 0)
+        return anet_error_set(err, ANET_EINPUT, "render: draw list with %d triangles", dl->n_faces);
+    if (dl->n_faces == 0)
+        return ANET_OK;
+    if (dl->faces == NULL || dl->node_value == NULL)
+        return anet_error_set(err, ANET_EINPUT,
+                              "render: draw list with triangles but no corners or node values");
+    if (!(dl->value_range > 0.0 && isfinite(dl->value_range)))
+        return anet_error_set(err, ANET_EINPUT, "render: value range %g: must be > 0 and finite",
+                              dl->value_range);
+    for (int t = 0; t < 3 * dl->n_faces; t++)
+        if (dl->faces[t] < 0 || dl->faces[t] >= dl->n_nodes)
+            return anet_error_set(err, ANET_EINPUT,
+                                  "render: triangle %d has corner %d, outside [0, %d)", t / 3,
+                                  dl->faces[t], dl->n_nodes);
+    for (int i = 0; i < dl->n_nodes; i++)
+        if (!isfinite(dl->node_value[i]))
+            return anet_error_set(err, ANET_EINPUT, "render: node %d has value %g", i,
+                                  dl->node_value[i]);
     return ANET_OK;
 }
 
@@ -516,10 +595,18 @@ int anet_renderer_draw(anet_renderer *r, const anet_draw_list *dl, unsigned char
     if (rc != ANET_OK)
         return rc;
     size_t need = (size_t)dl->n_links * LINK_FLOATS;
-    if ((size_t)dl->n_nodes * NODE_FLOATS > need)
+    if ((size_t)dl->n_nodes * NODE_FLOATS > need) /* NODE_FLOATS >= FACE_FLOATS */
         need = (size_t)dl->n_nodes * NODE_FLOATS;
     if ((rc = reserve(r, need, err)) != ANET_OK)
         return rc;
+    if ((size_t)dl->n_faces * 3 > r->idx_cap) {
+        GLuint *p = realloc(r->idx, (size_t)dl->n_faces * 3 * sizeof *p);
+        if (p == NULL)
+            return anet_error_set(err, ANET_ENOMEM, "render: no memory for %d triangles",
+                                  dl->n_faces);
+        r->idx = p;
+        r->idx_cap = (size_t)dl->n_faces * 3;
+    }
     if ((rc = r->backend->make_current(r->ctx, err)) != ANET_OK)
         return rc;
     const anet_gl *gl = &r->gl;
@@ -533,6 +620,36 @@ int anet_renderer_draw(anet_renderer *r, const anet_draw_list *dl, unsigned char
     gl->Viewport(0, 0, r->width, r->height);
     gl->ClearColor(r->background[0], r->background[1], r->background[2], 1.0f);
     gl->Clear(GL_COLOR_BUFFER_BIT);
+
+    if (dl->n_faces > 0) {
+        /* opaque triangles, one vertex per node */
+        for (int i = 0; i < dl->n_nodes; i++) {
+            float *f = r->inst + (size_t)i * FACE_FLOATS;
+            f[0] = (float)(dl->x[i] - cx);
+            f[1] = (float)(dl->y[i] - cy);
+            f[2] = (float)dl->node_value[i];
+        }
+        for (int t = 0; t < 3 * dl->n_faces; t++)
+            r->idx[t] = (GLuint)dl->faces[t];
+        gl->UseProgram(r->faces.prog);
+        set_view_uniforms(r, &r->faces, (float)s);
+        gl->Uniform1f(r->u_range, (float)dl->value_range);
+        gl->Uniform1f(r->u_entries, (float)r->cmap->n);
+        gl->Uniform1i(r->u_cmap, 0);
+        gl->ActiveTexture(GL_TEXTURE0);
+        gl->BindTexture(GL_TEXTURE_2D, r->cmap_tex);
+        gl->BindVertexArray(r->faces.vao);
+        gl->BindBuffer(GL_ARRAY_BUFFER, r->faces.vbo);
+        gl->BufferData(GL_ARRAY_BUFFER,
+                       (GLsizeiptr)((size_t)dl->n_nodes * FACE_FLOATS * sizeof(float)), r->inst,
+                       GL_STREAM_DRAW);
+        gl->BufferData(GL_ELEMENT_ARRAY_BUFFER,
+                       (GLsizeiptr)((size_t)dl->n_faces * 3 * sizeof(GLuint)), r->idx,
+                       GL_STREAM_DRAW);
+        gl->DrawElements(GL_TRIANGLES, 3 * dl->n_faces, GL_UNSIGNED_INT, NULL);
+        gl->BindTexture(GL_TEXTURE_2D, 0);
+    }
+
     gl->Enable(GL_BLEND);
     /* Colour: coverage-weighted over; alpha stays 1 on the opaque background. */
     gl->BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
@@ -557,6 +674,7 @@ int anet_renderer_draw(anet_renderer *r, const anet_draw_list *dl, unsigned char
         set_view_uniforms(r, &r->links, (float)s);
         gl->Uniform1f(r->links.u_size, 0.5f * (w > 1.0f ? w : 1.0f));
         gl->Uniform1f(r->links.u_alpha, w < 1.0f ? w : 1.0f);
+        gl->Uniform1f(r->links.u_margin, r->margin);
         gl->BindVertexArray(r->links.vao);
         gl->BindBuffer(GL_ARRAY_BUFFER, r->links.vbo);
         gl->BufferData(GL_ARRAY_BUFFER,
@@ -581,6 +699,7 @@ int anet_renderer_draw(anet_renderer *r, const anet_draw_list *dl, unsigned char
         set_view_uniforms(r, &r->nodes, (float)s);
         gl->Uniform1f(r->nodes.u_size, rad > 0.5f ? rad : 0.5f);
         gl->Uniform1f(r->nodes.u_alpha, rad < 0.5f ? 4.0f * rad * rad : 1.0f);
+        gl->Uniform1f(r->nodes.u_margin, r->margin);
         gl->BindVertexArray(r->nodes.vao);
         gl->BindBuffer(GL_ARRAY_BUFFER, r->nodes.vbo);
         gl->BufferData(GL_ARRAY_BUFFER,

@@ -3,7 +3,9 @@
  * The renderer knows nothing of the simulation. Links are anti-aliased
  * thick lines (instanced quads, coverage from the distance to the segment in
  * the fragment shader), coloured by category: passive blue, active ON red,
- * active OFF pale red; nodes optionally as discs. The view maps a world
+ * active OFF pale red; nodes optionally as discs. Under the links, the
+ * sheet's triangles may be shaded by per-node values through a colour map
+ * (a heat map on the deformed network). The view maps a world
  * rectangle onto the image keeping the aspect ratio (the rectangle is
  * centred, the shorter side padded). Multisample anti-aliasing, white
  * background by default. GL context creation sits behind a backend table
@@ -27,17 +29,24 @@ typedef struct {
     int n_links;
     const int *a, *b;              /* link ends */
     const unsigned char *category; /* anet_link_category per link */
+    /* optional: triangles shaded by node values, drawn under the links */
+    int n_faces;
+    const int *faces;         /* 3 node indices per triangle */
+    const double *node_value; /* per node (finite); needed when n_faces > 0 */
+    double value_range;       /* r > 0: values span the map over [-r, r] */
 } anet_draw_list;
 
 typedef struct {
     int width, height; /* pixels, >= 1 */
-    int samples;       /* MSAA samples; 0: 4 */
+    int samples;       /* MSAA samples; 0: 4; 1: none (the shaders' coverage still
+                          anti-aliases links and discs, docs/rendering.md) */
     float link_width;  /* pixels; 0: 2.0 */
     float node_radius; /* pixels; 0: no nodes drawn */
     float passive[3], active_on[3], active_off[3], node[3], background[3]; /* RGB in [0,1] */
-    int colors_set;      /* 0: the defaults (docs/rendering.md) for all colours */
-    double view[4];      /* world rectangle xmin, xmax, ymin, ymax to show */
-    const char *backend; /* NULL or "osmesa" */
+    int colors_set;       /* 0: the defaults (docs/rendering.md) for all colours */
+    double view[4];       /* world rectangle xmin, xmax, ymin, ymax to show */
+    const char *backend;  /* NULL or "osmesa" */
+    const char *colormap; /* map of the shaded triangles (render/colormap.h); NULL: coolwarm */
 } anet_render_desc;
 
 typedef struct anet_renderer anet_renderer;

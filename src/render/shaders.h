@@ -10,5 +10,7 @@ extern const char anet_shader_links_vert[];
 extern const char anet_shader_links_frag[];
 extern const char anet_shader_nodes_vert[];
 extern const char anet_shader_nodes_frag[];
+extern const char anet_shader_faces_vert[];
+extern const char anet_shader_faces_frag[];
 
 #endif

@@ -9,35 +9,50 @@
 #include "io/png.h"
 #include "render/raster.h"
 #include "render/render.h"
+#include "scene/overlay.h"
+#include "sim/lattice.h"
 
-/* How an image is framed and drawn: the keys snapshots and the movie share. */
+/* The label of the stress colour bars: sigma_mean (K b^2). */
+#define ANET_IMAGES_STRESS_UNITS "\xcf\x83_mean (K b\xc2\xb2)"
+
+/* What a picture of the sheet (a snapshot, the movie's frames, a network
+ * heat map) draws, resolved from its keys once. */
 typedef struct {
-    int width, height;
-    double link_width, node_radius;
-    anet_view_kind view;
-    double margin;
+    const anet_scene_picture *pic;
+    int links, faces; /* draws the links; the triangles shaded by sigma_mean */
+    int samples;      /* MSAA samples given to the renderer */
+    int colorbar;     /* a colour bar over the frame (snapshot, movie) */
+    anet_text *font;  /* NULL: the picture has no text */
+    char what[64];    /* "outputs.movie", "outputs.snapshot.[2]": for messages */
 } picture;
 
 struct anet_images {
     const anet_scene *scene;
     const anet_sim *sim;
     const char *outdir;
-    /* the draw list's links, fixed for the run; categories per image */
+    unsigned needs; /* of the snapshots and the movie (the heat maps ask for the stress) */
+    /* the draw list's links and triangles, fixed for the run; categories per image */
     int n_links;
     int *a, *b, *link_of; /* link ends, and the active-link index of each (-1: passive) */
     unsigned char *category;
+    int n_faces;
+    int *faces;          /* the sheet's triangles (sim/lattice.h), when a picture shades them */
     unsigned char *rgba; /* the largest image */
     char *scene_text;    /* the resolved scene, for the PNG text chunks */
     /* snapshots */
     int n_snap;
     int64_t snap_step[ANET_MAX_SNAPSHOTS];
     int snap_done[ANET_MAX_SNAPSHOTS];
+    picture snap_pic[ANET_MAX_SNAPSHOTS];
     /* heat maps */
     int n_heat;
     int64_t heat_step[ANET_MAX_HEATMAPS];
     int heat_done[ANET_MAX_HEATMAPS];
+    picture heat_pic[ANET_MAX_HEATMAPS];
     /* movie: frame k at step movie_step(k) for k < n_frames */
     int64_t n_frames, next_frame;
+    picture movie_pic;
+    double movie_range; /* its fixed stress range */
     anet_movie *movie;
     anet_renderer *movie_r;
 };
@@ -75,6 +90,19 @@ int64_t anet_images_movie_frames(const anet_scene *scene, const anet_sim *sim)
     return mv->from <= to ? (int64_t)floor((to - mv->from) / mv->every + 1e-9) + 1 : 0;
 }
 
+int anet_images_movie_note(const anet_scene *scene, char *buf, size_t n)
+{
+    const anet_scene_movie *mv = &scene->outputs.movie;
+    int w = mv->pic.width & ~1, h = mv->pic.height & ~1;
+    if (!mv->enabled || (w == mv->pic.width && h == mv->pic.height))
+        return 0;
+    snprintf(buf, n,
+             "outputs.movie: %d x %d rounded down to %d x %d (H.264 in yuv420p needs "
+             "even sizes)",
+             mv->pic.width, mv->pic.height, w, h);
+    return 1;
+}
+
 static int64_t movie_step(const anet_images *im, int64_t k)
 {
     const anet_scene_movie *mv = &im->scene->outputs.movie;
@@ -87,13 +115,113 @@ void anet_images_free(anet_images *im)
         return;
     anet_movie_abort(im->movie);
     anet_renderer_free(im->movie_r);
+    anet_text_free(im->movie_pic.font);
+    for (int i = 0; i < im->n_snap; i++)
+        anet_text_free(im->snap_pic[i].font);
+    for (int i = 0; i < im->n_heat; i++)
+        anet_text_free(im->heat_pic[i].font);
     free(im->a);
     free(im->b);
     free(im->link_of);
     free(im->category);
+    free(im->faces);
     free(im->rgba);
     free(im->scene_text);
     free(im);
+}
+
+/* The movie's stress range when the scene leaves it "auto": the largest |f|
+ * of the protocol times 1 b (an ON link of length b pulling with f adds
+ * f b / 2 to sigma_mean at each end; the sheet's response is of that
+ * order), or 1 when every f is 0. Fixed for the whole movie. */
+static double movie_default_range(const anet_scene *scene)
+{
+    double *forces = NULL, r = 0.0;
+    int *stage_of = NULL, n = 0;
+    if (anet_scene_forces(scene, &forces, &stage_of, &n) == ANET_OK)
+        for (int i = 0; i < n; i++)
+            r = fmax(r, fabs(forces[i]));
+    free(forces);
+    free(stage_of);
+    return r > 0.0 ? r : 1.0;
+}
+
+/* Resolves picture p of keys pic: what it draws, its samples, and its font
+ * (opened now, so a missing font fails before the run, naming the key).
+ * movie: 1 for the movie (samples "auto" is 1 there for links only). */
+static int picture_setup(const anet_images *im, picture *p, const anet_scene_picture *pic,
+                         int color, int needs_text, int movie, int line, const char *what,
+                         anet_error *err)
+{
+    p->pic = pic;
+    p->links = color != ANET_COLOR_STRESS;
+    p->faces = color != ANET_COLOR_LINKS;
+    p->samples = pic->samples > 0 ? pic->samples : movie && !p->faces ? 1 : 4;
+    p->colorbar = p->faces && pic->colorbar;
+    snprintf(p->what, sizeof p->what, "%s", what);
+    p->font = NULL;
+    if (!(needs_text || pic->overlay[0] != '\0' || p->colorbar))
+        return ANET_OK;
+    anet_error e;
+    anet_error_reset(&e);
+    p->font = anet_text_alloc(pic->font, pic->font_size, &e);
+    if (p->font == NULL) {
+        char at[64] = "";
+        if (line > 0)
+            snprintf(at, sizeof at, "%d:", line);
+        return anet_error_set(err, e.status, "%s:%s %s.font: %s", im->scene->source, at, what,
+                              e.text);
+    }
+    return ANET_OK;
+}
+
+/* The pictures' settings, and what the images observer needs computed. */
+static int pictures_setup(anet_images *im, anet_error *err)
+{
+    const anet_scene *scene = im->scene;
+    char what[64];
+    int rc = ANET_OK, shades = 0, uses_rg = 0;
+    for (int i = 0; i < im->n_snap && rc == ANET_OK; i++) {
+        const anet_scene_snapshot *sn = &scene->snapshots[i];
+        snprintf(what, sizeof what, "outputs.snapshot.[%d]", i);
+        rc = picture_setup(im, &im->snap_pic[i], &sn->pic, sn->color, 0, 0, sn->line, what, err);
+        shades |= im->snap_pic[i].faces;
+        int rg = 0;
+        anet_overlay_check(sn->pic.overlay, &rg, what, sizeof what);
+        uses_rg |= rg;
+    }
+    for (int i = 0; i < im->n_heat && rc == ANET_OK; i++) {
+        const anet_scene_heatmap *hm = &scene->heatmaps[i];
+        snprintf(what, sizeof what, "outputs.heatmap.[%d]", i);
+        int net = hm->layout == ANET_LAYOUT_NETWORK;
+        rc = picture_setup(im, &im->heat_pic[i], &hm->pic,
+                           net ? ANET_COLOR_STRESS : ANET_COLOR_LINKS,
+                           hm->title || hm->pic.colorbar, 0, hm->line, what, err);
+        im->heat_pic[i].colorbar = 0; /* the composed image carries it (render/raster.h) */
+        shades |= net;
+    }
+    const anet_scene_movie *mv = &scene->outputs.movie;
+    if (rc == ANET_OK && mv->enabled) {
+        rc = picture_setup(im, &im->movie_pic, &mv->pic, mv->color, 0, 1, 0, "outputs.movie", err);
+        shades |= im->movie_pic.faces;
+        int rg = 0;
+        anet_overlay_check(mv->pic.overlay, &rg, what, sizeof what);
+        uses_rg |= rg;
+        im->movie_range = mv->pic.range > 0.0 ? mv->pic.range : movie_default_range(scene);
+        if (im->movie_pic.faces)
+            im->needs |= ANET_NEED_STRESS;
+    }
+    for (int i = 0; i < im->n_snap; i++)
+        if (im->snap_pic[i].faces)
+            im->needs |= ANET_NEED_STRESS;
+    if (uses_rg)
+        im->needs |= ANET_NEED_RG;
+    if (rc == ANET_OK && shades) {
+        im->n_faces = anet_lattice_faces(im->sim->lat, &im->faces, err);
+        if (im->n_faces < 0)
+            rc = err->status;
+    }
+    return rc;
 }
 
 anet_images *anet_images_alloc(const anet_scene *scene, const anet_sim *sim, const char *outdir,
@@ -112,18 +240,20 @@ anet_images *anet_images_alloc(const anet_scene *scene, const anet_sim *sim, con
     for (int i = 0; i < im->n_snap; i++) {
         const anet_scene_snapshot *sn = &scene->snapshots[i];
         im->snap_step[i] = sn->at < 0 ? sim->total_steps : anet_sim_time_to_step(sim, sn->at);
-        if ((size_t)sn->width * sn->height > pixels)
-            pixels = (size_t)sn->width * sn->height;
+        if ((size_t)sn->pic.width * sn->pic.height > pixels)
+            pixels = (size_t)sn->pic.width * sn->pic.height;
     }
     im->n_heat = scene->n_heatmaps;
     for (int i = 0; i < im->n_heat; i++) {
-        double at = scene->heatmaps[i].at;
-        im->heat_step[i] = at < 0 ? sim->total_steps : anet_sim_time_to_step(sim, at);
+        const anet_scene_heatmap *hm = &scene->heatmaps[i];
+        im->heat_step[i] = hm->at < 0 ? sim->total_steps : anet_sim_time_to_step(sim, hm->at);
+        if (hm->layout == ANET_LAYOUT_NETWORK && (size_t)hm->pic.width * hm->pic.height > pixels)
+            pixels = (size_t)hm->pic.width * hm->pic.height;
     }
     if (mv->enabled) {
         im->n_frames = anet_images_movie_frames(scene, sim);
-        if ((size_t)mv->width * mv->height > pixels)
-            pixels = (size_t)mv->width * mv->height;
+        if ((size_t)mv->pic.width * mv->pic.height > pixels)
+            pixels = (size_t)mv->pic.width * mv->pic.height;
     }
     size_t m = (size_t)(lat->n_bonds > 0 ? lat->n_bonds : 1);
     im->a = malloc(m * sizeof *im->a);
@@ -141,6 +271,10 @@ anet_images *anet_images_alloc(const anet_scene *scene, const anet_sim *sim, con
         im->b[im->n_links] = lat->slot_b[sl];
         im->link_of[im->n_links] = sim->slot_active[sl] ? link++ : -1;
         im->n_links++;
+    }
+    if (pictures_setup(im, err) != ANET_OK) {
+        anet_images_free(im);
+        return NULL;
     }
     return im;
 nomem:
@@ -171,8 +305,8 @@ static int64_t images_next(void *ctx, const anet_segment *seg, int64_t from)
 /* The world rectangle an image shows: the undeformed sheet's bounding box
  * ("sheet") or the current one ("fit"), with the margin (a fraction of the
  * larger side, at least 1 b) on every side. */
-static void view_box(const picture *p, const anet_lattice *lat, const double *x, const double *y,
-                     double view[4])
+static void view_box(const anet_scene_picture *p, const anet_lattice *lat, const double *x,
+                     const double *y, double view[4])
 {
     const double *px = p->view == ANET_VIEW_SHEET ? lat->x0 : x;
     const double *py = p->view == ANET_VIEW_SHEET ? lat->y0 : y;
@@ -190,63 +324,123 @@ static void view_box(const picture *p, const anet_lattice *lat, const double *x,
     view[3] = y1 + pad;
 }
 
-static anet_render_desc render_desc(const picture *p, const anet_images *im, const anet_frame *fr)
+/* The renderer of picture p; NULL with err set, naming the picture. */
+static anet_renderer *picture_renderer(const anet_images *im, const picture *p,
+                                       const anet_frame *fr, anet_error *err)
 {
     anet_render_desc desc = {0};
-    desc.width = p->width;
-    desc.height = p->height;
-    desc.link_width = (float)p->link_width;
-    desc.node_radius = (float)p->node_radius;
+    desc.width = p->pic->width;
+    desc.height = p->pic->height;
+    desc.samples = p->samples;
+    desc.link_width = (float)p->pic->link_width;
+    desc.node_radius = (float)p->pic->node_radius;
     anet_render_default_colors(&desc);
-    view_box(p, im->sim->lat, fr->x, fr->y, desc.view);
-    return desc;
+    view_box(p->pic, im->sim->lat, fr->x, fr->y, desc.view);
+    anet_error e;
+    anet_error_reset(&e);
+    anet_renderer *r = anet_renderer_alloc(&desc, &e);
+    if (r == NULL)
+        anet_error_set(err, e.status, "%s: %s", p->what, e.text);
+    return r;
 }
 
-/* Draws the frame with renderer r (made from p's settings) into im->rgba. */
-static int draw(anet_images *im, anet_renderer *r, const picture *p, const anet_frame *fr,
-                anet_error *err)
+/* Draws the frame as picture p with renderer r into im->rgba: the shaded
+ * triangles (stress over [-range, range]), the links, then the colour bar
+ * and the overlay text on the CPU. */
+static int draw(anet_images *im, anet_renderer *r, const picture *p, double range,
+                const anet_frame *fr, anet_error *err)
 {
+    const anet_scene_picture *pic = p->pic;
     const unsigned char *on = anet_switching_states(im->sim->sw);
     for (int l = 0; l < im->n_links; l++)
         im->category[l] = im->link_of[l] < 0   ? ANET_LINK_PASSIVE
                           : on[im->link_of[l]] ? ANET_LINK_ACTIVE_ON
                                                : ANET_LINK_ACTIVE_OFF;
-    anet_render_desc desc = render_desc(p, im, fr);
-    int rc = anet_renderer_set_view(r, desc.view, err);
+    double view[4];
+    view_box(pic, im->sim->lat, fr->x, fr->y, view);
+    int rc = anet_renderer_set_view(r, view, err);
     if (rc != ANET_OK)
         return rc;
-    anet_draw_list dl = {im->sim->lat->n_nodes, fr->x, fr->y, im->n_links, im->a, im->b,
-                         im->category};
-    return anet_renderer_draw(r, &dl, im->rgba, err);
+    anet_draw_list dl = {0};
+    dl.n_nodes = im->sim->lat->n_nodes;
+    dl.x = fr->x;
+    dl.y = fr->y;
+    if (p->links) {
+        dl.n_links = im->n_links;
+        dl.a = im->a;
+        dl.b = im->b;
+        dl.category = im->category;
+    }
+    if (p->faces) {
+        dl.n_faces = im->n_faces;
+        dl.faces = im->faces;
+        dl.node_value = fr->sigma_mean;
+        dl.value_range = range;
+    }
+    if ((rc = anet_renderer_draw(r, &dl, im->rgba, err)) != ANET_OK)
+        return rc;
+    int w = pic->width, h = pic->height, stride = 4 * w;
+    if (p->colorbar) {
+        anet_colorbar_desc cb = {0};
+        cb.bar_height = h / 2 > 2 ? h / 2 : 2;
+        cb.units = ANET_IMAGES_STRESS_UNITS;
+        anet_colorbar_layout lay;
+        rc = anet_raster_colorbar_layout(&cb, range, p->font, &lay, err);
+        if (rc == ANET_OK)
+            rc = anet_raster_colorbar(im->rgba, w, h, stride, w - lay.width - 16,
+                                      (h - lay.height) / 2, &cb, range, anet_colormap_lookup(NULL),
+                                      p->font, NULL, err);
+        if (rc != ANET_OK)
+            return rc;
+    }
+    if (pic->overlay[0] != '\0') {
+        static const unsigned char ink[3] = {34, 34, 34};
+        anet_overlay_values v = {fr->t, fr->segment->force, fr->rg, fr->step, fr->n_on};
+        char text[4 * ANET_OVERLAY_MAX];
+        anet_overlay_format(pic->overlay, &v, text, sizeof text);
+        rc = anet_text_draw(p->font, im->rgba, w, h, stride, 16, 12, ANET_TEXT_TOP_LEFT, ink, text,
+                            NULL, err);
+    }
+    return rc;
 }
 
-static picture snapshot_picture(const anet_scene_snapshot *sn)
+/* The stress range of a still image: the scene's, else from the data. */
+static double still_range(const anet_images *im, const anet_scene_picture *pic,
+                          const anet_frame *fr)
 {
-    return (picture){sn->width, sn->height, sn->link_width, sn->node_radius, sn->view, sn->margin};
+    return pic->range > 0.0
+               ? pic->range
+               : anet_raster_symmetric_range(fr->sigma_mean, (size_t)im->sim->lat->n_nodes);
 }
 
-static picture movie_picture(const anet_scene_movie *mv)
+static int write_png(anet_images *im, const char *file, const unsigned char *rgba, int w, int h,
+                     const anet_frame *fr, char *renderer, double range, anet_error *err)
 {
-    return (picture){mv->width, mv->height, mv->link_width, mv->node_radius, mv->view, mv->margin};
+    char path[1100], t[64], r[64];
+    out_path(path, sizeof path, im->outdir, file);
+    snprintf(t, sizeof t, "%.10g", fr->t);
+    snprintf(r, sizeof r, "%.10g", range);
+    anet_png_text text[5] = {
+        {"Software", "anet " ANET_VERSION}, {"anet:time", t}, {"anet:scene", im->scene_text}};
+    int n = 3;
+    if (renderer != NULL)
+        text[n++] = (anet_png_text){"anet:renderer", renderer};
+    if (range > 0.0)
+        text[n++] = (anet_png_text){"anet:range", r};
+    return anet_png_write(path, rgba, w, h, 4 * w, 4, text, n, err);
 }
 
-static int write_snapshot(anet_images *im, const anet_scene_snapshot *sn, const anet_frame *fr,
-                          anet_error *err)
+static int write_snapshot(anet_images *im, int i, const anet_frame *fr, anet_error *err)
 {
-    picture p = snapshot_picture(sn);
-    anet_render_desc desc = render_desc(&p, im, fr);
-    anet_renderer *r = anet_renderer_alloc(&desc, err);
-    int rc = r ? draw(im, r, &p, fr, err) : err->status;
+    const anet_scene_snapshot *sn = &im->scene->snapshots[i];
+    const picture *p = &im->snap_pic[i];
+    double range = p->faces ? still_range(im, &sn->pic, fr) : 0.0;
+    anet_renderer *r = picture_renderer(im, p, fr, err);
+    int rc = r ? draw(im, r, p, range, fr, err) : err->status;
     if (rc == ANET_OK) {
-        char path[1100], t[64], gl[512];
-        out_path(path, sizeof path, im->outdir, sn->file);
-        snprintf(t, sizeof t, "%.10g", fr->t);
+        char gl[512];
         snprintf(gl, sizeof gl, "%s", anet_renderer_info(r));
-        anet_png_text text[] = {{"Software", "anet " ANET_VERSION},
-                                {"anet:time", t},
-                                {"anet:renderer", gl},
-                                {"anet:scene", im->scene_text}};
-        rc = anet_png_write(path, im->rgba, sn->width, sn->height, sn->width * 4, 4, text, 4, err);
+        rc = write_png(im, sn->file, im->rgba, sn->pic.width, sn->pic.height, fr, gl, range, err);
     }
     anet_renderer_free(r);
     return rc;
@@ -255,20 +449,18 @@ static int write_snapshot(anet_images *im, const anet_scene_snapshot *sn, const 
 static int movie_frame(anet_images *im, const anet_frame *fr, anet_error *err)
 {
     const anet_scene_movie *mv = &im->scene->outputs.movie;
-    picture p = movie_picture(mv);
     if (im->movie == NULL) {
         char path[1100];
         out_path(path, sizeof path, im->outdir, mv->file);
-        anet_render_desc desc = render_desc(&p, im, fr);
-        im->movie_r = anet_renderer_alloc(&desc, err);
+        im->movie_r = picture_renderer(im, &im->movie_pic, fr, err);
         if (im->movie_r == NULL)
             return err->status;
-        anet_movie_desc md = {mv->width, mv->height, mv->fps, mv->crf, mv->preset, 0};
+        anet_movie_desc md = {mv->pic.width, mv->pic.height, mv->fps, mv->crf, mv->preset, 0};
         im->movie = anet_movie_open(path, &md, err);
         if (im->movie == NULL)
             return err->status;
     }
-    int rc = draw(im, im->movie_r, &p, fr, err);
+    int rc = draw(im, im->movie_r, &im->movie_pic, im->movie_range, fr, err);
     return rc == ANET_OK ? anet_movie_frame(im->movie, im->rgba, err) : rc;
 }
 
@@ -279,7 +471,7 @@ static int images_observe(void *ctx, const anet_frame *fr, anet_error *err)
     for (int i = 0; i < im->n_snap && rc == ANET_OK; i++)
         if (!im->snap_done[i] && im->snap_step[i] == fr->step) {
             im->snap_done[i] = 1;
-            rc = write_snapshot(im, &im->scene->snapshots[i], fr, err);
+            rc = write_snapshot(im, i, fr, err);
         }
     while (rc == ANET_OK && im->next_frame < im->n_frames &&
            movie_step(im, im->next_frame) <= fr->step) {
@@ -300,7 +492,7 @@ int anet_images_finish(anet_images *im, anet_error *err)
 
 anet_observer anet_images_observer(anet_images *im)
 {
-    return (anet_observer){im, 0, images_next, images_observe, NULL, 0, NULL};
+    return (anet_observer){im, im->needs, images_next, images_observe, NULL, 0, NULL};
 }
 
 /* ---- heat maps of sigma_mean: a separate observer, as only they need the
@@ -321,9 +513,9 @@ static int64_t heat_next(void *ctx, const anet_segment *seg, int64_t from)
  * "blue-white-red" is Moreland's cool-to-warm diverging map. */
 static const char *const heat_colormaps[] = {"coolwarm"};
 
-static int write_heatmap(anet_images *im, const anet_scene_heatmap *hm, const anet_frame *fr,
-                         anet_error *err)
+static int write_heatmap(anet_images *im, int i, const anet_frame *fr, anet_error *err)
 {
+    const anet_scene_heatmap *hm = &im->scene->heatmaps[i];
     const anet_lattice *lat = im->sim->lat;
     char title[128];
     snprintf(title, sizeof title, "t = %.6g, f = %.6g", fr->t, fr->segment->force);
@@ -332,25 +524,34 @@ static int write_heatmap(anet_images *im, const anet_scene_heatmap *hm, const an
     d.cols = lat->cols;
     d.values = fr->sigma_mean;
     d.scale = hm->scale;
-    d.range = hm->range; /* 0: symmetric range from the data */
+    d.range = hm->pic.range; /* 0: symmetric range from the data */
     d.colormap = heat_colormaps[hm->colormap];
     d.title = hm->title ? title : NULL;
-    d.units = "\xcf\x83_mean (K b\xc2\xb2)"; /* sigma_mean (K b^2) */
-    d.no_colorbar = !hm->colorbar;
+    d.units = ANET_IMAGES_STRESS_UNITS;
+    d.font = hm->pic.font;
+    d.font_size = hm->pic.font_size;
+    d.no_colorbar = !hm->pic.colorbar;
+    char gl[512] = "";
+    int rc = ANET_OK;
+    if (hm->layout == ANET_LAYOUT_NETWORK) {
+        /* the triangles drawn by the renderer, composed like the lattice map */
+        const picture *p = &im->heat_pic[i];
+        d.range = still_range(im, &hm->pic, fr);
+        anet_renderer *r = picture_renderer(im, p, fr, err);
+        rc = r ? draw(im, r, p, d.range, fr, err) : err->status;
+        if (r != NULL)
+            snprintf(gl, sizeof gl, "%s", anet_renderer_info(r));
+        anet_renderer_free(r);
+        d.map = im->rgba;
+        d.map_w = hm->pic.width;
+        d.map_h = hm->pic.height;
+    }
     int w, h;
     anet_heatmap_layout lay;
-    unsigned char *rgba = anet_raster_heatmap_image(&d, &w, &h, &lay, err);
+    unsigned char *rgba = rc == ANET_OK ? anet_raster_heatmap_image(&d, &w, &h, &lay, err) : NULL;
     if (rgba == NULL)
         return err->status;
-    char path[1100], t[64], range[64];
-    out_path(path, sizeof path, im->outdir, hm->file);
-    snprintf(t, sizeof t, "%.10g", fr->t);
-    snprintf(range, sizeof range, "%.10g", lay.range);
-    anet_png_text text[] = {{"Software", "anet " ANET_VERSION},
-                            {"anet:time", t},
-                            {"anet:range", range},
-                            {"anet:scene", im->scene_text}};
-    int rc = anet_png_write(path, rgba, w, h, 4 * w, 4, text, 4, err);
+    rc = write_png(im, hm->file, rgba, w, h, fr, gl[0] ? gl : NULL, lay.range, err);
     free(rgba);
     return rc;
 }
@@ -362,7 +563,7 @@ static int heat_observe(void *ctx, const anet_frame *fr, anet_error *err)
     for (int i = 0; i < im->n_heat && rc == ANET_OK; i++)
         if (!im->heat_done[i] && im->heat_step[i] == fr->step) {
             im->heat_done[i] = 1;
-            rc = write_heatmap(im, &im->scene->heatmaps[i], fr, err);
+            rc = write_heatmap(im, i, fr, err);
         }
     return rc;
 }

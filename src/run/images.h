@@ -25,6 +25,10 @@ anet_images *anet_images_alloc(const anet_scene *scene, const anet_sim *sim, con
  * movie): t = from + k every for every such t <= to and <= the end. */
 int64_t anet_images_movie_frames(const anet_scene *scene, const anet_sim *sim);
 
+/* 1 with a note in buf (size n) when the scene's movie has an odd width or
+ * height, which the encoder rounds down to even (H.264 in yuv420p); else 0. */
+int anet_images_movie_note(const anet_scene *scene, char *buf, size_t n);
+
 /* Finishes the movie after a successful run (encoder flushed, trailer
  * written, file renamed into place). ANET_OK or the failure. */
 int anet_images_finish(anet_images *im, anet_error *err);

@@ -291,6 +291,13 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
     int rc = anet_run_validate(scene, sim, err);
     if (rc == ANET_OK)
         rc = anet_mkdirs(desc->outdir, err);
+    /* the images first: their fonts are opened now, so a missing one fails
+     * before any other output is created */
+    if (rc == ANET_OK && (scene->n_snapshots > 0 || out->movie.enabled || scene->n_heatmaps > 0)) {
+        images = anet_images_alloc(scene, sim, desc->outdir, err);
+        if (images == NULL)
+            rc = err->status;
+    }
     if (rc == ANET_OK)
         rc = write_resolved(scene, sim, desc, err);
     if (rc == ANET_OK && out->observables.enabled) {
@@ -345,15 +352,10 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
             obs[n_obs++] =
                 (anet_observer){&st_o, ANET_NEED_STRESS, state_next, state_observe, NULL, 0, NULL};
     }
-    if (rc == ANET_OK && (scene->n_snapshots > 0 || out->movie.enabled || scene->n_heatmaps > 0)) {
-        images = anet_images_alloc(scene, sim, desc->outdir, err);
-        if (images == NULL) {
-            rc = err->status;
-        } else {
-            obs[n_obs++] = anet_images_observer(images);
-            if (scene->n_heatmaps > 0)
-                obs[n_obs++] = anet_images_heat_observer(images);
-        }
+    if (rc == ANET_OK && images != NULL) {
+        obs[n_obs++] = anet_images_observer(images);
+        if (scene->n_heatmaps > 0)
+            obs[n_obs++] = anet_images_heat_observer(images);
     }
     if (rc == ANET_OK)
         rc = anet_sim_run(sim, obs, n_obs, desc->progress, desc->progress_ctx, err);

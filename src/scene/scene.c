@@ -24,6 +24,8 @@
 
 #include <libconfig.h>
 
+#include "render/text.h" /* ANET_TEXT_DEFAULT_FONT only */
+#include "scene/overlay.h"
 #include "sim/stepper.h"
 
 #define KEY_MAX        320
@@ -87,6 +89,8 @@ typedef struct {
     const char *unit;
     const char *allowed; /* the reference's "allowed" column, or extra rule for numbers */
     const char *meaning;
+    /* K_STRING: 0 if the value is acceptable, else -1 with why */
+    int (*check)(const char *v, char *why, size_t n);
 } key;
 
 #define SC(m) .in = IN_SCENE, .off = offsetof(anet_scene, m), .size = sizeof(((anet_scene *)0)->m)
@@ -99,13 +103,16 @@ typedef struct {
     .in = IN_HEATMAP, .off = offsetof(anet_scene_heatmap, m),                                      \
     .size = sizeof(((anet_scene_heatmap *)0)->m)
 
+static int overlay_check(const char *v, char *why, size_t n)
+{
+    return anet_overlay_check(v, NULL, why, n);
+}
+
 static const char *const pattern_names[] = {"uniform", "core", "periphery", "patches", NULL};
 static const char *const switching_names[] = {"telegraph", "mean-field", "frozen", NULL};
-static const char *const color_names[] = {"links", NULL};
-static const char *const color_later[] = {"stress", "both", NULL}; /* with the heat maps */
+static const char *const color_names[] = {"links", "stress", "both", NULL};
 static const char *const view_names[] = {"sheet", "fit", NULL};
-static const char *const layout_names[] = {"lattice", NULL};
-static const char *const layout_later[] = {"network", NULL};
+static const char *const layout_names[] = {"lattice", "network", NULL};
 static const char *const colormap_names[] = {"blue-white-red", NULL};
 static const char *const preset_names[] = {"ultrafast", "superfast", "veryfast", "faster",   "fast",
                                            "medium",    "slow",      "slower",   "veryslow", NULL};
@@ -120,9 +127,10 @@ static const char *const preset_names[] = {"ultrafast", "superfast", "veryfast",
     .meaning = "when the image is taken, counted from the start of the run; \"end\" is the end "   \
                "of the run"
 #define IMAGE_COLOR                                                                                \
-    .kind = K_ENUM, .sdef = "links", .choices = color_names, .later = color_later,                 \
-    .meaning = "what the colours show: links = each link by its kind (passive, active ON, "        \
-               "active OFF)"
+    .kind = K_ENUM, .sdef = "links", .choices = color_names,                                       \
+    .meaning = "what the colours show: links = each link by its kind (passive blue, active ON "    \
+               "red, active OFF pale red); stress = the deformed sheet's triangles shaded by "     \
+               "sigma_mean (blue-white-red); both = the shaded triangles with the links over them"
 #define IMAGE_SIZE(d)                                                                              \
     .kind = K_INT, .def = (d), .range = R_LO | R_HI, .lo = 16, .hi = 8192, .unit = "pixels"
 #define IMAGE_LINK_WIDTH                                                                           \
@@ -139,6 +147,35 @@ static const char *const preset_names[] = {"ultrafast", "superfast", "veryfast",
 #define IMAGE_MARGIN                                                                               \
     .kind = K_FLOAT, .def = 0.05, .range = R_LO | R_HI, .lo = 0, .hi = 1,                          \
     .meaning = "space around the box, as a fraction of its larger side, added on every side"
+#define IMAGE_SAMPLES                                                                              \
+    .kind = K_INT, .def = 0, .shown = "0 (auto)", .range = R_LO | R_HI, .lo = 0, .hi = 16,         \
+    .meaning = "multisample anti-aliasing samples per pixel (at most the GL limit, 4 on "          \
+               "llvmpipe); 0 = auto: 1 for a movie with color = \"links\" (the lines' own "        \
+               "coverage anti-aliasing gives the same pixels within 1/255 at a third of the "      \
+               "cost), else 4"
+#define IMAGE_RANGE(what)                                                                          \
+    .kind = K_AUTO, .def = 0.0, .shown = "`\"auto\"`", .range = R_LO | R_LO_OPEN, .lo = 0,         \
+    .unit = "K b^2", .allowed = "a number > 0 or `\"auto\"`",                                      \
+    .meaning = "the stress colours span sigma_mean in [-range, range]; \"auto\": " what
+#define RANGE_FROM_DATA "the largest absolute sigma_mean at the image's time"
+#define RANGE_FROM_FORCE                                                                           \
+    "the largest |f| of the protocol times 1 b (1 if every f is 0): fixed for the whole "          \
+    "movie, which never rescales"
+#define IMAGE_COLORBAR                                                                             \
+    .kind = K_BOOL, .def = 1,                                                                      \
+    .meaning = "whether the image has a colour bar giving the stress scale (when its colours "     \
+               "show stress)"
+#define IMAGE_OVERLAY(d)                                                                           \
+    .kind = K_STRING, .sdef = (d), .check = overlay_check,                                         \
+    .allowed = "text with {t}, {f}, {rg}, {step}, {n_on}",                                         \
+    .meaning = "a line of text at the top left, placeholders replaced by the frame's time, "       \
+               "force, Rg, step and ON links (Text overlay below); \"\" for none"
+#define IMAGE_FONT                                                                                 \
+    .kind = K_STRING, .sdef = ANET_TEXT_DEFAULT_FONT,                                              \
+    .meaning = "font file (TrueType or OpenType) of the image's text"
+#define IMAGE_FONT_SIZE(d)                                                                         \
+    .kind = K_INT, .def = (d), .range = R_LO | R_HI, .lo = 4, .hi = 200, .unit = "pixels",         \
+    .meaning = "text size (pixels per em)"
 
 _Static_assert(ANET_PATTERN_UNIFORM == 0 && ANET_PATTERN_CORE == 1 && ANET_PATTERN_PERIPHERY == 2 &&
                    ANET_PATTERN_PATCHES == 3,
@@ -455,17 +492,23 @@ static const key schema[] = {
     {.path = "outputs.snapshot.[].at", SN(at), IMAGE_AT},
     {.path = "outputs.snapshot.[].color", SN(color), IMAGE_COLOR},
     {.path = "outputs.snapshot.[].width",
-     SN(width),
+     SN(pic.width),
      IMAGE_SIZE(1280),
      .meaning = "width of the image"},
     {.path = "outputs.snapshot.[].height",
-     SN(height),
+     SN(pic.height),
      IMAGE_SIZE(720),
      .meaning = "height of the image"},
-    {.path = "outputs.snapshot.[].link_width", SN(link_width), IMAGE_LINK_WIDTH},
-    {.path = "outputs.snapshot.[].node_radius", SN(node_radius), IMAGE_NODE_RADIUS},
-    {.path = "outputs.snapshot.[].view", SN(view), IMAGE_VIEW},
-    {.path = "outputs.snapshot.[].margin", SN(margin), IMAGE_MARGIN},
+    {.path = "outputs.snapshot.[].link_width", SN(pic.link_width), IMAGE_LINK_WIDTH},
+    {.path = "outputs.snapshot.[].node_radius", SN(pic.node_radius), IMAGE_NODE_RADIUS},
+    {.path = "outputs.snapshot.[].view", SN(pic.view), IMAGE_VIEW},
+    {.path = "outputs.snapshot.[].margin", SN(pic.margin), IMAGE_MARGIN},
+    {.path = "outputs.snapshot.[].samples", SN(pic.samples), IMAGE_SAMPLES},
+    {.path = "outputs.snapshot.[].range", SN(pic.range), IMAGE_RANGE(RANGE_FROM_DATA)},
+    {.path = "outputs.snapshot.[].colorbar", SN(pic.colorbar), IMAGE_COLORBAR},
+    {.path = "outputs.snapshot.[].overlay", SN(pic.overlay), IMAGE_OVERLAY("")},
+    {.path = "outputs.snapshot.[].font", SN(pic.font), IMAGE_FONT},
+    {.path = "outputs.snapshot.[].font_size", SN(pic.font_size), IMAGE_FONT_SIZE(20)},
 
     {.path = "outputs.movie",
      .kind = K_OUTPUT,
@@ -516,13 +559,14 @@ static const key schema[] = {
      .unit = "frames/s",
      .meaning = "frame rate of the file: one second of the movie shows fps * every time units"},
     {.path = "outputs.movie.width",
-     SC(outputs.movie.width),
+     SC(outputs.movie.pic.width),
      IMAGE_SIZE(1280),
-     .meaning = "width of the frames; an odd width is rounded down to even by the encoder"},
+     .meaning = "width of the frames; an odd width is rounded down to even (H.264 with yuv420p "
+                "needs even sizes), with a note"},
     {.path = "outputs.movie.height",
-     SC(outputs.movie.height),
+     SC(outputs.movie.pic.height),
      IMAGE_SIZE(720),
-     .meaning = "height of the frames; an odd height is rounded down to even by the encoder"},
+     .meaning = "height of the frames; an odd height is rounded down to even, with a note"},
     {.path = "outputs.movie.color", SC(outputs.movie.color), IMAGE_COLOR},
     {.path = "outputs.movie.crf",
      .kind = K_INT,
@@ -538,10 +582,18 @@ static const key schema[] = {
      .sdef = "veryfast",
      .choices = preset_names,
      .meaning = "x264 preset: slower presets give smaller files at the same quality"},
-    {.path = "outputs.movie.link_width", SC(outputs.movie.link_width), IMAGE_LINK_WIDTH},
-    {.path = "outputs.movie.node_radius", SC(outputs.movie.node_radius), IMAGE_NODE_RADIUS},
-    {.path = "outputs.movie.view", SC(outputs.movie.view), IMAGE_VIEW},
-    {.path = "outputs.movie.margin", SC(outputs.movie.margin), IMAGE_MARGIN},
+    {.path = "outputs.movie.link_width", SC(outputs.movie.pic.link_width), IMAGE_LINK_WIDTH},
+    {.path = "outputs.movie.node_radius", SC(outputs.movie.pic.node_radius), IMAGE_NODE_RADIUS},
+    {.path = "outputs.movie.view", SC(outputs.movie.pic.view), IMAGE_VIEW},
+    {.path = "outputs.movie.margin", SC(outputs.movie.pic.margin), IMAGE_MARGIN},
+    {.path = "outputs.movie.samples", SC(outputs.movie.pic.samples), IMAGE_SAMPLES},
+    {.path = "outputs.movie.range", SC(outputs.movie.pic.range), IMAGE_RANGE(RANGE_FROM_FORCE)},
+    {.path = "outputs.movie.colorbar", SC(outputs.movie.pic.colorbar), IMAGE_COLORBAR},
+    {.path = "outputs.movie.overlay",
+     SC(outputs.movie.pic.overlay),
+     IMAGE_OVERLAY("t = {t}   f = {f}   Rg = {rg}")},
+    {.path = "outputs.movie.font", SC(outputs.movie.pic.font), IMAGE_FONT},
+    {.path = "outputs.movie.font_size", SC(outputs.movie.pic.font_size), IMAGE_FONT_SIZE(20)},
 
     {.path = "outputs.heatmap",
      .kind = K_LIST,
@@ -558,10 +610,9 @@ static const key schema[] = {
      HM(layout),
      .sdef = "lattice",
      .choices = layout_names,
-     .later = layout_later,
      .meaning = "where each node's colour goes: lattice = a square cell per node at its place "
                 "(i, j) in the lattice, row j = 0 at the bottom; network = the deformed sheet's "
-                "triangles shaded"},
+                "triangles shaded, values interpolated across each (drawn with OpenGL)"},
     {.path = "outputs.heatmap.[].scale",
      .kind = K_INT,
      HM(scale),
@@ -571,17 +622,7 @@ static const key schema[] = {
      .hi = 64,
      .unit = "pixels",
      .meaning = "side of a node's cell"},
-    {.path = "outputs.heatmap.[].range",
-     .kind = K_AUTO,
-     HM(range),
-     .def = 0.0,
-     .shown = "`\"auto\"`",
-     .range = R_LO | R_LO_OPEN,
-     .lo = 0,
-     .unit = "K b^2",
-     .allowed = "a number > 0 or `\"auto\"`",
-     .meaning = "the colours span sigma_mean in [-range, range]; \"auto\": range is the "
-                "largest absolute sigma_mean at the image's time"},
+    {.path = "outputs.heatmap.[].range", HM(pic.range), IMAGE_RANGE(RANGE_FROM_DATA)},
     {.path = "outputs.heatmap.[].colormap",
      .kind = K_ENUM,
      HM(colormap),
@@ -589,16 +630,25 @@ static const key schema[] = {
      .choices = colormap_names,
      .meaning = "the colours: blue-white-red = diverging, blue at -range (compressed), white at "
                 "0, red at +range (stretched)"},
-    {.path = "outputs.heatmap.[].colorbar",
-     .kind = K_BOOL,
-     HM(colorbar),
-     .def = 1,
-     .meaning = "whether the image has a colour bar giving the scale"},
+    {.path = "outputs.heatmap.[].colorbar", HM(pic.colorbar), IMAGE_COLORBAR},
     {.path = "outputs.heatmap.[].title",
      .kind = K_BOOL,
      HM(title),
      .def = 1,
      .meaning = "whether a line \"t = ..., f = ...\" is written above the map"},
+    {.path = "outputs.heatmap.[].font", HM(pic.font), IMAGE_FONT},
+    {.path = "outputs.heatmap.[].font_size", HM(pic.font_size), IMAGE_FONT_SIZE(14)},
+    {.path = "outputs.heatmap.[].width",
+     HM(pic.width),
+     IMAGE_SIZE(720),
+     .meaning = "layout = \"network\": width of the map (the colour bar and title add to it)"},
+    {.path = "outputs.heatmap.[].height",
+     HM(pic.height),
+     IMAGE_SIZE(640),
+     .meaning = "layout = \"network\": height of the map"},
+    {.path = "outputs.heatmap.[].view", HM(pic.view), IMAGE_VIEW},
+    {.path = "outputs.heatmap.[].margin", HM(pic.margin), IMAGE_MARGIN},
+    {.path = "outputs.heatmap.[].samples", HM(pic.samples), IMAGE_SAMPLES},
 };
 
 #define N_KEYS ((int)(sizeof schema / sizeof schema[0]))
@@ -1415,11 +1465,15 @@ static int read_string(ctx *c, const config_setting_t *s, const char *kpath, con
         if (strpbrk(v, "\n\r") != NULL)
             return bad(c, s, kpath, "the file name %s contains a newline", q);
         /* fall through */
-    case K_STRING:
+    case K_STRING: {
         if (n >= k->size)
             return bad(c, s, kpath, "is too long (%zu characters; at most %zu)", n, k->size - 1);
+        char why[256];
+        if (k->check != NULL && k->check(v, why, sizeof why) != 0)
+            return bad(c, s, kpath, "%s", why);
         memcpy(field(base_of(c, k), k), v, n + 1);
         return ANET_OK;
+    }
     case K_ENUM:
     case K_CHOICE:
     case K_METHOD: {

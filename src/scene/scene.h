@@ -10,6 +10,8 @@
 
 #include <stddef.h>
 #include <stdint.h>
+
+#include "scene/overlay.h"
 #include <stdio.h>
 
 #include "core/error.h"
@@ -92,29 +94,48 @@ typedef struct {
 } anet_scene_state;
 
 typedef enum {
+    ANET_COLOR_LINKS,  /* each link by its kind: passive, active ON, active OFF */
+    ANET_COLOR_STRESS, /* the deformed sheet's triangles shaded by sigma_mean */
+    ANET_COLOR_BOTH    /* the shaded triangles with the links over them */
+} anet_color_kind;
+
+/* The keys every picture of the sheet (snapshot, movie, network heat map)
+ * has: framing, drawing, the stress colours, text. */
+typedef struct {
+    int width, height;  /* pixels, in [16, 8192] */
+    double link_width;  /* pixels, in (0, 64] */
+    double node_radius; /* pixels, in [0, 64]; 0: no nodes drawn */
+    int view;           /* anet_view_kind: "sheet" | "fit" */
+    double margin;      /* fraction of the box's larger side added on every side, [0, 1] */
+    int samples;        /* MSAA samples, 1..16; 0: "auto" (docs/scenes.md) */
+    double range;       /* stress colours span sigma_mean in [-range, range] (K b^2), > 0;
+                           0: "auto" */
+    int colorbar;       /* boolean: a colour bar when the colours show stress */
+    char overlay[ANET_OVERLAY_MAX]; /* text template (scene/overlay.h); "": none */
+    char font[ANET_PATH_MAX];       /* font file of every text */
+    int font_size;                  /* pixels per em, in [4, 200] */
+} anet_scene_picture;
+
+typedef enum {
     ANET_VIEW_SHEET, /* the undeformed sheet's bounding box plus the margin, fixed */
     ANET_VIEW_FIT    /* the current sheet's bounding box plus the margin */
 } anet_view_kind;
 
 /* outputs.movie: an MP4 (H.264) of the sheet, one frame every `every` units
  * of simulated time. Frame k shows t = from + k*every (at the nearest step),
- * for every such t <= to. color, link_width, node_radius, view and margin
- * mean what they mean for a snapshot. */
+ * for every such t <= to. color and the picture keys mean what they mean
+ * for a snapshot. */
 typedef struct {
-    int enabled;              /* outputs.movie present */
-    char file[ANET_PATH_MAX]; /* path of the MP4; never a snapshot's file */
-    double every;             /* time between frames, > 0 */
-    double from;              /* time of the first frame, >= 0 */
-    double to;                /* time of the last frame, >= from; < 0: "end" */
-    int fps;                  /* frames per second of the file, in [1, 240] */
-    int width, height;        /* pixels, in [16, 8192]; odd: rounded down to even by the encoder */
-    int color;                /* 0: "links" (as anet_scene_snapshot.color) */
-    int crf;                  /* x264 constant rate factor, in [0, 51] */
+    int enabled;                /* outputs.movie present */
+    char file[ANET_PATH_MAX];   /* path of the MP4; never a snapshot's file */
+    double every;               /* time between frames, > 0 */
+    double from;                /* time of the first frame, >= 0 */
+    double to;                  /* time of the last frame, >= from; < 0: "end" */
+    int fps;                    /* frames per second of the file, in [1, 240] */
+    int color;                  /* anet_color_kind */
+    int crf;                    /* x264 constant rate factor, in [0, 51] */
     char preset[ANET_NAME_MAX]; /* x264 preset: "ultrafast" ... "veryslow" */
-    double link_width;          /* pixels, in (0, 64] */
-    double node_radius;         /* pixels, in [0, 64]; 0: no nodes drawn */
-    anet_view_kind view;        /* "sheet" | "fit" */
-    double margin;              /* fraction of the box's larger side added on every side, [0, 1] */
+    anet_scene_picture pic;     /* width/height odd: rounded down to even (with a note) */
 } anet_scene_movie;
 
 typedef struct {
@@ -131,20 +152,16 @@ typedef struct {
 typedef struct {
     char file[ANET_PATH_MAX]; /* outputs.snapshot.[i].file: path of the PNG (required) */
     double at;                /* absolute time from the start of the run; < 0: "end" */
-    int color;                /* 0: "links" (the only colouring so far) */
-    int width, height;        /* pixels, in [16, 8192] */
-    double link_width;        /* pixels, in (0, 64] */
-    double node_radius;       /* pixels, in [0, 64]; 0: no nodes drawn */
-    anet_view_kind view;      /* "sheet" | "fit" */
-    double margin;            /* fraction of the box's larger side added on every side, [0, 1] */
-    int line;                 /* line of the item in its file (0 if not from a file; not written) */
+    int color;                /* anet_color_kind */
+    anet_scene_picture pic;
+    int line; /* line of the item in its file (0 if not from a file; not written) */
 } anet_scene_snapshot;
 
 #define ANET_MAX_HEATMAPS 64
 
 typedef enum {
     ANET_LAYOUT_LATTICE, /* one cell per node at its lattice place (i, j) */
-    ANET_LAYOUT_NETWORK  /* the deformed sheet's triangles shaded (planned: refused for now) */
+    ANET_LAYOUT_NETWORK  /* the deformed sheet's triangles shaded */
 } anet_layout_kind;
 
 /* One item of outputs.heatmap: a PNG heat map of the per-node stress
@@ -153,12 +170,13 @@ typedef struct {
     char file[ANET_PATH_MAX]; /* outputs.heatmap.[i].file: path of the PNG (required); never
                                  the file of another image */
     double at;                /* absolute time from the start of the run; < 0: "end" */
-    anet_layout_kind layout;  /* "lattice" ("network" is planned) */
-    int scale;                /* pixels per node cell, in [1, 64] */
-    double range;             /* colour range [-range, range] (K b^2), > 0; 0: "auto" (from the
-                                 data: max |sigma_mean| at that time) */
+    anet_layout_kind layout;  /* "lattice" | "network" */
+    int scale;                /* pixels per node cell, in [1, 64] (lattice) */
     int colormap;             /* 0: "blue-white-red" (the only map so far) */
-    int colorbar, title;      /* booleans: a colour bar; a line "t = ..., f = ..." above */
+    int title;                /* boolean: a line "t = ..., f = ..." above */
+    anet_scene_picture pic;   /* range (0: "auto", from the data: max |sigma_mean| at that
+                                 time), colorbar, font, font_size; the rest for "network": the
+                                 map's size and framing */
     int line;                 /* line of the item in its file (0 if not from a file; not written) */
 } anet_scene_heatmap;
 

@@ -2,6 +2,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <gsl/gsl_rng.h>
 
@@ -134,4 +135,80 @@ void anet_lattice_dilute(anet_lattice *lat, double keep, uint64_t seed)
         }
     }
     gsl_rng_free(r);
+}
+
+/* Whether nodes a and b (a < b, neighbours in the lattice) are joined by a
+ * kept bond: adj holds, per node, the kept neighbours of higher index (at
+ * most 3 in this lattice: right, and the two in the next row). */
+static int joined(const int *adj, int a, int b)
+{
+    for (int k = 0; k < 3; k++)
+        if (adj[3 * a + k] == b)
+            return 1;
+    return 0;
+}
+
+static int tri_kept(const int *adj, int p, int q, int r)
+{
+    int lo_pq = p < q ? p : q, hi_pq = p < q ? q : p;
+    int lo_qr = q < r ? q : r, hi_qr = q < r ? r : q;
+    int lo_rp = r < p ? r : p, hi_rp = r < p ? p : r;
+    return joined(adj, lo_pq, hi_pq) && joined(adj, lo_qr, hi_qr) && joined(adj, lo_rp, hi_rp);
+}
+
+int anet_lattice_faces(const anet_lattice *lat, int **faces, anet_error *err)
+{
+    *faces = NULL;
+    int rows = lat->rows, cols = lat->cols;
+    size_t cap = rows > 1 && cols > 1 ? 2 * (size_t)(rows - 1) * (size_t)(cols - 1) : 0;
+    if (cap == 0)
+        return 0;
+    int *adj = malloc(3 * (size_t)lat->n_nodes * sizeof *adj);
+    int *f = malloc(3 * cap * sizeof *f);
+    if (adj == NULL || f == NULL) {
+        free(adj);
+        free(f);
+        anet_error_set(err, ANET_ENOMEM, "lattice: no memory for %zu faces", cap);
+        return -1;
+    }
+    for (size_t k = 0; k < 3 * (size_t)lat->n_nodes; k++)
+        adj[k] = -1;
+    for (int s = 0; s < lat->n_slots; s++) {
+        if (!lat->slot_kept[s])
+            continue;
+        int a = lat->slot_a[s] < lat->slot_b[s] ? lat->slot_a[s] : lat->slot_b[s];
+        int b = lat->slot_a[s] < lat->slot_b[s] ? lat->slot_b[s] : lat->slot_a[s];
+        for (int k = 0; k < 3; k++)
+            if (adj[3 * a + k] < 0) {
+                adj[3 * a + k] = b;
+                break;
+            }
+    }
+    int n = 0;
+    for (int j = 0; j + 1 < rows; j++) {
+        int odd = j & 1;
+        for (int i = 0; i + 1 < cols; i++) {
+            int p = j * cols + i, q = p + 1;       /* (i, j), (i+1, j) */
+            int u = (j + 1) * cols + i, v = u + 1; /* (i, j+1), (i+1, j+1) */
+            /* counter-clockwise; row j+1 is shifted by +1/2 over an even row j
+             * and by -1/2 over an odd one */
+            int up[3] = {p, q, odd ? v : u};
+            int down[3] = {odd ? p : q, v, u};
+            if (tri_kept(adj, up[0], up[1], up[2])) {
+                memcpy(f + 3 * n, up, sizeof up);
+                n++;
+            }
+            if (tri_kept(adj, down[0], down[1], down[2])) {
+                memcpy(f + 3 * n, down, sizeof down);
+                n++;
+            }
+        }
+    }
+    free(adj);
+    if (n == 0) {
+        free(f);
+        return 0;
+    }
+    *faces = f;
+    return n;
 }

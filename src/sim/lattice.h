@@ -66,4 +66,15 @@ void anet_lattice_free(anet_lattice *lat);
  * Removed bonds get km = 0 and slot_kept = 0. Updates n_bonds. */
 void anet_lattice_dilute(anet_lattice *lat, double keep, uint64_t seed);
 
+/* The triangles of the sheet whose three bonds are all kept: node index
+ * triples, counter-clockwise in the reference sheet, written into a
+ * malloc'd array of 3 * count ints at *faces (the caller frees it; NULL
+ * when there are none). Between rows j and j+1 each column pair i, i+1
+ * gives an "up" triangle (two nodes in row j) and a "down" one (two in row
+ * j+1); an intact rows x cols sheet has 2 (rows - 1) (cols - 1) of them,
+ * tiling its reference shape. A bond removed by dilution removes the
+ * triangles on either side of it, so holes in the network stay holes.
+ * Returns the count, or -1 with err set (ANET_ENOMEM). */
+int anet_lattice_faces(const anet_lattice *lat, int **faces, anet_error *err);
+
 #endif

@@ -20,6 +20,11 @@ anet_cli_test(unwritable_output 4 "cannot create"
   run tiny.scene -o /proc/anet-cannot-write --quiet)
 anet_cli_test(state_after_end 2 "outputs.state.at: time 500 is after the end"
   run tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_late --quiet "--set=outputs.state.at=(500.0)")
+anet_cli_test(odd_movie_note 0 "note: outputs.movie: 1281 x 721 rounded down to 1280 x 720"
+  info --set outputs.movie.width=1281 --set outputs.movie.height=721)
+anet_cli_test(missing_font 4
+  "nofont.scene:7: outputs.snapshot.\\[0\\].font: font '/no/such/font.ttf': cannot open: No such file"
+  run nofont.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_nofont --quiet)
 add_test(NAME cli_reproducible
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/repro.sh $<TARGET_FILE:anet>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_repro
