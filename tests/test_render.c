@@ -39,7 +39,7 @@ static const unsigned char SCAT[] = {ANET_LINK_PASSIVE, ANET_LINK_ACTIVE_ON, ANE
 
 static anet_draw_list scene(void)
 {
-    anet_draw_list dl = {6, SX, SY, 3, SA, SB, SCAT, 0, NULL, NULL, 0.0};
+    anet_draw_list dl = {6, SX, SY, 3, SA, SB, SCAT, 0, NULL, NULL, 0.0, NULL};
     return dl;
 }
 
@@ -230,7 +230,7 @@ static void test_aspect_ratio_kept(void **state)
     static const double y[] = {0.9, 0.9, 0.25, 0.75};
     static const int a[] = {0, 2}, b[] = {1, 3};
     static const unsigned char cat[] = {ANET_LINK_PASSIVE, ANET_LINK_PASSIVE};
-    anet_draw_list dl = {4, x, y, 2, a, b, cat, 0, NULL, NULL, 0.0};
+    anet_draw_list dl = {4, x, y, 2, a, b, cat, 0, NULL, NULL, 0.0, NULL};
     unsigned char *img = draw(r, &dl, W, H);
 
     int best_row = 0, best_col = 0;
@@ -334,7 +334,7 @@ static void test_faces_show_the_colour_map(void **state)
     anet_render_desc d = scene_desc();
     anet_renderer *r = make(&d);
     double v[4];
-    anet_draw_list dl = {4, RX, RY, 0, NULL, NULL, NULL, 2, RF, v, 1.0};
+    anet_draw_list dl = {4, RX, RY, 0, NULL, NULL, NULL, 2, RF, v, 1.0, NULL};
     unsigned char e[3];
 
     double uniform[] = {0.5, -0.25, 0.0, 5.0, -5.0};
@@ -368,7 +368,7 @@ static void test_faces_show_the_colour_map(void **state)
     static const int la[] = {4}, lb[] = {5};
     static const unsigned char lc[] = {ANET_LINK_PASSIVE};
     double lv[] = {0.8, 0.8, 0.8, 0.8, 0.0, 0.0};
-    anet_draw_list both = {6, lx, ly, 1, la, lb, lc, 2, RF, lv, 1.0};
+    anet_draw_list both = {6, lx, ly, 1, la, lb, lc, 2, RF, lv, 1.0, NULL};
     img = draw(r, &both, W, H);
     float passive[3] = {0.12f, 0.35f, 0.85f};
     expect_px(img, 32, H - 1 - 24, passive, 1.0, TOL, "link over the triangles");
@@ -381,6 +381,39 @@ static void test_faces_show_the_colour_map(void **state)
 /* Without MSAA (samples = 1) the links' coverage anti-aliasing gives the
  * image MSAA gives, within 1/255 (docs/rendering.md): 60 links at random
  * angles and lengths, random widths from 0.5 to 4 pixels, with nodes. */
+/* Links coloured by a value per link: the colour map's colour of the value
+ * over [-r, r] at the link's centre, whatever the category. */
+static void test_links_by_value(void **state)
+{
+    (void)state;
+    const anet_colormap *cm = anet_colormap_lookup(NULL);
+    anet_render_desc d = scene_desc();
+    d.link_width = 5.0f;
+    anet_renderer *r = make(&d);
+    double val[3] = {2.0, -0.5, 0.25}; /* r = 2: the red end, light blue, near white */
+    anet_draw_list dl = scene();
+    dl.link_value = val;
+    dl.value_range = 2.0;
+    unsigned char *img = draw(r, &dl, W, H);
+    unsigned char e[3];
+    /* link 0 horizontal at y = 40.5 (row 7), links 1 and 2 vertical at x = 20.5, 44.5 */
+    anet_colormap_symmetric_u8(cm, 2.0, 2.0, e);
+    expect_rgb(img, 32, H - 1 - 40, e, 2, "link of value +r");
+    anet_colormap_symmetric_u8(cm, -0.5, 2.0, e);
+    expect_rgb(img, 20, H - 1 - 17, e, 2, "link of value -r/4");
+    anet_colormap_symmetric_u8(cm, 0.25, 2.0, e);
+    expect_rgb(img, 44, H - 1 - 17, e, 2, "link of value r/8");
+    free(img);
+    val[1] = INFINITY;
+    anet_error err;
+    anet_error_reset(&err);
+    img = malloc((size_t)W * H * 4);
+    assert_int_equal(anet_renderer_draw(r, &dl, img, &err), ANET_EINPUT);
+    assert_non_null(strstr(err.text, "link 1 has value inf"));
+    free(img);
+    anet_renderer_free(r);
+}
+
 static void test_single_sample_matches_msaa(void **state)
 {
     (void)state;
@@ -400,7 +433,7 @@ static void test_single_sample_matches_msaa(void **state)
         b[l] = 2 * l + 1;
         cat[l] = (unsigned char)(l % 3);
     }
-    anet_draw_list dl = {N, x, y, L, a, b, cat, 0, NULL, NULL, 0.0};
+    anet_draw_list dl = {N, x, y, L, a, b, cat, 0, NULL, NULL, 0.0, NULL};
     static const float widths[] = {0.5f, 1.0f, 2.0f, 3.3f, 4.0f};
     for (size_t k = 0; k < sizeof widths / sizeof *widths; k++) {
         unsigned char *img[2];
@@ -473,7 +506,7 @@ static void test_bad_input(void **state)
      * range that is not > 0, an unknown colour map */
     double vals[4] = {0.0, 0.0, 0.0, 0.0};
     static const int bad_f[] = {0, 1, 4};
-    anet_draw_list fl = {4, RX, RY, 0, NULL, NULL, NULL, 1, bad_f, vals, 1.0};
+    anet_draw_list fl = {4, RX, RY, 0, NULL, NULL, NULL, 1, bad_f, vals, 1.0, NULL};
     anet_error_reset(&err);
     assert_int_equal(anet_renderer_draw(r, &fl, img, &err), ANET_EINPUT);
     assert_non_null(strstr(err.text, "triangle 0 has corner 4"));
@@ -590,6 +623,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_renderers_in_sequence),
         cmocka_unit_test(test_same_list_same_pixels),
         cmocka_unit_test(test_faces_show_the_colour_map),
+        cmocka_unit_test(test_links_by_value),
         cmocka_unit_test(test_single_sample_matches_msaa),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_bad_gallium_driver_is_an_error),

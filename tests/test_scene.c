@@ -117,6 +117,11 @@ static void check_picture_defaults(const anet_scene_picture *p, const char *over
     assert_string_equal(p->overlay, overlay);
     assert_string_equal(p->font, ANET_TEXT_DEFAULT_FONT);
     assert_int_equal(p->font_size, 20);
+    assert_string_equal(p->passive_color, "#1f59d9");
+    assert_string_equal(p->on_color, "#d91a1a");
+    assert_string_equal(p->off_color, "#f2a6a6");
+    assert_string_equal(p->node_color, "#404040");
+    assert_string_equal(p->background, "#ffffff");
 }
 
 static void check_movie_defaults(const anet_scene_movie *mv)
@@ -202,11 +207,13 @@ static void test_default_scene(void **state)
     assert_int_equal(s->outputs.movie.fps, 30);
     assert_int_equal(s->outputs.movie.pic.width, 1280);
     assert_int_equal(s->outputs.movie.pic.height, 720);
-    /* and maps the stress of the final shape */
-    assert_int_equal(s->n_heatmaps, 1);
+    /* and maps the stress of the final shape, on the lattice and on the sheet */
+    assert_int_equal(s->n_heatmaps, 2);
     assert_string_equal(s->heatmaps[0].file, "stress.png");
     check_heatmap_defaults(&s->heatmaps[0]);
     assert_true(s->heatmaps[0].line > 0);
+    assert_string_equal(s->heatmaps[1].file, "stress_network.png");
+    assert_int_equal(s->heatmaps[1].layout, ANET_LAYOUT_NETWORK);
     anet_scene_free(s);
     anet_scene_free(NULL);
 }
@@ -712,6 +719,10 @@ static void test_error_movie(void **state)
                  NULL);
     expect_error("outputs = { movie = { overlay = \"Rg = {rg\"; }; };\n",
                  "outputs.movie.overlay: unknown placeholder '{rg' at character 6", NULL);
+    expect_error("outputs = { movie = { passive_color = \"blue\"; }; };\n",
+                 "outputs.movie.passive_color: 'blue' is not a colour: write \"#rrggbb\"", NULL);
+    expect_error("outputs = { movie = { background = \"#12345g\"; }; };\n",
+                 "outputs.movie.background: '#12345g' is not a colour", NULL);
     expect_error("outputs = { movie = { font_size = 2; }; };\n",
                  "outputs.movie.font_size: 2 is out of range: must be in [4, 200]", NULL);
     expect_error("outputs = { movie = { view = \"shet\"; }; };\n",
@@ -936,7 +947,7 @@ static void test_set_heatmaps(void **state)
                           "outputs.heatmap.[0].title=false", "outputs.heatmap.[0].scale=3",
                           "outputs.heatmap.[0].at=100",      "outputs.heatmap.[0].layout=lattice"};
     anet_scene *s = load_ok(NULL, keys, 6);
-    assert_int_equal(s->n_heatmaps, 1);
+    assert_int_equal(s->n_heatmaps, 2);
     const anet_scene_heatmap *hm = &s->heatmaps[0];
     assert_string_equal(hm->file, "stress.png");
     assert_true(hm->pic.range == 2.5);
@@ -1002,12 +1013,13 @@ static void test_set_heatmaps(void **state)
                      "did you mean 'network'?", NULL);
     expect_set_error(NULL, "outputs.heatmap.[0].scale=0",
                      "outputs.heatmap.[0].scale: 0 is out of range: must be in [1, 64]", NULL);
+    expect_set_error(
+        NULL, "outputs.heatmap.[3].scale=4",
+        "outputs.heatmap.[3]: index out of range: outputs.heatmap has 2 heat maps (use "
+        "[2] to append one)",
+        NULL);
     expect_set_error(NULL, "outputs.heatmap.[2].scale=4",
-                     "outputs.heatmap.[2]: index out of range: outputs.heatmap has 1 heat map (use "
-                     "[1] to append one)",
-                     NULL);
-    expect_set_error(NULL, "outputs.heatmap.[1].scale=4",
-                     "--set 'outputs.heatmap.[1].scale=4': outputs.heatmap.[1]: missing key "
+                     "--set 'outputs.heatmap.[2].scale=4': outputs.heatmap.[2]: missing key "
                      "'file'",
                      NULL);
     /* a clash made by a --set names the --set and both images */
@@ -1025,8 +1037,8 @@ static void test_set_heatmaps(void **state)
                      "--set 'outputs.movie.file=stress.png': outputs.movie.file: \"stress.png\" is "
                      "also the file of outputs.heatmap.[0]: the movie needs a file of its own",
                      NULL);
-    expect_set_error(NULL, "outputs.heatmap.[1]={ file = \"stress.png\"; }",
-                     "outputs.heatmap.[1].file: \"stress.png\" is also the file of "
+    expect_set_error(NULL, "outputs.heatmap.[2]={ file = \"stress.png\"; }",
+                     "outputs.heatmap.[2].file: \"stress.png\" is also the file of "
                      "outputs.heatmap.[0]",
                      NULL);
 }
@@ -1368,6 +1380,11 @@ static void same_picture(const anet_scene_picture *x, const anet_scene_picture *
     assert_string_equal(x->overlay, y->overlay);
     assert_string_equal(x->font, y->font);
     assert_int_equal(x->font_size, y->font_size);
+    assert_string_equal(x->passive_color, y->passive_color);
+    assert_string_equal(x->on_color, y->on_color);
+    assert_string_equal(x->off_color, y->off_color);
+    assert_string_equal(x->node_color, y->node_color);
+    assert_string_equal(x->background, y->background);
 }
 
 static void assert_scene_equal(const anet_scene *a, const anet_scene *b)
@@ -1562,6 +1579,11 @@ static void test_write_round_trip(void **state)
                                      "        overlay = \"t = {t}   f = {f}   Rg = {rg}\";\n"
                                      "        font = \"" ANET_TEXT_DEFAULT_FONT "\";\n"
                                      "        font_size = 20;\n"
+                                     "        passive_color = \"#1f59d9\";\n"
+                                     "        on_color = \"#d91a1a\";\n"
+                                     "        off_color = \"#f2a6a6\";\n"
+                                     "        node_color = \"#404040\";\n"
+                                     "        background = \"#ffffff\";\n"
                                      "    };\n"));
     free(text_out);
     anet_scene_free(a);

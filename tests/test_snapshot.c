@@ -14,6 +14,7 @@
 #include <libswscale/swscale.h>
 
 #include "io/png.h"
+#include "render/colormap.h"
 #include "run/run.h"
 
 static char root[256];
@@ -570,6 +571,71 @@ static void missing_font(void **state)
     free_sim(sim);
 }
 
+/* The scene's colours: a black background and green passive links. */
+static void custom_colours(void **state)
+{
+    (void)state;
+    const char *sets[] = {"network.rows=6", "network.cols=6", "activity.phi=0.0",
+                          "protocol=({time=0.01;})",
+                          "outputs.snapshot=({file=\"c.png\"; width=120; height=90;"
+                          " background=\"#000000\"; passive_color=\"#00ff00\";})"};
+    anet_sim *sim = make_sim(sets, 5);
+    char dir[512];
+    run_ok(sim, "colours", dir, sizeof dir);
+    anet_png_image img = {0};
+    read_png(dir, "c.png", &img);
+    const unsigned char *p = img.rgba;
+    assert_true(p[0] == 0 && p[1] == 0 && p[2] == 0 && p[3] == 255);
+    int green = 0, other = 0;
+    for (int i = 0; i < img.width * img.height; i++) {
+        const unsigned char *q = img.rgba + 4 * i;
+        green += q[1] == 255 && q[0] == 0 && q[2] == 0;
+        other += q[0] != 0 || q[2] != 0; /* only black, green and their blends */
+    }
+    print_message("custom colours: %d pure green pixels, %d others\n", green, other);
+    assert_true(green > 100);
+    assert_int_equal(other, 0);
+    anet_png_image_free(&img);
+    free_sim(sim);
+}
+
+/* A movie's stress colours keep one scale: "auto" is the largest |f| of the
+ * protocol times 1 b, not the frame's data. The stretched sheet's interior
+ * (sigma_mean = 3 e (1 + e) = 0.33) at f = 1 shows the map's colour of 0.33
+ * over [-1, 1], and with range = 0.33 the red end; decoded back within the
+ * 4:2:0 conversion's tolerance (a uniform area). */
+static void movie_stress_range(void **state)
+{
+    (void)state;
+    const double e = 0.1, sigma = 3 * e * (1 + e);
+    const anet_colormap *cm = anet_colormap_lookup(NULL);
+    for (int k = 0; k < 2; k++) {
+        char movie[256];
+        snprintf(movie, sizeof movie,
+                 "outputs.movie={file=\"s.mp4\"; every=1.0; width=160; height=120; "
+                 "color=\"stress\"; colorbar=false; overlay=\"\"; range=%s;}",
+                 k == 0 ? "\"auto\"" : "0.33");
+        const char *sets[] = {"network.rows=9",     "network.cols=10",         "activity.phi=0.0",
+                              "activity.force=1.0", "protocol=({time=0.01;})", movie};
+        anet_sim *sim = stretched(sets, 6, e);
+        char dir[512], path[700];
+        run_ok(sim, k == 0 ? "mrange0" : "mrange1", dir, sizeof dir);
+        snprintf(path, sizeof path, "%s/s.mp4", dir);
+        decoded d;
+        assert_int_equal(decode(path, &d), 0);
+        assert_int_equal(d.frames, 1);
+        unsigned char want[3];
+        anet_colormap_symmetric_u8(cm, sigma, k == 0 ? 1.0 : 0.33, want);
+        const unsigned char *c = d.first + 4 * (60 * 160 + 80);
+        print_message("range %s: centre (%d, %d, %d), map (%d, %d, %d)\n", k ? "0.33" : "auto",
+                      c[0], c[1], c[2], want[0], want[1], want[2]);
+        for (int ch = 0; ch < 3; ch++)
+            assert_true(abs(c[ch] - want[ch]) <= 6);
+        free(d.first);
+        free_sim(sim);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -580,6 +646,8 @@ int main(void)
         cmocka_unit_test(stress_snapshots_and_overlay),
         cmocka_unit_test(camera_views),
         cmocka_unit_test(missing_font),
+        cmocka_unit_test(custom_colours),
+        cmocka_unit_test(movie_stress_range),
         cmocka_unit_test(heatmap_written),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -5,12 +5,12 @@
  *   anet bench --movie
  *       filming the default scene (Mov1, 50 x 50 active core): 300 frames of
  *       the movie's 1280 x 720 at its settings (crf 20, veryfast, encoder
- *       threads 0), wall clock, best of 3: render_fps (anet_renderer_draw
- *       alone), encode_fps (anet_movie_frame on the pre-rendered frames,
- *       open to close), movie_fps (the pipeline: 10 steps of the simulation,
- *       draw, anet_movie_frame, per frame) and pipeline_over_encoder (time
- *       of the pipeline over time of the encoder alone). Holds the 300
- *       frames in memory (1.1 GB); writes its movies under /tmp and removes
+ *       threads 0), wall clock, best of 3: render_fps (a frame drawn as
+ *       the movie draws it: anet_renderer_draw at the movie's samples, "auto"
+ *       = 1 for links, and the overlay text), encode_fps (anet_movie_frame on the pre-rendered
+ * frames, open to close), movie_fps (the pipeline: 10 steps of the simulation, draw,
+ * anet_movie_frame, per frame) and pipeline_over_encoder (time of the pipeline over time of the
+ * encoder alone). Holds the 300 frames in memory (1.1 GB); writes its movies under /tmp and removes
  *       them. Takes no other option.
  */
 #include <stdio.h>
@@ -23,6 +23,8 @@
 #include "cli/cli.h"
 #include "io/movie.h"
 #include "render/render.h"
+#include "render/text.h"
+#include "run/images.h"
 #include "sim/sim.h"
 
 #define REPS 5
@@ -76,6 +78,7 @@ typedef struct {
     unsigned char **frames;
     unsigned char *rgba;
     anet_renderer *r;
+    anet_text *font; /* the movie's overlay, drawn on every frame as the movie does */
     int width, height;
     anet_movie_desc md;
     int samples;
@@ -96,6 +99,7 @@ static void movie_bench_free(movie_bench *mb)
     free(mb->y);
     free(mb->rgba);
     anet_renderer_free(mb->r);
+    anet_text_free(mb->font);
     anet_cli_release(mb->scene, mb->sim);
 }
 
@@ -120,7 +124,13 @@ static int movie_draw(movie_bench *mb, const double *x, const double *y, const u
     dl.a = mb->a;
     dl.b = mb->b;
     dl.category = cat;
-    return anet_renderer_draw(mb->r, &dl, rgba, err);
+    int rc = anet_renderer_draw(mb->r, &dl, rgba, err);
+    const anet_scene_picture *pic = &mb->scene->outputs.movie.pic;
+    anet_overlay_values v = {mb->sim->step * mb->sim->dt, mb->scene->activity.force, 12.345,
+                             mb->sim->step, 0};
+    if (rc == ANET_OK && mb->font != NULL)
+        rc = anet_images_overlay(mb->font, pic->overlay, &v, rgba, mb->width, mb->height, err);
+    return rc;
 }
 
 /* The scene, its sim warmed up, the draw list's links (kept bonds, as
@@ -191,6 +201,9 @@ static int movie_bench_setup(movie_bench *mb, anet_error *err)
     rd.view[2] = y0 - pad;
     rd.view[3] = y1 + pad;
     if ((mb->r = anet_renderer_alloc(&rd, err)) == NULL)
+        return err->status;
+    if (on && mv->pic.overlay[0] != '\0' &&
+        (mb->font = anet_text_alloc(mv->pic.font, mv->pic.font_size, err)) == NULL)
         return err->status;
 
     /* the frames' states: MOVIE_STRIDE steps apart after the warm-up */

@@ -8,11 +8,13 @@
  * uploaded as floats relative to (cx, cy), subtracted in double, so a view
  * far from the origin keeps full float precision.
  *
- * Pipeline: clear a multisampled RGBA8 renderbuffer to the background, blend
- * in the link quads and then the node quads (coverage from the fragment
- * shaders, see shaders/links.frag), resolve into a single-sample FBO with
- * glBlitFramebuffer, read back with glReadPixels and flip the rows so row 0
- * is the top of the image.
+ * Pipeline: clear a multisampled RGBA8 renderbuffer to the background; draw
+ * the shaded triangles (opaque, colour map from a texture, see
+ * shaders/faces.frag) if any; blend in the link quads and then the node
+ * quads (coverage from the fragment shaders, see shaders/links.frag);
+ * resolve into a single-sample FBO with glBlitFramebuffer (with one sample
+ * the drawing buffer is read directly); read back with glReadPixels and flip
+ * the rows so row 0 is the top of the image.
  */
 #include "render/render.h"
 
@@ -66,10 +68,12 @@ struct anet_renderer {
 
 void anet_render_default_colors(anet_render_desc *desc)
 {
-    static const float passive[3] = {0.12f, 0.35f, 0.85f};
-    static const float on[3] = {0.85f, 0.10f, 0.10f};
-    static const float off[3] = {0.95f, 0.65f, 0.65f};
-    static const float node[3] = {0.25f, 0.25f, 0.25f};
+    /* 8-bit sRGB, as the scenes write them: #1f59d9, #d91a1a, #f2a6a6,
+     * #404040, #ffffff */
+    static const float passive[3] = {31 / 255.0f, 89 / 255.0f, 217 / 255.0f};
+    static const float on[3] = {217 / 255.0f, 26 / 255.0f, 26 / 255.0f};
+    static const float off[3] = {242 / 255.0f, 166 / 255.0f, 166 / 255.0f};
+    static const float node[3] = {64 / 255.0f, 64 / 255.0f, 64 / 255.0f};
     static const float background[3] = {1.0f, 1.0f, 1.0f};
     memcpy(desc->passive, passive, sizeof passive);
     memcpy(desc->active_on, on, sizeof on);
@@ -477,7 +481,8 @@ anet_renderer *anet_renderer_alloc(const anet_render_desc *desc, anet_error *err
         goto fail;
     if (make_target(r, &r->fbo_ms, &r->rb_ms, r->samples, err) != ANET_OK)
         goto fail;
-    if (make_target(r, &r->fbo_res, &r->rb_res, 0, err) != ANET_OK)
+    /* one sample: the drawing buffer is read directly, no resolve */
+    if (r->samples > 0 && make_target(r, &r->fbo_res, &r->rb_res, 0, err) != ANET_OK)
         goto fail;
     return r;
 
@@ -512,6 +517,16 @@ static int check_draw_list(const anet_draw_list *dl, anet_error *err)
         if (dl->category[l] > ANET_LINK_ACTIVE_OFF)
             return anet_error_set(err, ANET_EINPUT, "render: link %d has category %d", l,
                                   (int)dl->category[l]);
+    }
+    if (dl->link_value != NULL) {
+        if (!(dl->value_range > 0.0 && isfinite(dl->value_range)))
+            return anet_error_set(err, ANET_EINPUT,
+                                  "render: value range %g: must be > 0 and finite",
+                                  dl->value_range);
+        for (int l = 0; l < dl->n_links; l++)
+            if (!isfinite(dl->link_value[l]))
+                return anet_error_set(err, ANET_EINPUT, "render: link %d has value %g", l,
+                                      dl->link_value[l]);
     }
     if (dl->n_faces < 0)
         return anet_error_set(err, ANET_EINPUT, "render: draw list with %d triangles", dl->n_faces);
@@ -659,7 +674,12 @@ int anet_renderer_draw(anet_renderer *r, const anet_draw_list *dl, unsigned char
         for (int l = 0; l < dl->n_links; l++) {
             float *f = r->inst + (size_t)l * LINK_FLOATS;
             int a = dl->a[l], b = dl->b[l];
+            float mapped[3];
             const float *c = colors[dl->category[l]];
+            if (dl->link_value != NULL) {
+                anet_colormap_symmetric(r->cmap, dl->link_value[l], dl->value_range, mapped);
+                c = mapped;
+            }
             f[0] = (float)(dl->x[a] - cx);
             f[1] = (float)(dl->y[a] - cy);
             f[2] = (float)(dl->x[b] - cx);
@@ -714,11 +734,13 @@ int anet_renderer_draw(anet_renderer *r, const anet_draw_list *dl, unsigned char
     if ((rc = check_gl(r, "drawing", err)) != ANET_OK)
         return rc;
 
-    gl->BindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo_ms);
-    gl->BindFramebuffer(GL_DRAW_FRAMEBUFFER, r->fbo_res);
-    gl->BlitFramebuffer(0, 0, r->width, r->height, 0, 0, r->width, r->height, GL_COLOR_BUFFER_BIT,
-                        GL_NEAREST);
-    gl->BindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo_res);
+    if (r->samples > 0) {
+        gl->BindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo_ms);
+        gl->BindFramebuffer(GL_DRAW_FRAMEBUFFER, r->fbo_res);
+        gl->BlitFramebuffer(0, 0, r->width, r->height, 0, 0, r->width, r->height,
+                            GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    gl->BindFramebuffer(GL_READ_FRAMEBUFFER, r->samples > 0 ? r->fbo_res : r->fbo_ms);
     gl->PixelStorei(GL_PACK_ALIGNMENT, 1);
     gl->ReadPixels(0, 0, r->width, r->height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
     gl->BindFramebuffer(GL_FRAMEBUFFER, 0);

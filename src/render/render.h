@@ -34,6 +34,10 @@ typedef struct {
     const int *faces;         /* 3 node indices per triangle */
     const double *node_value; /* per node (finite); needed when n_faces > 0 */
     double value_range;       /* r > 0: values span the map over [-r, r] */
+    /* optional: a value per link (finite); when given, each link has the
+     * colour map's colour of its value over [-value_range, value_range]
+     * instead of its category's colour */
+    const double *link_value;
 } anet_draw_list;
 
 typedef struct {

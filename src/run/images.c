@@ -334,8 +334,18 @@ static anet_renderer *picture_renderer(const anet_images *im, const picture *p,
     desc.samples = p->samples;
     desc.link_width = (float)p->pic->link_width;
     desc.node_radius = (float)p->pic->node_radius;
-    anet_render_default_colors(&desc);
-    view_box(p->pic, im->sim->lat, fr->x, fr->y, desc.view);
+    const anet_scene_picture *pic = p->pic;
+    const char *hex[5] = {pic->passive_color, pic->on_color, pic->off_color, pic->node_color,
+                          pic->background};
+    float *rgb[5] = {desc.passive, desc.active_on, desc.active_off, desc.node, desc.background};
+    anet_render_default_colors(&desc); /* the heat maps' pictures have no colour keys */
+    for (int k = 0; k < 5; k++)
+        if (hex[k][0] == '#')
+            for (int c = 0; c < 3; c++) {
+                char byte[3] = {hex[k][1 + 2 * c], hex[k][2 + 2 * c], '\0'};
+                rgb[k][c] = (float)strtol(byte, NULL, 16) / 255.0f;
+            }
+    view_box(pic, im->sim->lat, fr->x, fr->y, desc.view);
     anet_error e;
     anet_error_reset(&e);
     anet_renderer *r = anet_renderer_alloc(&desc, &e);
@@ -393,15 +403,20 @@ static int draw(anet_images *im, anet_renderer *r, const picture *p, double rang
         if (rc != ANET_OK)
             return rc;
     }
-    if (pic->overlay[0] != '\0') {
-        static const unsigned char ink[3] = {34, 34, 34};
-        anet_overlay_values v = {fr->t, fr->segment->force, fr->rg, fr->step, fr->n_on};
-        char text[4 * ANET_OVERLAY_MAX];
-        anet_overlay_format(pic->overlay, &v, text, sizeof text);
-        rc = anet_text_draw(p->font, im->rgba, w, h, stride, 16, 12, ANET_TEXT_TOP_LEFT, ink, text,
-                            NULL, err);
-    }
-    return rc;
+    anet_overlay_values v = {fr->t, fr->segment->force, fr->rg, fr->step, fr->n_on};
+    return anet_images_overlay(p->font, pic->overlay, &v, im->rgba, w, h, err);
+}
+
+int anet_images_overlay(anet_text *font, const char *tmpl, const anet_overlay_values *v,
+                        unsigned char *rgba, int w, int h, anet_error *err)
+{
+    static const unsigned char ink[3] = {34, 34, 34};
+    if (tmpl[0] == '\0')
+        return ANET_OK;
+    char text[4 * ANET_OVERLAY_MAX];
+    anet_overlay_format(tmpl, v, text, sizeof text);
+    return anet_text_draw(font, rgba, w, h, 4 * w, 16, 12, ANET_TEXT_TOP_LEFT, ink, text, NULL,
+                          err);
 }
 
 /* The stress range of a still image: the scene's, else from the data. */

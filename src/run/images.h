@@ -11,6 +11,7 @@
 #define ANET_IMAGES_H
 
 #include "core/error.h"
+#include "render/text.h"
 #include "scene/scene.h"
 #include "sim/sim.h"
 
@@ -24,6 +25,13 @@ anet_images *anet_images_alloc(const anet_scene *scene, const anet_sim *sim, con
 /* Number of frames the scene's movie gets on sim's protocol (0 without a
  * movie): t = from + k every for every such t <= to and <= the end. */
 int64_t anet_images_movie_frames(const anet_scene *scene, const anet_sim *sim);
+
+/* Writes the overlay template tmpl (scene/overlay.h) with v's values into
+ * the w x h RGBA8 image (top row first) in font: dark grey, the text box's
+ * top-left corner 16 pixels from the left and 12 from the top, as every
+ * snapshot and movie frame carries it. "" draws nothing. */
+int anet_images_overlay(anet_text *font, const char *tmpl, const anet_overlay_values *v,
+                        unsigned char *rgba, int w, int h, anet_error *err);
 
 /* 1 with a note in buf (size n) when the scene's movie has an odd width or
  * height, which the encoder rounds down to even (H.264 in yuv420p); else 0. */

@@ -108,6 +108,19 @@ static int overlay_check(const char *v, char *why, size_t n)
     return anet_overlay_check(v, NULL, why, n);
 }
 
+static int color_check(const char *v, char *why, size_t n)
+{
+    int ok = strlen(v) == 7 && v[0] == '#';
+    for (int i = 1; ok && i < 7; i++)
+        ok = isxdigit((unsigned char)v[i]) != 0;
+    if (!ok)
+        snprintf(why, n,
+                 "'%.40s' is not a colour: write \"#rrggbb\" (hexadecimal 8-bit sRGB, "
+                 "e.g. \"#1f59d9\")",
+                 v);
+    return ok ? 0 : -1;
+}
+
 static const char *const pattern_names[] = {"uniform", "core", "periphery", "patches", NULL};
 static const char *const switching_names[] = {"telegraph", "mean-field", "frozen", NULL};
 static const char *const color_names[] = {"links", "stress", "both", NULL};
@@ -170,6 +183,27 @@ static const char *const preset_names[] = {"ultrafast", "superfast", "veryfast",
     .allowed = "text with {t}, {f}, {rg}, {step}, {n_on}",                                         \
     .meaning = "a line of text at the top left, placeholders replaced by the frame's time, "       \
                "force, Rg, step and ON links (Text overlay below); \"\" for none"
+#define IMAGE_COLOR_KEY(d, what)                                                                   \
+    .kind = K_STRING, .sdef = (d), .check = color_check, .allowed = "`\"#rrggbb\"`",               \
+    .meaning = "colour of " what " (8-bit sRGB, hexadecimal)"
+/* The five colour keys of an image with path prefix P, fields through F. */
+#define IMAGE_COLOR_KEYS(P, F)                                                                     \
+    {.path = P ".passive_color",                                                                   \
+     F(pic.passive_color),                                                                         \
+     IMAGE_COLOR_KEY("#1f59d9", "the passive links")},                                             \
+        {.path = P ".on_color",                                                                    \
+         F(pic.on_color),                                                                          \
+         IMAGE_COLOR_KEY("#d91a1a", "the active links while ON")},                                 \
+        {.path = P ".off_color",                                                                   \
+         F(pic.off_color),                                                                         \
+         IMAGE_COLOR_KEY("#f2a6a6", "the active links while OFF")},                                \
+        {.path = P ".node_color",                                                                  \
+         F(pic.node_color),                                                                        \
+         IMAGE_COLOR_KEY("#404040", "the node discs")},                                            \
+    {                                                                                              \
+        .path = P ".background", F(pic.background), IMAGE_COLOR_KEY("#ffffff", "the background")   \
+    }
+#define MV(m) SC(outputs.movie.m)
 #define IMAGE_FONT                                                                                 \
     .kind = K_STRING, .sdef = ANET_TEXT_DEFAULT_FONT,                                              \
     .meaning = "font file (TrueType or OpenType) of the image's text"
@@ -509,6 +543,7 @@ static const key schema[] = {
     {.path = "outputs.snapshot.[].overlay", SN(pic.overlay), IMAGE_OVERLAY("")},
     {.path = "outputs.snapshot.[].font", SN(pic.font), IMAGE_FONT},
     {.path = "outputs.snapshot.[].font_size", SN(pic.font_size), IMAGE_FONT_SIZE(20)},
+    IMAGE_COLOR_KEYS("outputs.snapshot.[]", SN),
 
     {.path = "outputs.movie",
      .kind = K_OUTPUT,
@@ -594,6 +629,7 @@ static const key schema[] = {
      IMAGE_OVERLAY("t = {t}   f = {f}   Rg = {rg}")},
     {.path = "outputs.movie.font", SC(outputs.movie.pic.font), IMAGE_FONT},
     {.path = "outputs.movie.font_size", SC(outputs.movie.pic.font_size), IMAGE_FONT_SIZE(20)},
+    IMAGE_COLOR_KEYS("outputs.movie", MV),
 
     {.path = "outputs.heatmap",
      .kind = K_LIST,
@@ -2494,7 +2530,8 @@ static const char default_text[] =
     "    movie = { file = \"Mov1.mp4\"; every = 5.0; fps = 30; width = 1280; height = 720; };\n"
     "    snapshot = ( { file = \"final.png\"; at = \"end\"; } );\n"
     "    # the per-node stress of the final shape, one 8 x 8 pixel cell per node\n"
-    "    heatmap = ( { file = \"stress.png\"; at = \"end\"; } );\n"
+    "    heatmap = ( { file = \"stress.png\"; at = \"end\"; },\n"
+    "                { file = \"stress_network.png\"; at = \"end\"; layout = \"network\"; } );\n"
     "};\n";
 
 const char *anet_scene_default_text(void)

@@ -113,7 +113,10 @@ typedef struct {
     int colorbar;       /* boolean: a colour bar when the colours show stress */
     char overlay[ANET_OVERLAY_MAX]; /* text template (scene/overlay.h); "": none */
     char font[ANET_PATH_MAX];       /* font file of every text */
-    int font_size;                  /* pixels per em, in [4, 200] */
+    /* colours, "#rrggbb" (8-bit sRGB): passive links, active ON, active OFF,
+       nodes, background */
+    char passive_color[8], on_color[8], off_color[8], node_color[8], background[8];
+    int font_size; /* pixels per em, in [4, 200] */
 } anet_scene_picture;
 
 typedef enum {
