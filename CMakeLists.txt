@@ -28,6 +28,8 @@ find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Freetype REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# EGL (libglvnd's libEGL, Debian libegl-dev) for the surfaceless backend.
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 
 # GLSL shaders embedded into the binary (cmake/embed_shaders.cmake), so
@@ -64,11 +66,14 @@ add_library(anet_core STATIC
   src/io/movie.c
   src/render/glctx.c
   src/render/glctx_osmesa.c
+  src/render/glctx_egl.c
   src/render/gl.c
   src/render/render.c
   src/render/colormap.c
   src/render/text.c
   src/render/raster.c
+  src/compare/compare.c
+  src/compare/golden.c
   ${CMAKE_CURRENT_BINARY_DIR}/anet_shaders.c
   src/run/run.c
   src/run/images.c
@@ -77,7 +82,7 @@ target_include_directories(anet_core PUBLIC src)
 target_compile_definitions(anet_core PUBLIC _POSIX_C_SOURCE=200809L
   ANET_VERSION="${PROJECT_VERSION}")
 target_link_libraries(anet_core PUBLIC GSL::gsl PkgConfig::LIBCONFIG PNG::PNG m)
-target_link_libraries(anet_core PRIVATE PkgConfig::OSMESA PkgConfig::LIBAV Freetype::Freetype
+target_link_libraries(anet_core PRIVATE PkgConfig::OSMESA PkgConfig::EGL PkgConfig::LIBAV Freetype::Freetype
                                         Threads::Threads)
 
 add_executable(anet
@@ -85,6 +90,7 @@ add_executable(anet
   src/cli/cmd_run.c
   src/cli/cmd_info.c
   src/cli/cmd_bench.c
+  src/cli/cmd_compare.c
   src/cli/common.c
   src/cli/progress.c
 )

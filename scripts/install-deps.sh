@@ -2,8 +2,12 @@
 # Installs, from Debian's packages, what anet needs to build and test.
 # Idempotent: installs only what is missing; safe to run again.
 set -eu
+# libegl-dev, libegl-mesa0, libgl1-mesa-dri: the EGL (surfaceless) GL backend
+# and the llvmpipe driver it loads; chromium: the HTML report's test.
 pkgs="build-essential cmake pkg-config libgsl-dev libconfig-dev libcmocka-dev libpng-dev libosmesa6-dev
-      libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libfreetype-dev fonts-dejavu-core"
+      libegl-dev libegl-mesa0 libgl1-mesa-dri
+      libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libfreetype-dev fonts-dejavu-core
+      chromium"
 missing=""
 for p in $pkgs; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||

@@ -1,5 +1,6 @@
 /* Tests of the off-screen renderer (src/render): a tiny known scene drawn
- * headless through OSMesa, checked pixel by pixel.
+ * headless through OSMesa, checked pixel by pixel; and the EGL backend,
+ * checked against OSMesa.
  *
  * The main scene is a 64 x 48 image of the world rectangle [0, 64] x [0, 48],
  * one pixel per world unit, so pixel (column i, row j from the top) has its
@@ -252,10 +253,11 @@ static void test_aspect_ratio_kept(void **state)
     anet_renderer_free(r);
 }
 
-static void test_renderers_in_sequence(void **state)
+/* Renderers of one backend made and freed in sequence and side by side. */
+static void renderers_in_sequence(const char *backend)
 {
-    (void)state;
     anet_render_desc d = scene_desc();
+    d.backend = backend;
     anet_draw_list dl = scene();
 
     anet_renderer *r1 = make(&d);
@@ -265,6 +267,7 @@ static void test_renderers_in_sequence(void **state)
     /* Another size in between, so a new context is not handed the old
      * buffer by chance. */
     anet_render_desc small = scene_desc();
+    small.backend = backend;
     small.width = 20;
     small.height = 10;
     anet_renderer *rs = make(&small);
@@ -290,6 +293,12 @@ static void test_renderers_in_sequence(void **state)
     free(img3);
     free(img4);
     free(img5);
+}
+
+static void test_renderers_in_sequence(void **state)
+{
+    (void)state;
+    renderers_in_sequence("osmesa");
 }
 
 static void test_same_list_same_pixels(void **state)
@@ -476,6 +485,7 @@ static void test_bad_input(void **state)
     assert_null(anet_renderer_alloc(&d, &err));
     assert_int_equal(err.status, ANET_EINPUT);
     assert_non_null(strstr(err.text, "osmesa"));
+    assert_non_null(strstr(err.text, "egl"));
 
     d = scene_desc();
     d.view[1] = d.view[0]; /* empty x range */
@@ -533,24 +543,32 @@ static void test_bad_input(void **state)
 
 /* Run by itself (test_render --no-context): Mesa then offers no 3.3 core
  * context, and both the backend and the renderer must say so. */
-static void test_no_context_is_an_error(void **state)
+/* Backend `name` makes no context, its error names it (`what`, e.g.
+ * "no GL context (OSMesa)"); returns the backend. */
+static const anet_gl_backend *expect_no_context(const char *name, const char *what)
 {
-    (void)state;
-    const anet_gl_backend *b = anet_gl_backend_lookup("osmesa");
+    const anet_gl_backend *b = anet_gl_backend_lookup(name);
     assert_non_null(b);
-    assert_ptr_equal(anet_gl_backend_lookup(NULL), b);
-    assert_null(anet_gl_backend_lookup("egl-none"));
     anet_error err;
     anet_error_reset(&err);
     assert_null(b->create(W, H, &err));
     assert_int_equal(err.status, ANET_EIO);
-    assert_non_null(strstr(err.text, "no GL context (OSMesa)"));
+    print_message("%s, no context: %s\n", name, err.text);
+    assert_non_null(strstr(err.text, what));
+    return b;
+}
 
+static void test_no_context_is_an_error(void **state)
+{
+    (void)state;
+    const anet_gl_backend *b = expect_no_context("osmesa", "no GL context (OSMesa)");
+    assert_ptr_equal(anet_gl_backend_lookup(NULL), b);
+    assert_null(anet_gl_backend_lookup("egl-none"));
     anet_render_desc d = scene_desc();
+    anet_error err;
     anet_error_reset(&err);
     assert_null(anet_renderer_alloc(&d, &err));
     assert_int_equal(err.status, ANET_EIO);
-    print_message("no context: %s\n", err.text);
     assert_non_null(strstr(err.text, "no GL context (OSMesa)"));
 }
 
@@ -606,13 +624,252 @@ static void test_info_and_default_view(void **state)
     anet_renderer_free(r);
 }
 
+/* ---- the EGL backend ----------------------------------------------------- */
+
+/* Test hook in glctx_egl.c: the GL major version the EGL backend asks for
+ * (0: the normal 3), to make context creation fail on purpose. */
+extern int anet_glctx_egl_test_major;
+
+static unsigned char *draw_on(const char *backend, anet_render_desc d, const anet_draw_list *dl)
+{
+    d.backend = backend;
+    anet_renderer *r = make(&d);
+    unsigned char *img = draw(r, dl, d.width, d.height);
+    anet_renderer_free(r);
+    return img;
+}
+
+/* The largest channel difference of two images of n bytes; *ndiff gets the
+ * number of bytes that differ. */
+static int image_diff(const unsigned char *a, const unsigned char *b, size_t n, size_t *ndiff)
+{
+    int worst = 0;
+    *ndiff = 0;
+    for (size_t i = 0; i < n; i++) {
+        int dv = abs(a[i] - b[i]);
+        if (dv > 0)
+            (*ndiff)++;
+        if (dv > worst)
+            worst = dv;
+    }
+    return worst;
+}
+
+/* Both backends run llvmpipe, so the same draw list should give the same
+ * pixels; 1/255 is allowed for a rounding difference between the two
+ * builds of the driver. */
+#define EGL_TOL 1
+
+static void expect_backends_agree(const char *what, anet_render_desc d, const anet_draw_list *dl)
+{
+    unsigned char *a = draw_on("osmesa", d, dl);
+    unsigned char *b = draw_on("egl", d, dl);
+    size_t n = (size_t)d.width * d.height * 4, ndiff;
+    int worst = image_diff(a, b, n, &ndiff);
+    print_message("osmesa vs egl, %s: max difference %d/255, %zu of %zu bytes differ\n", what,
+                  worst, ndiff, n);
+    if (worst > EGL_TOL)
+        fail_msg("%s: osmesa and egl differ by %d/255 in %zu bytes", what, worst, ndiff);
+    free(a);
+    free(b);
+}
+
+static void test_egl_matches_osmesa(void **state)
+{
+    (void)state;
+    /* the small scene, with nodes, with and without MSAA */
+    anet_render_desc d = scene_desc();
+    d.node_radius = 2.5f;
+    anet_draw_list dl = scene();
+    expect_backends_agree("scene, 4 samples", d, &dl);
+    d.samples = 1;
+    expect_backends_agree("scene, 1 sample", d, &dl);
+
+    /* shaded triangles (a linear field) under a link */
+    static const double fv[] = {-1.0, 1.0, 1.0, -1.0};
+    static const int fa[] = {0}, fb[] = {2};
+    static const unsigned char fc[] = {ANET_LINK_PASSIVE};
+    anet_draw_list fl = {4, RX, RY, 1, fa, fb, fc, 2, RF, fv, 1.0, NULL};
+    d = scene_desc();
+    expect_backends_agree("triangles", d, &fl);
+
+    /* many links at random angles and lengths, with nodes, on a larger
+     * image */
+    enum { N = 800, L = 1500, BW = 320, BH = 240 };
+    static double x[N], y[N];
+    static int a[L], b[L];
+    static unsigned char cat[L];
+    uint64_t s = 987654321;
+    for (int i = 0; i < N; i++) {
+        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+        x[i] = BW * (double)(s >> 11) / 9007199254740992.0;
+        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+        y[i] = BH * (double)(s >> 11) / 9007199254740992.0;
+    }
+    for (int l = 0; l < L; l++) {
+        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+        a[l] = (int)((s >> 33) % N);
+        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+        b[l] = (int)((s >> 33) % N);
+        cat[l] = (unsigned char)(l % 3);
+    }
+    anet_draw_list big = {N, x, y, L, a, b, cat, 0, NULL, NULL, 0.0, NULL};
+    d = scene_desc();
+    d.width = BW;
+    d.height = BH;
+    d.view[1] = BW;
+    d.view[3] = BH;
+    d.link_width = 1.5f;
+    d.node_radius = 2.0f;
+    expect_backends_agree("1500 random links, 800 nodes, 4 samples", d, &big);
+    d.samples = 1;
+    expect_backends_agree("1500 random links, 800 nodes, 1 sample", d, &big);
+}
+
+static void test_egl_info_names_llvmpipe(void **state)
+{
+    (void)state;
+    anet_render_desc d = scene_desc();
+    d.backend = "egl";
+    anet_renderer *r = make(&d);
+    const char *info = anet_renderer_info(r);
+    print_message("egl renderer: %s\n", info);
+    assert_non_null(strstr(info, "llvmpipe"));
+    assert_non_null(strstr(info, "Core Profile"));
+    anet_renderer_free(r);
+}
+
+static void test_egl_renderers_in_sequence(void **state)
+{
+    (void)state;
+    renderers_in_sequence("egl");
+    /* and again, now that the display was terminated with the last context */
+    renderers_in_sequence("egl");
+}
+
+/* An OSMesa and an EGL renderer alive at once, drawn alternately: each draw
+ * makes its own context current, whichever library made the last one. They
+ * draw different images (nodes or none, two sizes), so a draw that went to
+ * the other one's context would show. */
+static void test_egl_beside_osmesa(void **state)
+{
+    (void)state;
+    anet_draw_list dl = scene();
+    anet_render_desc dosm = scene_desc();
+    anet_render_desc degl = scene_desc();
+    degl.node_radius = 2.5f;
+    degl.width = 2 * W;
+    degl.height = 2 * H;
+    const size_t no = (size_t)W * H * 4, ne = no * 4;
+    unsigned char *ref_osm = draw_on("osmesa", dosm, &dl);
+    unsigned char *ref_egl = draw_on("egl", degl, &dl);
+
+    for (int order = 0; order < 2; order++) {
+        dosm.backend = "osmesa";
+        degl.backend = "egl";
+        anet_renderer *ro = make(&dosm);
+        anet_renderer *re = make(&degl);
+        for (int k = 0; k < 3; k++) {
+            unsigned char *io = draw(ro, &dl, W, H);
+            unsigned char *ie = draw(re, &dl, 2 * W, 2 * H);
+            assert_memory_equal(io, ref_osm, no);
+            assert_memory_equal(ie, ref_egl, ne);
+            free(io);
+            free(ie);
+        }
+        /* the other one freed first, then the survivor draws alone */
+        if (order == 0) {
+            anet_renderer_free(ro);
+            unsigned char *ie = draw(re, &dl, 2 * W, 2 * H);
+            assert_memory_equal(ie, ref_egl, ne);
+            free(ie);
+            anet_renderer_free(re);
+        } else {
+            anet_renderer_free(re);
+            unsigned char *io = draw(ro, &dl, W, H);
+            assert_memory_equal(io, ref_osm, no);
+            free(io);
+            anet_renderer_free(ro);
+        }
+    }
+    free(ref_osm);
+    free(ref_egl);
+}
+
+/* Failures are ANET_EIO naming the step and the EGL error, and leave the
+ * backend usable: a context version no implementation has (through the
+ * test hook) while another EGL renderer is alive, and a GALLIUM_DRIVER that
+ * cannot start when the display has to be initialised anew. */
+static void test_egl_errors(void **state)
+{
+    (void)state;
+    anet_render_desc d = scene_desc();
+    d.backend = "egl";
+    anet_draw_list dl = scene();
+    anet_renderer *alive = make(&d);
+    unsigned char *before = draw(alive, &dl, W, H);
+
+    anet_error err;
+    anet_error_reset(&err);
+    anet_glctx_egl_test_major = 9;
+    assert_null(anet_renderer_alloc(&d, &err));
+    anet_glctx_egl_test_major = 0;
+    print_message("egl, GL 9.3: %s\n", err.text);
+    assert_int_equal(err.status, ANET_EIO);
+    assert_non_null(strstr(err.text, "no GL context (EGL)"));
+    assert_non_null(strstr(err.text, "9.3 core-profile"));
+    assert_non_null(strstr(err.text, "EGL_BAD_MATCH"));
+
+    /* the failure did not take the display from the renderer alive */
+    unsigned char *after = draw(alive, &dl, W, H);
+    assert_memory_equal(before, after, (size_t)W * H * 4);
+    free(after);
+    anet_renderer_free(alive);
+
+    const char *old = getenv("GALLIUM_DRIVER");
+    char *saved = old != NULL ? strdup(old) : NULL;
+    setenv("GALLIUM_DRIVER", "no-such-driver", 1);
+    anet_error_reset(&err);
+    assert_null(anet_renderer_alloc(&d, &err));
+    if (saved != NULL)
+        setenv("GALLIUM_DRIVER", saved, 1);
+    else
+        unsetenv("GALLIUM_DRIVER");
+    free(saved);
+    print_message("egl, bad GALLIUM_DRIVER: %s\n", err.text);
+    assert_int_equal(err.status, ANET_EIO);
+    assert_non_null(strstr(err.text, "no GL context (EGL)"));
+    assert_non_null(strstr(err.text, "no-such-driver"));
+    assert_non_null(strstr(err.text, "EGL_NOT_INITIALIZED"));
+
+    anet_renderer *r = make(&d);
+    after = draw(r, &dl, W, H);
+    assert_memory_equal(before, after, (size_t)W * H * 4);
+    free(after);
+    free(before);
+    anet_renderer_free(r);
+}
+
+/* Run in the --no-context process (MESA_GL_VERSION_OVERRIDE=3.0): Mesa's
+ * EGL refuses the 3.3 core context, and says so. */
+static void test_egl_no_context_is_an_error(void **state)
+{
+    (void)state;
+    expect_no_context("egl", "no GL context (EGL)");
+    expect_no_context("egl", "EGL_BAD_MATCH");
+}
+
 int main(int argc, char **argv)
 {
+    /* The EGL tests compare with OSMesa, which is llvmpipe; on a machine
+     * with a GPU Mesa's EGL would pick that instead. */
+    setenv("LIBGL_ALWAYS_SOFTWARE", "1", 0);
     if (argc > 1 && strcmp(argv[1], "--no-context") == 0) {
         /* Read by Mesa once per process, before the first context. */
         setenv("MESA_GL_VERSION_OVERRIDE", "3.0", 1);
         const struct CMUnitTest tests[] = {
             cmocka_unit_test(test_no_context_is_an_error),
+            cmocka_unit_test(test_egl_no_context_is_an_error),
         };
         return cmocka_run_group_tests(tests, NULL, NULL);
     }
@@ -628,6 +885,11 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_bad_gallium_driver_is_an_error),
         cmocka_unit_test(test_info_and_default_view),
+        cmocka_unit_test(test_egl_matches_osmesa),
+        cmocka_unit_test(test_egl_info_names_llvmpipe),
+        cmocka_unit_test(test_egl_renderers_in_sequence),
+        cmocka_unit_test(test_egl_beside_osmesa),
+        cmocka_unit_test(test_egl_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

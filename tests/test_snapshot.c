@@ -69,7 +69,7 @@ static void snapshots_written(void **state)
     anet_error_reset(&err);
     char dir[512];
     snprintf(dir, sizeof dir, "%s/ok", root);
-    anet_run_desc desc = {dir, "test", NULL, NULL};
+    anet_run_desc desc = {dir, "test", NULL, NULL, NULL};
     assert_int_equal(anet_run_scene(sim->scene, sim, &desc, &err), ANET_OK);
     const struct {
         const char *file, *time;
@@ -121,7 +121,7 @@ static void bad_snapshot_outputs(void **state)
     anet_error_reset(&err);
     char dir[512];
     snprintf(dir, sizeof dir, "%s/late", root);
-    anet_run_desc desc = {dir, "test", NULL, NULL};
+    anet_run_desc desc = {dir, "test", NULL, NULL, NULL};
     assert_int_equal(anet_run_scene(sim->scene, sim, &desc, &err), ANET_EINPUT);
     assert_non_null(strstr(err.text, "outputs.snapshot.[0].at"));
     free_sim(sim);
@@ -253,7 +253,7 @@ static int run_in(anet_sim *sim, const char *sub, char *dir, size_t n, anet_erro
 {
     anet_error_reset(err);
     snprintf(dir, n, "%s/%s", root, sub);
-    anet_run_desc desc = {dir, "test", NULL, NULL};
+    anet_run_desc desc = {dir, "test", NULL, NULL, NULL};
     return anet_run_scene(sim->scene, sim, &desc, err);
 }
 
@@ -353,7 +353,7 @@ static void heatmap_written(void **state)
     anet_error_reset(&err);
     char dir[512], path[600];
     snprintf(dir, sizeof dir, "%s/heat", root);
-    anet_run_desc desc = {dir, "test", NULL, NULL};
+    anet_run_desc desc = {dir, "test", NULL, NULL, NULL};
     assert_int_equal(anet_run_scene(sim->scene, sim, &desc, &err), ANET_OK);
     snprintf(path, sizeof path, "%s/s.png", dir);
     anet_png_image img = {0};

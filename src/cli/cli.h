@@ -4,6 +4,7 @@
 
 #include <stdio.h>
 
+#include "compare/golden.h"
 #include "core/error.h"
 #include "scene/scene.h"
 #include "sim/sim.h"
@@ -17,12 +18,31 @@ typedef struct {
     int n_sets;
     const char *outdir;
     int quiet;
+    /* anet run only */
+    const char *gl;         /* --gl NAME: the GL backend; NULL: the default */
+    const char *compare_to; /* --compare-to DIR: golden images */
+    int update_golden;      /* --update-golden: write the outputs into DIR instead */
+    int deterministic;      /* --deterministic: llvmpipe settings for stable pixels */
+    anet_tolerance tol;     /* --threshold, --max-diff-pixels, ... */
 } anet_cli_scene_opts;
 
-/* Parses [SCENE] [--set K=V]... [-o DIR] [--quiet] (the last two only where
- * allowed). Returns ANET_OK or ANET_EUSAGE with err set. */
-int anet_cli_parse_scene_opts(int argc, char **argv, int allow_out, anet_cli_scene_opts *o,
+/* Parses [SCENE] [--set K=V]... and, for anet run (run = 1), [-o DIR]
+ * [--quiet] [--gl NAME] [--compare-to DIR [--update-golden]]
+ * [--deterministic] and the tolerance options. Returns ANET_OK or
+ * ANET_EUSAGE with err set. */
+int anet_cli_parse_scene_opts(int argc, char **argv, int run, anet_cli_scene_opts *o,
                               anet_error *err);
+
+/* If argv[*i] is a tolerance option (--threshold T, --max-diff-pixels N,
+ * --max-diff-fraction F, --min-psnr DB, --no-aa; "--opt=V" too), applies it
+ * to t, moves *i past its value and returns 1; returns 0 if it is not one,
+ * or -1 with err set (ANET_EUSAGE) for a missing or bad value. */
+int anet_cli_tolerance_option(int argc, char **argv, int *i, anet_tolerance *t, anet_error *err);
+
+/* The llvmpipe settings of --deterministic (docs/ci.md), put into the
+ * environment before any GL context is made; settings the user gave in
+ * the environment stay. */
+void anet_cli_deterministic_env(void);
 
 /* Loads a scene (path NULL: the built-in one) with its --set overrides and
  * builds its simulation. ANET_OK with *scene and *sim set (free both with
@@ -42,6 +62,7 @@ const char *anet_cli_command_line(int argc, char **argv);
 int anet_cmd_run(int argc, char **argv);
 int anet_cmd_info(int argc, char **argv);
 int anet_cmd_bench(int argc, char **argv);
+int anet_cmd_compare(int argc, char **argv);
 
 /* Help of one command (NULL: general help) to out; nonzero if unknown. */
 int anet_cli_help(const char *command, FILE *out);

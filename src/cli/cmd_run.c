@@ -1,9 +1,124 @@
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "cli/cli.h"
+#include "compare/golden.h"
 #include "run/images.h"
 #include "run/run.h"
 #include "sim/sim.h"
+
+/* The image outputs of a scene (snapshots, then heat maps): the file each
+ * names, i from 0; NULL past the last. */
+static const char *image_file(const anet_scene *scene, int i)
+{
+    if (i < scene->n_snapshots)
+        return scene->snapshots[i].file;
+    i -= scene->n_snapshots;
+    return i < scene->n_heatmaps ? scene->heatmaps[i].file : NULL;
+}
+
+/* Where an output file goes (as src/run does) and where its golden lives:
+ * DIR/<file>, or DIR/<basename> for an absolute file. */
+static void image_paths(const char *outdir, const char *golden_dir, const char *file, char *out,
+                        char *gold, char *diff, size_t n)
+{
+    if (file[0] == '/')
+        snprintf(out, n, "%s", file);
+    else
+        snprintf(out, n, "%s/%s", outdir, file);
+    const char *base = strrchr(file, '/');
+    snprintf(gold, n, "%s/%s", golden_dir, file[0] == '/' ? base + 1 : file);
+    size_t len = strlen(out);
+    if (len > 4 && strcmp(out + len - 4, ".png") == 0)
+        snprintf(diff, n, "%.*s.diff.png", (int)(len - 4), out);
+    else
+        snprintf(diff, n, "%s.diff.png", out);
+}
+
+/* --update-golden: the outputs copied into the golden directory. */
+static int update_golden(const anet_scene *scene, const anet_cli_scene_opts *o, anet_error *err)
+{
+    char out[2200], gold[2200], diff[2200];
+    const char *file;
+    for (int i = 0; (file = image_file(scene, i)) != NULL; i++) {
+        image_paths(o->outdir, o->compare_to, file, out, gold, diff, sizeof out);
+        int rc = anet_golden_copy(out, gold, err);
+        if (rc != ANET_OK)
+            return rc;
+        printf("golden: wrote %s\n", gold);
+    }
+    return ANET_OK;
+}
+
+/* --compare-to: every image output against its golden; a table on stdout,
+ * diff images beside the outputs, the HTML report in OUT/compare-report.
+ * *differs is set when any is not within the tolerance. */
+static int compare_golden(const anet_scene *scene, const anet_cli_scene_opts *o, int *differs,
+                          anet_error *err)
+{
+    int n = scene->n_snapshots + scene->n_heatmaps, rc = ANET_OK;
+    anet_golden_row *rows = calloc((size_t)(n > 0 ? n : 1), sizeof *rows);
+    char(*paths)[3][2200] = calloc((size_t)(n > 0 ? n : 1), sizeof *paths);
+    if (rows == NULL || paths == NULL) {
+        free(rows);
+        free(paths);
+        return anet_error_set(err, ANET_ENOMEM, "no memory for the comparison");
+    }
+    const anet_tolerance *t = &o->tol;
+    printf("golden images in %s (threshold %g, anti-aliasing %s; at most %ld differing pixels "
+           "and %.3g of the pixels, PSNR at least %.1f dB):\n",
+           o->compare_to, t->cmp.threshold, t->cmp.detect_aa ? "detected" : "counted",
+           t->max_diff_pixels, t->max_diff_fraction, t->min_psnr);
+    printf("  %-28s %-10s %9s %10s %5s %8s\n", "image", "status", "diff_px", "fraction", "max",
+           "psnr_db");
+    *differs = 0;
+    for (int i = 0; i < n && rc == ANET_OK; i++) {
+        char *out = paths[i][0], *gold = paths[i][1], *diff = paths[i][2];
+        image_paths(o->outdir, o->compare_to, image_file(scene, i), out, gold, diff, 2200);
+        anet_golden_row *r = &rows[i];
+        r->name = image_file(scene, i);
+        r->expected = gold;
+        r->actual = out;
+        rc = anet_golden_compare_files(gold, out, t, diff, 1, &r->item, err);
+        if (rc != ANET_OK)
+            break;
+        r->diff = r->item.status == ANET_GOLDEN_SAME || r->item.status == ANET_GOLDEN_DIFFERENT
+                      ? diff
+                      : NULL;
+        const anet_compare_result *m = &r->item.res;
+        if (r->diff != NULL) {
+            char psnr[32];
+            snprintf(psnr, sizeof psnr, isinf(m->psnr) ? "inf" : "%.2f", m->psnr);
+            printf("  %-28s %-10s %9ld %10.3g %5d %8s", r->name,
+                   anet_golden_status_name(r->item.status), m->n_diff, m->diff_fraction,
+                   m->max_channel_diff, psnr);
+        } else
+            printf("  %-28s %-10s %9s %10s %5s %8s", r->name,
+                   anet_golden_status_name(r->item.status), "-", "-", "-", "-");
+        if (r->item.status != ANET_GOLDEN_SAME) {
+            printf("  (%s)", r->item.why);
+            *differs = 1;
+        }
+        printf("\n");
+    }
+    if (rc == ANET_OK) {
+        char dir[2200];
+        snprintf(dir, sizeof dir, "%s/compare-report", o->outdir);
+        rc = anet_golden_report(dir, "anet golden-image comparison", rows, n, t, err);
+        if (rc == ANET_OK)
+            printf("report: %s/index.html\n", dir);
+        if (*differs)
+            printf("result: DIFFERENT: images differ from their goldens or have none; if the "
+                   "change is intended, run again with --update-golden to accept it\n");
+        else
+            printf("result: every image within the tolerance\n");
+    }
+    free(rows);
+    free(paths);
+    return rc;
+}
 
 int anet_cmd_run(int argc, char **argv)
 {
@@ -14,12 +129,14 @@ int anet_cmd_run(int argc, char **argv)
         return anet_cli_fail(&err);
     anet_scene *scene;
     anet_sim *sim;
+    if (o.deterministic)
+        anet_cli_deterministic_env();
     if (anet_cli_build(o.scene_path, o.sets, o.n_sets, &scene, &sim, &err) != ANET_OK)
         return anet_cli_fail(&err);
     anet_cli_progress prog;
     anet_cli_progress_init(&prog, o.quiet);
     anet_run_desc desc = {o.outdir, anet_cli_command_line(argc, argv), anet_cli_progress_update,
-                          &prog};
+                          &prog, o.gl};
     char note[256];
     if (!o.quiet && anet_images_movie_note(scene, note, sizeof note))
         fprintf(stderr, "anet: note: %s\n", note);
@@ -30,6 +147,12 @@ int anet_cmd_run(int argc, char **argv)
         fprintf(stderr, "anet: %lld steps (t = %g) in %.2f s, %.3g us/step; outputs in %s\n",
                 (long long)sim->total_steps, sim->total_steps * sim->dt, wall,
                 sim->total_steps > 0 ? 1e6 * wall / sim->total_steps : 0.0, o.outdir);
+    int differs = 0;
+    if (rc == ANET_OK && o.compare_to != NULL)
+        rc = o.update_golden ? update_golden(scene, &o, &err)
+                             : compare_golden(scene, &o, &differs, &err);
     anet_cli_release(scene, sim);
-    return rc == ANET_OK ? 0 : anet_cli_fail(&err);
+    if (rc != ANET_OK)
+        return anet_cli_fail(&err);
+    return differs ? 1 : 0;
 }

@@ -1,16 +1,112 @@
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli/cli.h"
+#include "render/glctx.h"
 
-int anet_cli_parse_scene_opts(int argc, char **argv, int allow_out, anet_cli_scene_opts *o,
+/* The value of option a: "--name=V" or "--name V"; NULL if argv[*i] is not
+ * option name. *missing is set when the name matches without a value. */
+static const char *option_value(int argc, char **argv, int *i, const char *name, int *missing)
+{
+    const char *a = argv[*i];
+    size_t n = strlen(name);
+    *missing = 0;
+    if (strncmp(a, name, n) != 0)
+        return NULL;
+    if (a[n] == '=')
+        return a + n + 1;
+    if (a[n] != '\0')
+        return NULL;
+    if (*i + 1 >= argc) {
+        *missing = 1;
+        return NULL;
+    }
+    return argv[++*i];
+}
+
+static int number_of(const char *opt, const char *v, double *out, anet_error *err)
+{
+    char *end = NULL;
+    errno = 0;
+    double x = strtod(v, &end);
+    if (end == v || *end != '\0' || errno != 0 || !isfinite(x))
+        return anet_error_set(err, ANET_EUSAGE, "%s: '%s' is not a number", opt, v);
+    *out = x;
+    return ANET_OK;
+}
+
+int anet_cli_tolerance_option(int argc, char **argv, int *i, anet_tolerance *t, anet_error *err)
+{
+    static const char *const names[] = {"--threshold", "--max-diff-pixels", "--max-diff-fraction",
+                                        "--min-psnr"};
+    if (strcmp(argv[*i], "--no-aa") == 0) {
+        t->cmp.detect_aa = 0;
+        return 1;
+    }
+    for (int k = 0; k < 4; k++) {
+        int missing;
+        const char *v = option_value(argc, argv, i, names[k], &missing);
+        if (missing) {
+            anet_error_set(err, ANET_EUSAGE, "%s needs a value", names[k]);
+            return -1;
+        }
+        if (v == NULL)
+            continue;
+        double x = 0.0;
+        if (number_of(names[k], v, &x, err) != ANET_OK)
+            return -1;
+        int ok = 1;
+        switch (k) {
+        case 0:
+            ok = x >= 0.0 && x <= 1.0;
+            t->cmp.threshold = x;
+            break;
+        case 1:
+            ok = x >= 0.0 && x == floor(x) && x < 1e15;
+            t->max_diff_pixels = (long)x;
+            break;
+        case 2:
+            ok = x >= 0.0 && x <= 1.0;
+            t->max_diff_fraction = x;
+            break;
+        default:
+            t->min_psnr = x;
+        }
+        if (!ok) {
+            static const char *const rules[] = {"a number in [0, 1]", "a whole number >= 0",
+                                                "a number in [0, 1]", ""};
+            anet_error_set(err, ANET_EUSAGE, "%s %s: must be %s", names[k], v, rules[k]);
+            return -1;
+        }
+        return 1;
+    }
+    return 0;
+}
+
+void anet_cli_deterministic_env(void)
+{
+    /* 128-bit vectors: the code every x86-64 (SSE2) and AArch64 llvmpipe can
+     * run, so machines with and without AVX2 run the same shader code;
+     * llvmpipe itself, not softpipe or a GPU driver (docs/ci.md). The
+     * rasterizer thread count is left alone: it does not change pixels
+     * (tested). */
+    setenv("LP_NATIVE_VECTOR_WIDTH", "128", 0);
+    setenv("GALLIUM_DRIVER", "llvmpipe", 0);
+}
+
+int anet_cli_parse_scene_opts(int argc, char **argv, int run, anet_cli_scene_opts *o,
                               anet_error *err)
 {
     memset(o, 0, sizeof *o);
     o->outdir = ".";
+    o->tol = anet_tolerance_defaults();
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
         const char *val = NULL;
+        int missing = 0, tol = 0;
         if (strcmp(a, "--set") == 0 || strcmp(a, "-s") == 0) {
             if (i + 1 >= argc)
                 return anet_error_set(err, ANET_EUSAGE, "%s needs KEY=VALUE", a);
@@ -23,14 +119,39 @@ int anet_cli_parse_scene_opts(int argc, char **argv, int allow_out, anet_cli_sce
                 return anet_error_set(err, ANET_EUSAGE, "too many --set options (at most %d)",
                                       ANET_MAX_SETS);
             o->sets[o->n_sets++] = val;
-        } else if (allow_out && (strcmp(a, "-o") == 0 || strcmp(a, "--out") == 0)) {
+        } else if (run && (strcmp(a, "-o") == 0 || strcmp(a, "--out") == 0)) {
             if (i + 1 >= argc || argv[i + 1][0] == '\0')
                 return anet_error_set(err, ANET_EUSAGE, "%s needs a directory", a);
             o->outdir = argv[++i];
-        } else if (allow_out && strncmp(a, "--out=", 6) == 0 && a[6] != '\0') {
+        } else if (run && strncmp(a, "--out=", 6) == 0 && a[6] != '\0') {
             o->outdir = a + 6;
-        } else if (allow_out && (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0)) {
+        } else if (run && (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0)) {
             o->quiet = 1;
+        } else if (run && (val = option_value(argc, argv, &i, "--gl", &missing)) != NULL) {
+            if (anet_gl_backend_lookup(val) == NULL) {
+                char names[128] = "";
+                const anet_gl_backend *b;
+                for (int k = 0; (b = anet_gl_backend_at(k)) != NULL; k++) {
+                    size_t n = strlen(names);
+                    snprintf(names + n, sizeof names - n, "%s%s", k > 0 ? ", " : "", b->name);
+                }
+                return anet_error_set(err, ANET_EUSAGE, "--gl: unknown GL backend '%s' (known: %s)",
+                                      val, names);
+            }
+            o->gl = val;
+        } else if (run && (val = option_value(argc, argv, &i, "--compare-to", &missing)) != NULL) {
+            if (val[0] == '\0')
+                return anet_error_set(err, ANET_EUSAGE, "--compare-to needs a directory");
+            o->compare_to = val;
+        } else if (missing) {
+            return anet_error_set(err, ANET_EUSAGE, "%s needs a value", a);
+        } else if (run && strcmp(a, "--update-golden") == 0) {
+            o->update_golden = 1;
+        } else if (run && strcmp(a, "--deterministic") == 0) {
+            o->deterministic = 1;
+        } else if (run && (tol = anet_cli_tolerance_option(argc, argv, &i, &o->tol, err)) != 0) {
+            if (tol < 0)
+                return ANET_EUSAGE;
         } else if (a[0] == '-' && a[1] != '\0') {
             return anet_error_set(err, ANET_EUSAGE, "unknown option '%s' (see `anet help`)", a);
         } else if (o->scene_path == NULL) {
@@ -40,6 +161,9 @@ int anet_cli_parse_scene_opts(int argc, char **argv, int allow_out, anet_cli_sce
                                   o->scene_path, a);
         }
     }
+    if (o->update_golden && o->compare_to == NULL)
+        return anet_error_set(err, ANET_EUSAGE,
+                              "--update-golden needs --compare-to DIR (the golden directory)");
     return ANET_OK;
 }
 
@@ -108,12 +232,14 @@ static const char general_help[] =
     "usage: anet COMMAND [ARGS]\n"
     "\n"
     "commands:\n"
-    "  run [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet]\n"
+    "  run [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet] [--compare-to DIR]\n"
     "                      run a scene (default: the built-in active-core sheet)\n"
     "  info [SCENE] [--set KEY=VALUE]...\n"
     "                      what a scene builds, its stability limits and what it will compute\n"
     "  bench [--steps N]   speed of the force kernel and the study's Heun step\n"
     "  bench --movie       speed of filming: render, encode and the pipeline at 720p\n"
+    "  compare EXPECTED.png ACTUAL.png [--diff OUT.png] [--json] [tolerances]\n"
+    "                      compare two images for CI (exit 0 same, 1 different, 2 error)\n"
     "  help [COMMAND]      help on a command; `anet help scene` prints the scene keys\n"
     "\n"
     "  --version, --help\n"
@@ -122,7 +248,8 @@ static const char general_help[] =
     "command line, files read), 3 numerical failure, 4 system or I/O failure.\n";
 
 static const char run_help[] =
-    "usage: anet run [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet]\n"
+    "usage: anet run [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet] [--gl osmesa|egl]\n"
+    "                [--deterministic] [--compare-to DIR [--update-golden]] [tolerances]\n"
     "\n"
     "Runs SCENE (a scene file; without it, the built-in default scene: the\n"
     "active-core sheet of Mov1) and writes its outputs under DIR (default: the\n"
@@ -133,6 +260,15 @@ static const char run_help[] =
     "  -s, --set KEY=VALUE   override a scene key, VALUE as in a scene file, e.g.\n"
     "                        --set activity.force=1.5 --set protocol.[0].time=100.0\n"
     "  -q, --quiet           no progress line\n"
+    "  --gl NAME             GL context backend of the images: osmesa (default) or egl\n"
+    "  --deterministic       llvmpipe settings for pixels stable across machines\n"
+    "                        (128-bit vectors, llvmpipe itself; docs/ci.md)\n"
+    "  --compare-to DIR      after the run, compare every image output with DIR/<its\n"
+    "                        file>: a table, diff images (<name>.diff.png) and an HTML\n"
+    "                        report (compare-report/index.html) beside the outputs;\n"
+    "                        exit 1 if any differs or has no golden\n"
+    "  --update-golden       with --compare-to: write the outputs into DIR instead\n"
+    "  tolerances            as for `anet compare` (see `anet help compare`)\n"
     "\n"
     "A progress line (percent, steps/s, ETA, current Rg) goes to stderr: one\n"
     "updating line on a terminal, a line every 10% otherwise.\n";
@@ -147,6 +283,28 @@ static const char info_help[] =
     "counted ON: the worst case), lambda_max_springs (H alone), the stability\n"
     "limits dt_max_euler, dt_max_heun, dt_max_rk4 they imply, the steps, and what\n"
     "the run will compute and write.\n";
+
+static const char compare_help[] =
+    "usage: anet compare EXPECTED.png ACTUAL.png [--diff OUT.png] [--json]\n"
+    "                    [--threshold T] [--no-aa] [--max-diff-pixels N]\n"
+    "                    [--max-diff-fraction F] [--min-psnr DB]\n"
+    "\n"
+    "Compares two PNG images (any colour type and bit depth) pixel by pixel with a\n"
+    "perceptual colour distance (YIQ, as pixelmatch): a pixel differs when its\n"
+    "distance exceeds the threshold, unless it is an anti-aliased edge pixel\n"
+    "(counted apart; --no-aa counts them too). Prints the differing pixels, the\n"
+    "largest channel difference, RMSE and PSNR; --json prints them as one JSON\n"
+    "object. --diff writes an image: differing pixels red, anti-aliasing yellow,\n"
+    "the rest faded.\n"
+    "\n"
+    "  --threshold T          colour distance threshold in [0, 1] (default 0.1)\n"
+    "  --no-aa                count anti-aliased pixels as differences\n"
+    "  --max-diff-pixels N    most differing pixels allowed (default 8)\n"
+    "  --max-diff-fraction F  most differing fraction of the pixels (default 0.0001)\n"
+    "  --min-psnr DB          least PSNR allowed (default 30)\n"
+    "\n"
+    "exit: 0 within every tolerance, 1 outside one or sizes differ, 2 an error\n"
+    "(missing or unreadable file, not a PNG, truncated, bad option).\n";
 
 static const char bench_help[] =
     "usage: anet bench [--steps N] [--rows R] [--cols C] [--method NAME]\n"
@@ -170,6 +328,8 @@ int anet_cli_help(const char *command, FILE *out)
         fputs(info_help, out);
     else if (strcmp(command, "bench") == 0)
         fputs(bench_help, out);
+    else if (strcmp(command, "compare") == 0)
+        fputs(compare_help, out);
     else if (strcmp(command, "scene") == 0)
         anet_scene_reference(out);
     else if (strcmp(command, "help") == 0)

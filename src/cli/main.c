@@ -25,7 +25,7 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "help") == 0) {
         if (anet_cli_help(argc > 2 ? argv[2] : NULL, stdout) != 0) {
             fprintf(stderr,
-                    "anet: no help on '%s' (commands: run, info, bench, help; "
+                    "anet: no help on '%s' (commands: run, info, bench, compare, help; "
                     "topics: scene)\n",
                     argv[2]);
             return 2;
@@ -41,6 +41,9 @@ int main(int argc, char **argv)
         return anet_cmd_info(argc, argv);
     if (strcmp(cmd, "bench") == 0)
         return anet_cmd_bench(argc, argv);
-    fprintf(stderr, "anet: unknown command '%s' (commands: run, info, bench, help)\n", cmd);
+    if (strcmp(cmd, "compare") == 0)
+        return anet_cmd_compare(argc, argv);
+    fprintf(stderr, "anet: unknown command '%s' (commands: run, info, bench, compare, help)\n",
+            cmd);
     return 2;
 }

@@ -2,9 +2,10 @@
 
 #include <string.h>
 
-/* Known backends, the default first. An EGL backend goes here too. */
+/* Known backends, the default first. */
 static const anet_gl_backend *const backends[] = {
     &anet_gl_backend_osmesa,
+    &anet_gl_backend_egl,
 };
 #define N_BACKENDS ((int)(sizeof backends / sizeof backends[0]))
 

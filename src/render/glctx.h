@@ -36,6 +36,8 @@ typedef struct {
 
 /* The OSMesa backend (Mesa's off-screen library, software rendering). */
 extern const anet_gl_backend anet_gl_backend_osmesa;
+/* The EGL backend (Mesa's surfaceless platform, no window system). */
+extern const anet_gl_backend anet_gl_backend_egl;
 
 /* The backend called name; NULL or "" gives the default (the first known
  * backend, "osmesa"). NULL if no backend has that name. */

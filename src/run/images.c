@@ -30,7 +30,8 @@ struct anet_images {
     const anet_scene *scene;
     const anet_sim *sim;
     const char *outdir;
-    unsigned needs; /* of the snapshots and the movie (the heat maps ask for the stress) */
+    const char *gl_backend; /* NULL: the default */
+    unsigned needs;         /* of the snapshots and the movie (the heat maps ask for the stress) */
     /* the draw list's links and triangles, fixed for the run; categories per image */
     int n_links;
     int *a, *b, *link_of; /* link ends, and the active-link index of each (-1: passive) */
@@ -156,7 +157,9 @@ static int picture_setup(const anet_images *im, picture *p, const anet_scene_pic
     p->pic = pic;
     p->links = color != ANET_COLOR_STRESS;
     p->faces = color != ANET_COLOR_LINKS;
-    p->samples = pic->samples > 0 ? pic->samples : movie && !p->faces ? 1 : 4;
+    /* "auto": one sample for a movie of the links; else the renderer's default (4,
+     * or fewer where GL offers fewer, e.g. softpipe) */
+    p->samples = pic->samples > 0 ? pic->samples : movie && !p->faces ? 1 : 0;
     p->colorbar = p->faces && pic->colorbar;
     snprintf(p->what, sizeof p->what, "%s", what);
     p->font = NULL;
@@ -225,7 +228,7 @@ static int pictures_setup(anet_images *im, anet_error *err)
 }
 
 anet_images *anet_images_alloc(const anet_scene *scene, const anet_sim *sim, const char *outdir,
-                               anet_error *err)
+                               const char *gl_backend, anet_error *err)
 {
     const anet_lattice *lat = sim->lat;
     const anet_scene_movie *mv = &scene->outputs.movie;
@@ -235,6 +238,7 @@ anet_images *anet_images_alloc(const anet_scene *scene, const anet_sim *sim, con
     im->scene = scene;
     im->sim = sim;
     im->outdir = outdir;
+    im->gl_backend = gl_backend;
     im->n_snap = scene->n_snapshots;
     size_t pixels = 0;
     for (int i = 0; i < im->n_snap; i++) {
@@ -332,6 +336,7 @@ static anet_renderer *picture_renderer(const anet_images *im, const picture *p,
     desc.width = p->pic->width;
     desc.height = p->pic->height;
     desc.samples = p->samples;
+    desc.backend = im->gl_backend;
     desc.link_width = (float)p->pic->link_width;
     desc.node_radius = (float)p->pic->node_radius;
     const anet_scene_picture *pic = p->pic;

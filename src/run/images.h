@@ -17,10 +17,12 @@
 
 typedef struct anet_images anet_images;
 
-/* The image observer of the scene's snapshots and movie, writing under
- * outdir. NULL with err set if out of memory. */
+/* The image observer of the scene's snapshots, heat maps and movie, writing
+ * under outdir, drawing through the GL backend gl_backend (NULL: the
+ * default). NULL with err set (out of memory, a font that cannot be opened,
+ * an unknown backend). */
 anet_images *anet_images_alloc(const anet_scene *scene, const anet_sim *sim, const char *outdir,
-                               anet_error *err);
+                               const char *gl_backend, anet_error *err);
 
 /* Number of frames the scene's movie gets on sim's protocol (0 without a
  * movie): t = from + k every for every such t <= to and <= the end. */

@@ -294,7 +294,7 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
     /* the images first: their fonts are opened now, so a missing one fails
      * before any other output is created */
     if (rc == ANET_OK && (scene->n_snapshots > 0 || out->movie.enabled || scene->n_heatmaps > 0)) {
-        images = anet_images_alloc(scene, sim, desc->outdir, err);
+        images = anet_images_alloc(scene, sim, desc->outdir, desc->gl_backend, err);
         if (images == NULL)
             rc = err->status;
     }

@@ -16,6 +16,8 @@ typedef struct {
     const char *command_line;  /* recorded in resolved.scene */
     anet_progress_fn progress; /* may be NULL */
     void *progress_ctx;
+    const char *gl_backend; /* GL context backend of the images ("osmesa", "egl"); NULL: the
+                               default (render/glctx.h) */
 } anet_run_desc;
 
 /* Checks the outputs against the protocol (e.g. a state time after the end

@@ -1,0 +1,63 @@
+# The project's own snapshot tests (tests/golden/README.md): goldens checked
+# with `anet run --compare-to`, proof that the check fails, determinism.
+set(GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden)
+set(GOLDEN_OUT ${CMAKE_CURRENT_BINARY_DIR}/golden)
+anet_cli_test(golden_osmesa 0 "links.png +ok .*text.png +ok .*lattice.png +ok .*network.png +ok .*every image within the tolerance"
+  run ${GOLDEN}/golden.scene -o ${GOLDEN_OUT}/osmesa --quiet --compare-to ${GOLDEN}/expected)
+anet_cli_test(golden_tiny 0 "tiny.png +ok"
+  run ${GOLDEN}/tiny.scene -o ${GOLDEN_OUT}/tiny --quiet --compare-to ${GOLDEN}/expected)
+# one link recoloured (an ON active link, red) and the links moved by ~3 px: caught
+anet_cli_test(golden_recoloured_link 1 "tiny.png +DIFFERENT .*differing pixels > 8.*--update-golden"
+  run ${GOLDEN}/tiny.scene -o ${GOLDEN_OUT}/recoloured --quiet --compare-to ${GOLDEN}/expected
+  --set activity.phi=0.1)
+anet_cli_test(golden_moved_links 1 "tiny.png +DIFFERENT"
+  run ${GOLDEN}/tiny.scene -o ${GOLDEN_OUT}/moved --quiet --compare-to ${GOLDEN}/expected
+  --set network.jitter=0.02)
+anet_cli_test(golden_missing 1 "tiny.png +NO GOLDEN .*run with --update-golden"
+  run ${GOLDEN}/tiny.scene -o ${GOLDEN_OUT}/missing --quiet --compare-to ${GOLDEN_OUT}/no-goldens)
+add_test(NAME golden_report_chromium
+  COMMAND sh ${GOLDEN}/report_check.sh $<TARGET_FILE:anet> ${GOLDEN_OUT}/report)
+add_test(NAME golden_threads_identical
+  COMMAND sh ${GOLDEN}/threads_check.sh $<TARGET_FILE:anet> ${GOLDEN_OUT}/threads)
+
+# anet compare: exit 0 same, 1 different (sizes too), 2 errors
+set(GX ${GOLDEN}/expected)
+anet_cli_test(compare_same 0 "differing pixels: 0 of 76800.*PSNR infinite.*result: same"
+  compare ${GX}/links.png ${GX}/links.png)
+anet_cli_test(compare_different 1 "result: DIFFERENT: [0-9]+ differing pixels > 8"
+  compare ${GX}/links.png ${GX}/tiny.png)
+anet_cli_test(compare_size 1 "result: SIZE: sizes differ: expected 320 x 240, actual 480 x 240"
+  compare ${GX}/links.png ${GX}/text.png)
+anet_cli_test(compare_json 1 "^\\{\"expected\": \".*links.png\", \"actual\": \".*tiny.png\", \"status\": \"different\", \"pass\": false.*\"diff_pixels\": [0-9]+.*\"tolerance\": \\{\"threshold\": 0.1"
+  compare ${GX}/links.png ${GX}/tiny.png --json)
+anet_cli_test(compare_tolerant 0 "result: same"
+  compare ${GX}/links.png ${GX}/tiny.png --max-diff-pixels 100000 --max-diff-fraction 1 --min-psnr 0)
+anet_cli_test(compare_missing 2 "no_such.png: cannot"
+  compare ${GX}/links.png no_such.png)
+anet_cli_test(compare_not_png 2 "tiny.scene.*not a PNG"
+  compare ${GX}/links.png ${GOLDEN}/tiny.scene)
+anet_cli_test(compare_bad_threshold 2 "--threshold 2: must be a number in \\[0, 1\\]"
+  compare ${GX}/links.png ${GX}/links.png --threshold 2)
+anet_cli_test(compare_one_file 2 "compare needs two images"
+  compare ${GX}/links.png)
+add_test(NAME golden_compare_files
+  COMMAND sh ${GOLDEN}/compare_check.sh $<TARGET_FILE:anet> ${GOLDEN_OUT}/compare)
+
+# Another CPU: the portable force kernel (what a machine without AVX-512
+# runs) gives the goldens, and so do the --deterministic llvmpipe settings.
+anet_cli_test(golden_portable_kernel 0 "every image within the tolerance"
+  run ${GOLDEN}/golden.scene -o ${GOLDEN_OUT}/portable --quiet --compare-to ${GOLDEN}/expected)
+set_tests_properties(cli_golden_portable_kernel PROPERTIES ENVIRONMENT ANET_KERNEL=portable)
+anet_cli_test(golden_deterministic 0 "every image within the tolerance"
+  run ${GOLDEN}/golden.scene -o ${GOLDEN_OUT}/deterministic --quiet --deterministic
+  --compare-to ${GOLDEN}/expected)
+# Another rasterizer: Mesa's softpipe (no MSAA, its own edge rules) stands in
+# for another Mesa version: within the default tolerance too.
+anet_cli_test(golden_softpipe 0 "every image within the tolerance"
+  run ${GOLDEN}/golden.scene -o ${GOLDEN_OUT}/softpipe --quiet --compare-to ${GOLDEN}/expected)
+set_tests_properties(cli_golden_softpipe PROPERTIES ENVIRONMENT GALLIUM_DRIVER=softpipe)
+# The EGL (surfaceless) backend: the same goldens, within the default tolerance.
+anet_cli_test(golden_egl 0 "links.png +ok .*text.png +ok .*lattice.png +ok .*network.png +ok .*every image within the tolerance"
+  run ${GOLDEN}/golden.scene -o ${GOLDEN_OUT}/egl --quiet --gl egl --compare-to ${GOLDEN}/expected)
+anet_cli_test(gl_unknown 2 "--gl: unknown GL backend 'vulkan' \\(known: osmesa, egl\\)"
+  run ${GOLDEN}/tiny.scene -o ${GOLDEN_OUT}/unknown --quiet --gl vulkan)
