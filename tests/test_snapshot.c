@@ -13,9 +13,12 @@
 #include <libavformat/avformat.h>
 #include <libswscale/swscale.h>
 
+#include "compare/golden.h"
 #include "io/png.h"
 #include "render/colormap.h"
+#include "render/render.h"
 #include "run/run.h"
+#include "sim/lattice.h"
 
 static char root[256];
 
@@ -636,6 +639,103 @@ static void movie_stress_range(void **state)
     }
 }
 
+/* The default tolerance on a real frame: the 50 x 50 sheet at 1280 x 720
+ * (links about 15 pixels long), one link recoloured (passive -> active ON)
+ * or moved across itself by 1 to 4 pixels: the recoloured link and the
+ * moves of 2 pixels or more fail the default tolerance (more than 8
+ * differing pixels), the 1-pixel move passes (docs/ci.md). */
+static void one_link_against_the_tolerance(void **state)
+{
+    (void)state;
+    const char *sets[] = {"network.rows=50", "network.cols=50", "activity.pattern=\"core\"",
+                          "activity.phi=0.202", "protocol=({time=30.0;})"};
+    anet_sim *sim = make_sim(sets, 5);
+    anet_sim_advance(sim, 3000);
+    const anet_lattice *lat = sim->lat;
+    int n_nodes = lat->n_nodes, n = 0;
+    int *a = malloc((size_t)lat->n_slots * sizeof *a),
+        *b = malloc((size_t)lat->n_slots * sizeof *b);
+    unsigned char *cat = calloc((size_t)lat->n_slots, 1);
+    double *x = malloc((size_t)(n_nodes + 2) * sizeof *x),
+           *y = malloc((size_t)(n_nodes + 2) * sizeof *y);
+    assert_true(a && b && cat && x && y);
+    for (int sl = 0; sl < lat->n_slots; sl++)
+        if (lat->slot_kept[sl]) {
+            a[n] = lat->slot_a[sl];
+            b[n] = lat->slot_b[sl];
+            cat[n++] = sim->slot_active[sl] ? ANET_LINK_ACTIVE_ON : ANET_LINK_PASSIVE;
+        }
+    memcpy(x, sim->x, (size_t)n_nodes * sizeof *x);
+    memcpy(y, sim->y, (size_t)n_nodes * sizeof *y);
+    anet_render_desc rd = {0};
+    rd.width = 1280;
+    rd.height = 720;
+    rd.view[0] = -3.0;
+    rd.view[1] = 53.0;
+    rd.view[2] = -3.0;
+    rd.view[3] = 46.0; /* 720 / 49 pixels per b */
+    anet_render_default_colors(&rd);
+    anet_error err;
+    anet_error_reset(&err);
+    anet_renderer *r = anet_renderer_alloc(&rd, &err);
+    assert_non_null(r);
+    unsigned char *i0 = malloc(1280 * 720 * 4), *i1 = malloc(1280 * 720 * 4);
+    assert_true(i0 && i1);
+    anet_draw_list dl = {0};
+    dl.n_nodes = n_nodes;
+    dl.x = x;
+    dl.y = y;
+    dl.n_links = n;
+    dl.a = a;
+    dl.b = b;
+    dl.category = cat;
+    assert_int_equal(anet_renderer_draw(r, &dl, i0, &err), ANET_OK);
+    const anet_tolerance tol = anet_tolerance_defaults();
+    anet_compare_result res;
+    const int l = 100; /* a passive link of the bottom rows */
+    assert_int_equal(cat[l], ANET_LINK_PASSIVE);
+    cat[l] = ANET_LINK_ACTIVE_ON;
+    assert_int_equal(anet_renderer_draw(r, &dl, i1, &err), ANET_OK);
+    cat[l] = ANET_LINK_PASSIVE;
+    assert_int_equal(anet_compare_images(i0, i1, 1280, 720, &tol.cmp, &res, NULL, &err), ANET_OK);
+    print_message("one link recoloured: %ld differing pixels, %ld anti-aliasing\n", res.n_diff,
+                  res.n_aa);
+    assert_true(res.n_diff > tol.max_diff_pixels);
+    /* link l drawn between two extra nodes, moved perpendicular to itself */
+    double dx = x[b[l]] - x[a[l]], dy = y[b[l]] - y[a[l]], len = sqrt(dx * dx + dy * dy);
+    int a0 = a[l], b0 = b[l];
+    for (int px = 1; px <= 4; px++) {
+        double s = px * 49.0 / 720.0; /* px pixels in b */
+        x[n_nodes] = x[a0] - s * dy / len;
+        y[n_nodes] = y[a0] + s * dx / len;
+        x[n_nodes + 1] = x[b0] - s * dy / len;
+        y[n_nodes + 1] = y[b0] + s * dx / len;
+        a[l] = n_nodes;
+        b[l] = n_nodes + 1;
+        dl.n_nodes = n_nodes + 2;
+        assert_int_equal(anet_renderer_draw(r, &dl, i1, &err), ANET_OK);
+        a[l] = a0;
+        b[l] = b0;
+        assert_int_equal(anet_compare_images(i0, i1, 1280, 720, &tol.cmp, &res, NULL, &err),
+                         ANET_OK);
+        print_message("one link moved %d px: %ld differing pixels, %ld anti-aliasing\n", px,
+                      res.n_diff, res.n_aa);
+        if (px == 1)
+            assert_true(res.n_diff <= tol.max_diff_pixels);
+        else
+            assert_true(res.n_diff > tol.max_diff_pixels);
+    }
+    free(i0);
+    free(i1);
+    free(a);
+    free(b);
+    free(cat);
+    free(x);
+    free(y);
+    anet_renderer_free(r);
+    free_sim(sim);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -648,6 +748,7 @@ int main(void)
         cmocka_unit_test(missing_font),
         cmocka_unit_test(custom_colours),
         cmocka_unit_test(movie_stress_range),
+        cmocka_unit_test(one_link_against_the_tolerance),
         cmocka_unit_test(heatmap_written),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
