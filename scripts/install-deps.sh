@@ -1,13 +1,18 @@
 #!/bin/sh
-# Installs, from Debian's packages, what anet needs to build and test.
-# Idempotent: installs only what is missing; safe to run again.
+# Installs, from Debian's packages, what anet needs to build and run;
+# with --test also what only the test suite uses (chromium, for the HTML
+# report's test). Idempotent: installs only what is missing.
 set -eu
 # libegl-dev, libegl-mesa0, libgl1-mesa-dri: the EGL (surfaceless) GL backend
-# and the llvmpipe driver it loads; chromium: the HTML report's test.
+# and the llvmpipe driver it loads.
 pkgs="build-essential cmake pkg-config libgsl-dev libconfig-dev libcmocka-dev libpng-dev libosmesa6-dev
       libegl-dev libegl-mesa0 libgl1-mesa-dri
-      libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libfreetype-dev fonts-dejavu-core
-      chromium"
+      libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libfreetype-dev fonts-dejavu-core"
+case "${1:-}" in
+    --test) pkgs="$pkgs chromium" ;;
+    "") ;;
+    *) echo "install-deps: unknown option '$1' (usage: install-deps.sh [--test])" >&2; exit 2 ;;
+esac
 missing=""
 for p in $pkgs; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||
