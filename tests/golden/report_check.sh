@@ -8,7 +8,7 @@ anet=$1; work=$2
 here=$(cd "$(dirname "$0")" && pwd)
 browser=$(command -v chromium || command -v chromium-browser || true)
 if [ -z "$browser" ]; then
-    echo "report_check.sh: chromium is not installed (scripts/install-deps.sh installs it)" >&2
+    echo "report_check.sh: chromium is not installed (scripts/install-deps.sh --test installs it)" >&2
     exit 1
 fi
 rm -rf "$work"
