@@ -4,6 +4,10 @@
  * the frozen-state energy, and the zero-length bond. */
 #include "testutil.h"
 
+#include "sim/hessian.h"
+#include "sim/observables.h"
+#include "sim/stepper.h"
+
 #include <float.h>
 #include <string.h>
 
@@ -271,7 +275,8 @@ static void convergence_orders(void **state)
     } cases[] = {
         {"euler", 0.6, 0.01, 1.0},     {"heun-full", 0.6, 0.01, 2.0}, {"rk4", 0.6, 0.04, 4.0},
         {"heun", 0.0, 0.01, 2.0},      {"heun", 0.6, 0.01, 1.0},      {"euler", 0.0, 0.01, 1.0},
-        {"heun-full", 0.0, 0.01, 2.0}, {"rk4", 0.0, 0.04, 4.0},
+        {"heun-full", 0.0, 0.01, 2.0}, {"rk4", 0.0, 0.04, 4.0},       {"rkc", 0.6, 0.04, 2.0},
+        {"rkc", 0.0, 0.04, 2.0},
     };
     for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
         double f = cases[c].f;
@@ -388,6 +393,122 @@ static void zero_length_active_bond(void **state)
     free_sim(sim);
 }
 
+/* ---- rkc: stable far beyond the explicit methods' limit ---- */
+
+/* The stability interval of the damped Chebyshev stages grows as about
+ * 0.65 s^2 (for s = 1 it is Euler's 2) and the stage count chosen is the
+ * fewest that holds h rho. */
+static void rkc_stages_and_interval(void **state)
+{
+    (void)state;
+    assert_close(anet_rkc_beta(1), 2.0, 1e-15);
+    for (int s = 2; s <= 200; s++) {
+        double b = anet_rkc_beta(s);
+        if (s > 2) /* two damped stages reach a hair less than Euler's 2 */
+            assert_true(b > anet_rkc_beta(s - 1));
+        /* beta(s) ~ (2/3)(s^2 - 1)(1 - 2 eps/15), eps = 2/13 */
+        assert_close(b / ((2.0 / 3.0) * ((double)s * s - 1.0)), 1.0 - 4.0 / 195.0, 0.02);
+        assert_int_equal(anet_rkc_stages(b), s);
+        assert_int_equal(anet_rkc_stages(b * 1.0001), s + 1);
+    }
+    assert_int_equal(anet_rkc_stages(0.0), 2);
+}
+
+/* A jittered 12 x 12 sheet of springs relaxing: Heun at 1.05 times its
+ * predicted limit 2 / lambda_max (of the relaxed sheet, where it spends its
+ * time) is far from the true sheet within 40 time units; RKC at 10 times
+ * that limit lowers the energy at every step (the dynamics is its gradient
+ * flow) and after 400 time units ends within 1% of the relaxation's
+ * distance from where a fine RK4 run ends. (RKC damps its stiffest modes
+ * only by a factor of about 0.95 a step, so the jitter's fast modes take
+ * tens of its steps to die out: stable, but slow to forget a rough start.)
+ * The Gershgorin bound RKC uses is never below lambda_max. */
+static void rkc_stable_beyond_heun(void **state)
+{
+    (void)state;
+    const char *base[] = {"network.rows=12", "network.cols=12", "network.jitter=0.2",
+                          "activity.phi=0.0"};
+    anet_sim *probe = with_method(base, 4, "heun", 0.01, 0.0);
+    double lam = 0.0;
+    assert_int_equal(
+        anet_hessian_lambda_max(probe->lat, probe->x, probe->y, NULL, 1e-9, 0, 1e-8, &lam),
+        ANET_OK);
+    double *work = malloc((size_t)probe->lat->n_nodes * sizeof *work);
+    double bound = anet_hessian_gershgorin(probe->lat, probe->x, probe->y, NULL, 1e-9, work);
+    print_message("lambda_max %.6f, Gershgorin bound %.6f\n", lam, bound);
+    assert_true(bound >= lam);
+    assert_true(bound <= 2.5 * lam);
+    free(work);
+    free_sim(probe);
+    const double t = 400.0;
+
+    anet_sim *ref = with_method(base, 4, "rk4", 0.05, 0.0);
+    anet_sim_advance(ref, (int64_t)llround(t / 0.05));
+    double lam_end = 0.0;
+    assert_int_equal(
+        anet_hessian_lambda_max(ref->lat, ref->x, ref->y, NULL, 1e-9, 0, 1e-8, &lam_end), ANET_OK);
+    print_message("lambda_max at the end %.6f\n", lam_end);
+    const double dt_limit = 2.0 / lam_end;
+
+    anet_sim *heun = with_method(base, 4, "heun", 1.05 * dt_limit, 0.0);
+    int64_t steps = (int64_t)llround(40.0 / (1.05 * dt_limit));
+    anet_sim_advance(heun, steps);
+    double worst = 0.0;
+    for (int i = 0; i < heun->lat->n_nodes; i++)
+        worst = fmax(worst, isfinite(heun->x[i]) ? fabs(heun->x[i] - ref->x[i]) : INFINITY);
+    print_message("heun at 1.05 x its limit: largest |x - x_ref| %.3g after %lld steps\n", worst,
+                  (long long)steps);
+    assert_true(worst > 0.1); /* wrong: stable methods end within 1e-3 */
+
+    double dt = 10.0 * fmin(dt_limit, 2.0 / lam);
+    anet_sim *rkc = with_method(base, 4, "rkc", dt, 0.0);
+    double moved = 0.0; /* how far the relaxation takes the sheet */
+    for (int i = 0; i < rkc->lat->n_nodes; i++)
+        moved += pow(rkc->x[i] - ref->x[i], 2) + pow(rkc->y[i] - ref->y[i], 2);
+    moved = sqrt(moved / rkc->lat->n_nodes);
+    steps = (int64_t)llround(t / dt);
+    double e_prev = anet_obs_energy(rkc->lat, rkc->x, rkc->y);
+    for (int64_t k = 0; k < steps; k++) {
+        anet_sim_advance(rkc, rkc->step + 1);
+        double e = anet_obs_energy(rkc->lat, rkc->x, rkc->y);
+        assert_true(e <= e_prev * (1.0 + 1e-12) + 1e-300);
+        e_prev = e;
+    }
+    /* The relaxed sheet is only defined up to a rigid rotation (a zero mode
+     * that each method's rounding of the path turns a little): compare
+     * after the best rotation about the centroid (both keep the centroid). */
+    int nn = rkc->lat->n_nodes;
+    double cx = 0, cy = 0, rx = 0, ry = 0;
+    for (int i = 0; i < nn; i++) {
+        cx += rkc->x[i] / nn;
+        cy += rkc->y[i] / nn;
+        rx += ref->x[i] / nn;
+        ry += ref->y[i] / nn;
+    }
+    double sc = 0.0, ss = 0.0;
+    for (int i = 0; i < nn; i++) {
+        double ax = rkc->x[i] - cx, ay = rkc->y[i] - cy, bx = ref->x[i] - rx, by = ref->y[i] - ry;
+        sc += ax * bx + ay * by;
+        ss += ax * by - ay * bx;
+    }
+    double th = atan2(ss, sc), c = cos(th), sn = sin(th), s2 = 0.0;
+    for (int i = 0; i < nn; i++) {
+        double ax = rkc->x[i] - cx, ay = rkc->y[i] - cy;
+        s2 += pow(c * ax - sn * ay - (ref->x[i] - rx), 2) +
+              pow(sn * ax + c * ay - (ref->y[i] - ry), 2);
+    }
+    double rms = sqrt(s2 / nn);
+    print_message("centroids %.3g apart, rotation %.3g rad\n", hypot(cx - rx, cy - ry), th);
+    print_message("rkc at 10 x heun's limit (dt %.3f, %d stages, %.1f force evaluations a step): "
+                  "rms from rk4 %.3g of the %.3g the relaxation moves, energy %.3g\n",
+                  dt, rkc->stepper->stages, (double)rkc->stepper->force_evals / steps, rms, moved,
+                  e_prev);
+    assert_true(rms < 0.01 * moved);
+    free_sim(rkc);
+    free_sim(heun);
+    free_sim(ref);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -395,6 +516,8 @@ int main(void)
         cmocka_unit_test(fused_evaluation_matches),
         cmocka_unit_test(dimer_relaxation),
         cmocka_unit_test(convergence_orders),
+        cmocka_unit_test(rkc_stages_and_interval),
+        cmocka_unit_test(rkc_stable_beyond_heun),
         cmocka_unit_test(uniform_contraction),
         cmocka_unit_test(centre_of_mass_does_not_drift),
         cmocka_unit_test(zero_length_active_bond),

@@ -1,12 +1,14 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "cli/cli.h"
 #include "run/images.h"
 #include "run/run.h"
 #include "sim/hessian.h"
 #include "sim/sim.h"
+#include "sim/stepper.h"
 
 static const char *switching_name(anet_switching_kind k)
 {
@@ -41,7 +43,7 @@ int anet_cmd_info(int argc, char **argv)
         if (sim->segments[k].force > fmax)
             fmax = sim->segments[k].force;
     double *fa = calloc(lat->n_slots > 0 ? lat->n_slots : 1, sizeof *fa);
-    double lam = 0.0, lam_s = 0.0;
+    double lam = 0.0, lam_s = 0.0, rho = 0.0;
     if (rc == ANET_OK && fa == NULL)
         rc = anet_error_set(&err, ANET_ENOMEM, "out of memory");
     if (rc == ANET_OK) {
@@ -49,6 +51,13 @@ int anet_cmd_info(int argc, char **argv)
             fa[sim->link_slot[l]] = fmax;
         rc = anet_hessian_lambda_max(lat, sim->x, sim->y, fa, scene->activity.cutoff, 2000, 1e-8,
                                      &lam);
+        /* the bound rkc sizes its stages by, in the same worst case */
+        double *work = rc == ANET_OK ? malloc((size_t)lat->n_nodes * sizeof *work) : NULL;
+        if (rc == ANET_OK && work == NULL)
+            rc = anet_error_set(&err, ANET_ENOMEM, "out of memory");
+        if (work != NULL)
+            rho = anet_hessian_gershgorin(lat, sim->x, sim->y, fa, scene->activity.cutoff, work);
+        free(work);
     }
     if (rc == ANET_OK)
         rc = anet_hessian_lambda_max(lat, sim->x, sim->y, NULL, 0.0, 2000, 1e-8, &lam_s);
@@ -85,8 +94,13 @@ int anet_cmd_info(int argc, char **argv)
     printf("force_values: %d\n", sim->n_segments);
     printf("steps: %lld\n", (long long)sim->total_steps);
     printf("t_end: %.10g\n", sim->total_steps * sim->dt);
-    printf("force_evaluations: %lld\n",
-           (long long)sim->total_steps * sim->stepper->type->force_evals);
+    int evals = sim->stepper->type->force_evals;
+    if (evals == 0) { /* rkc: its stages at the start (they follow the sheet as it deforms) */
+        evals = anet_rkc_stages(sim->dt * rho);
+        printf("rkc_spectral_bound: %.6g\n", rho);
+        printf("rkc_stages: %d\n", evals);
+    }
+    printf("force_evaluations: %lld\n", (long long)sim->total_steps * evals);
     if (out->observables.enabled)
         printf("computes: %s: rg, rg_a, rg_p, energy, n_on every %g (%lld rows)\n",
                out->observables.file, out->observables.every,
@@ -135,8 +149,15 @@ int anet_cmd_info(int argc, char **argv)
     if (!out->observables.enabled && !out->summary.enabled && !out->state.enabled &&
         scene->n_snapshots == 0 && !out->movie.enabled && scene->n_heatmaps == 0)
         printf("computes: nothing but the resolved scene (no outputs asked for)\n");
-    if (sim->dt > ANET_STABILITY_HEUN / lam)
-        printf("warning: dt = %g exceeds dt_max_heun = %.6g\n", sim->dt, ANET_STABILITY_HEUN / lam);
+    /* the explicit methods' limits (rkc sizes its stages to any dt) */
+    const char *m = sim->stepper->type->name;
+    double c = strcmp(m, "rk4") == 0 ? ANET_STABILITY_RK4 : ANET_STABILITY_HEUN;
+    if (strcmp(m, "rkc") != 0 && sim->dt > c / lam)
+        printf("warning: dt = %g exceeds dt_max_%s = %.6g\n", sim->dt,
+               strcmp(m, "rk4") == 0     ? "rk4"
+               : strcmp(m, "euler") == 0 ? "euler"
+                                         : "heun",
+               c / lam);
     anet_cli_release(scene, sim);
     return 0;
 }

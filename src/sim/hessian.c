@@ -89,6 +89,33 @@ void anet_hessian_apply(const anet_lattice *lat, const double *x, const double *
     }
 }
 
+double anet_hessian_gershgorin(const anet_lattice *lat, const double *x, const double *y,
+                               const double *fa, double cutoff, double *work)
+{
+    memset(work, 0, (size_t)lat->n_nodes * sizeof *work);
+    for (int s = 0; s < lat->n_slots; s++) {
+        const double k = lat->km[s];
+        if (k == 0.0)
+            continue;
+        const int a = lat->slot_a[s], b = lat->slot_b[s];
+        const double dx = x[b] - x[a], dy = y[b] - y[a];
+        const double len = sqrt(dx * dx + dy * dy);
+        double norm = fabs(k);
+        if (!(len < cutoff || len == 0.0)) {
+            double t = k * (1.0 - REST_LENGTH / len);
+            if (fa != NULL)
+                t += fa[s] / len;
+            norm = fmax(norm, fabs(t));
+        }
+        work[a] += norm;
+        work[b] += norm;
+    }
+    double m = 0.0;
+    for (int i = 0; i < lat->n_nodes; i++)
+        m = fmax(m, work[i]);
+    return 2.0 * m;
+}
+
 static double dot(const double *u, const double *v, size_t n)
 {
     double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;

@@ -36,6 +36,16 @@ int anet_hessian_lambda_max(const anet_lattice *lat, const double *x, const doub
                             const double *fa, double cutoff, int max_iter, double rel_tol,
                             double *lambda);
 
+/* An upper bound on lambda_max at (x, y), from the block Gershgorin theorem:
+ * each bond's block B has the eigenvalues K and t = K (1 - b/L) + w f / L
+ * (K alone below the cutoff), so ||B|| = max(K, |t|), and every eigenvalue
+ * lies below max over nodes of 2 * sum over its bonds of ||B||. One pass over
+ * the bonds (about the cost of a force evaluation), no iteration, never
+ * below the true value: about twice it on the flat sheet (12 K against 6 K
+ * for a node with six bonds). work: n_nodes doubles. */
+double anet_hessian_gershgorin(const anet_lattice *lat, const double *x, const double *y,
+                               const double *fa, double cutoff, double *work);
+
 /* Stability constants: dt_max = c / lambda_max on the negative real axis. */
 #define ANET_STABILITY_EULER 2.0
 #define ANET_STABILITY_HEUN  2.0

@@ -1,7 +1,10 @@
 #include "sim/stepper.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "sim/hessian.h"
 
 /* Every stage goes through anet_forces_eval, which writes the stage's new
  * positions itself (o = b + a g + c F), so no stage needs a separate pass
@@ -62,6 +65,121 @@ static void rk4_step(anet_stepper *st, const double *fa, double dt, double *x, d
     st->force_evals += 4;
 }
 
+/* ---- rkc --------------------------------------------------------------- */
+
+/* Damping of the Chebyshev stability polynomial: shrinks the interval by
+ * about 2 epsilon / 15 and keeps |P_s| <= 1 - epsilon/... away from zero
+ * inside it, so stiff modes are damped rather than just bounded. */
+#define RKC_EPS (2.0 / 13.0)
+
+/* T_j(w0), T_j'(w0), T_j''(w0) for j = 0..s into t, t1, t2 (s + 1 each). */
+static void chebyshev(int s, double w0, double *t, double *t1, double *t2)
+{
+    t[0] = 1.0, t1[0] = 0.0, t2[0] = 0.0;
+    t[1] = w0, t1[1] = 1.0, t2[1] = 0.0;
+    for (int j = 2; j <= s; j++) {
+        t[j] = 2.0 * w0 * t[j - 1] - t[j - 2];
+        t1[j] = 2.0 * t[j - 1] + 2.0 * w0 * t1[j - 1] - t1[j - 2];
+        t2[j] = 4.0 * t1[j - 1] + 2.0 * w0 * t2[j - 1] - t2[j - 2];
+    }
+}
+
+double anet_rkc_beta(int s)
+{
+    if (s < 2)
+        return 2.0; /* one stage is forward Euler */
+    double t[ANET_RKC_MAX_STAGES + 1], t1[ANET_RKC_MAX_STAGES + 1], t2[ANET_RKC_MAX_STAGES + 1];
+    double w0 = 1.0 + RKC_EPS / ((double)s * s);
+    chebyshev(s, w0, t, t1, t2);
+    double w1 = t1[s] / t2[s];
+    return (1.0 + w0) / w1;
+}
+
+int anet_rkc_stages(double h_rho)
+{
+    /* beta grows as about 0.653 s^2: start from that guess and adjust */
+    int s = (int)ceil(sqrt(h_rho / 0.65));
+    if (s < 2)
+        s = 2;
+    if (s > ANET_RKC_MAX_STAGES)
+        return ANET_RKC_MAX_STAGES;
+    while (s > 2 && anet_rkc_beta(s - 1) >= h_rho)
+        s--;
+    while (s < ANET_RKC_MAX_STAGES && anet_rkc_beta(s) < h_rho)
+        s++;
+    return s;
+}
+
+/* One damped RKC2 step of s stages (Verwer, Sommeijer and Hundsdorfer 2004,
+ * eq. 2.1):
+ *   Y0 = r,  Y1 = Y0 + mt1 dt F(Y0),
+ *   Yj = (1 - mu_j - nu_j) Y0 + mu_j Y(j-1) + nu_j Y(j-2)
+ *        + mt_j dt F(Y(j-1)) + gt_j dt F(Y0),   j = 2..s,   r1 = Ys,
+ * with w0 = 1 + eps/s^2, w1 = T_s'(w0)/T_s''(w0), b_j = T_j''/T_j'^2
+ * (b0 = b1 = b2), a_j = 1 - b_j T_j, mt1 = b1 w1, mu_j = 2 w0 b_j/b(j-1),
+ * nu_j = -b_j/b(j-2), mt_j = 2 w1 b_j/b(j-1), gt_j = -a(j-1) mt_j.
+ * Each stage is one fused force evaluation: the part of Yj not involving
+ * F(Y(j-1)) is built in the buffer of Y(j-2) (no longer needed), then
+ * anet_forces_eval adds mu_j Y(j-1) + mt_j dt F(Y(j-1)) into it. */
+static void rkc_step(anet_stepper *st, const double *fa, double dt, double *x, double *y)
+{
+    int n = st->n;
+    double *f0x = st->s[0], *f0y = st->s[1];
+    double *bx[3] = {st->s[2], st->s[4], st->s[6]}, *by[3] = {st->s[3], st->s[5], st->s[7]};
+    st->rho = anet_hessian_gershgorin(st->lat, x, y, fa, st->cutoff, st->s[8]);
+    int s = anet_rkc_stages(dt * st->rho);
+    st->stages = s;
+
+    double t[ANET_RKC_MAX_STAGES + 1], t1[ANET_RKC_MAX_STAGES + 1], t2[ANET_RKC_MAX_STAGES + 1];
+    double w0 = 1.0 + RKC_EPS / ((double)s * s);
+    chebyshev(s, w0, t, t1, t2);
+    double w1 = t1[s] / t2[s];
+    /* b_j for j >= 2; b0 = b1 = b2 */
+#define RKC_B(j) (t2[(j) < 2 ? 2 : (j)] / (t1[(j) < 2 ? 2 : (j)] * t1[(j) < 2 ? 2 : (j)]))
+#define RKC_A(j) (1.0 - RKC_B(j) * t[j])
+
+    /* Y1 into buffer 1 (Y0 is r itself, kept in x, y until the last stage) */
+    int im2 = 0, im1 = 1, ij = 2; /* buffers of Y(j-2), Y(j-1), Yj */
+    anet_forces_out o1 = {.fx = f0x,
+                          .fy = f0y,
+                          .ox = bx[im1],
+                          .oy = by[im1],
+                          .bx = x,
+                          .by = y,
+                          .c = RKC_B(1) * w1 * dt};
+    anet_forces_eval(st->forces, x, y, fa, &o1);
+    const double *ym2x = x, *ym2y = y; /* Y(j-2): Y0 for j = 2 */
+    for (int j = 2; j <= s; j++) {
+        double bj = RKC_B(j), bj1 = RKC_B(j - 1), bj2 = RKC_B(j - 2);
+        double mu = 2.0 * w0 * bj / bj1, nu = -bj / bj2;
+        double mt = 2.0 * w1 * bj / bj1, gt = -RKC_A(j - 1) * mt;
+        /* the last stage lands in r itself: Y0 is not needed after it */
+        double *ox = j == s ? x : bx[ij], *oy = j == s ? y : by[ij];
+        for (int i = 0; i < n; i++) {
+            ox[i] = (1.0 - mu - nu) * x[i] + nu * ym2x[i] + gt * dt * f0x[i];
+            oy[i] = (1.0 - mu - nu) * y[i] + nu * ym2y[i] + gt * dt * f0y[i];
+        }
+        anet_forces_out o = {.ox = ox,
+                             .oy = oy,
+                             .bx = ox,
+                             .by = oy,
+                             .gx = bx[im1],
+                             .gy = by[im1],
+                             .a = mu,
+                             .c = mt * dt};
+        anet_forces_eval(st->forces, bx[im1], by[im1], fa, &o);
+        ym2x = bx[im1];
+        ym2y = by[im1];
+        int free_buf = im2;
+        im2 = im1;
+        im1 = ij;
+        ij = free_buf;
+    }
+#undef RKC_A
+#undef RKC_B
+    st->force_evals += s;
+}
+
 static const anet_stepper_type euler_type = {"euler",   "forward Euler, first order", 1, 1, 2,
                                              euler_step};
 static const anet_stepper_type heun_type = {
@@ -80,8 +198,17 @@ static const anet_stepper_type heun_full_type = {
 static const anet_stepper_type rk4_type = {"rk4",   "classical Runge-Kutta, fourth order", 4, 4, 6,
                                            rk4_step};
 
+static const anet_stepper_type rkc_type = {
+    "rkc",
+    "Runge-Kutta-Chebyshev, second order, damped: as many stages as dt times the spectral "
+    "radius (bounded each step) needs, stable far beyond the other methods' step limits",
+    0,
+    2,
+    9,
+    rkc_step};
+
 static const anet_stepper_type *const all_types[] = {&euler_type, &heun_type, &heun_full_type,
-                                                     &rk4_type, NULL};
+                                                     &rk4_type,   &rkc_type,  NULL};
 
 const anet_stepper_type *const *anet_stepper_types(void)
 {
@@ -103,6 +230,8 @@ anet_stepper *anet_stepper_alloc(const anet_stepper_type *t, const anet_lattice 
         return NULL;
     st->type = t;
     st->n = lat->n_nodes;
+    st->lat = lat;
+    st->cutoff = cutoff;
     st->forces = anet_forces_alloc(lat, cutoff);
     st->s = calloc((size_t)t->n_scratch, sizeof *st->s);
     if (st->forces == NULL || st->s == NULL)

@@ -11,6 +11,14 @@
  *   heun-full  the textbook Heun: r1 = r + dt (F(r) + F(r*))/2, both stages
  *              seeing spring and active forces; second order.
  *   rk4        classical fourth-order Runge-Kutta.
+ *   rkc        Runge-Kutta-Chebyshev, second order, damped (epsilon = 2/13;
+ *              Sommeijer, Shampine and Verwer 1998): s stages whose
+ *              stability interval [-beta(s), 0], beta about 0.65 s^2, covers
+ *              dt times the spectral radius, bounded anew every step
+ *              (anet_hessian_gershgorin at the step's start: it grows as
+ *              active bonds shorten), so its dt is limited by accuracy, not
+ *              by stiffness. Both the spring and the active force in every
+ *              stage, as heun-full.
  */
 #ifndef ANET_STEPPER_H
 #define ANET_STEPPER_H
@@ -22,7 +30,7 @@ typedef struct anet_stepper anet_stepper;
 typedef struct {
     const char *name;
     const char *description;
-    int force_evals; /* force evaluations per step */
+    int force_evals; /* force evaluations per step; 0: it varies (rkc: its stages) */
     int order;       /* formal order for frozen states (the study's heun: 2, but 1 with
                         rotating ON active links) */
     int n_scratch;   /* node-sized scratch arrays it needs */
@@ -32,10 +40,21 @@ typedef struct {
 struct anet_stepper {
     const anet_stepper_type *type;
     anet_forces *forces;
-    int n;            /* nodes */
-    double **s;       /* n_scratch arrays of n doubles */
-    long force_evals; /* evaluations done so far */
+    int n;                   /* nodes */
+    double **s;              /* n_scratch arrays of n doubles */
+    long force_evals;        /* evaluations done so far */
+    const anet_lattice *lat; /* the network, and the forces' cutoff (rkc's bound) */
+    double cutoff;
+    int stages; /* rkc: the stages of the last step */
+    double rho; /* rkc: the spectral-radius bound of the last step */
 };
+
+/* rkc: the stability interval beta(s) of s >= 1 damped stages, and the
+ * fewest stages (>= 2) whose interval holds h_rho = dt * spectral radius
+ * (at most ANET_RKC_MAX_STAGES). */
+#define ANET_RKC_MAX_STAGES 1000
+double anet_rkc_beta(int s);
+int anet_rkc_stages(double h_rho);
 
 /* The stepper types, NULL-terminated, in the order they are documented. */
 const anet_stepper_type *const *anet_stepper_types(void);
