@@ -668,12 +668,22 @@ static void test_outputs_atomic_and_io_failure(void **state)
 static void test_numerical_failure(void **state)
 {
     (void)state;
-    const char *sets[] = {SMALL, "dynamics.dt=1.0", "protocol=( { time = 100.0; } )",
-                          "outputs={ observables = { every = 1.0; }; }"};
-    anet_sim *sim = make_sim(sets, NSETS(sets));
+    /* dt far beyond the predicted limit: refused before anything runs ... */
+    const char *refused[] = {SMALL, "dynamics.dt=1.0", "protocol=( { time = 100.0; } )",
+                             "outputs={ observables = { every = 1.0; }; }"};
+    anet_sim *sim = make_sim(refused, NSETS(refused));
     anet_error err;
+    int rc = run_into(sim, dir_of("refused"), &err);
+    free_sim(sim);
+    assert_int_equal(rc, ANET_EINPUT);
+    assert_non_null(strstr(err.text, "exceeds the stability limit of heun"));
+    /* ... and, allowed, a numerical failure at run time */
+    const char *sets[] = {SMALL, "dynamics.dt=1.0", "dynamics.allow_unstable=true",
+                          "protocol=( { time = 100.0; } )",
+                          "outputs={ observables = { every = 1.0; }; }"};
+    sim = make_sim(sets, NSETS(sets));
     const char *dir = dir_of("numeric");
-    int rc = run_into(sim, dir, &err);
+    rc = run_into(sim, dir, &err);
     free_sim(sim);
     assert_int_equal(rc, ANET_ENUMERIC);
     const char *p = strstr(err.text, "numerical failure at t =");

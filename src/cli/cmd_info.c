@@ -23,6 +23,24 @@ static const char *switching_name(anet_switching_kind k)
     return "?";
 }
 
+/* The bound rkc sizes its stages by, in the worst case (every active link
+ * ON at fmax); -1 if out of memory. */
+static double rkc_bound(const anet_sim *sim, double fmax)
+{
+    const anet_lattice *lat = sim->lat;
+    double *fa = calloc((size_t)(lat->n_slots > 0 ? lat->n_slots : 1), sizeof *fa);
+    double *work = malloc((size_t)lat->n_nodes * sizeof *work);
+    double rho = -1.0;
+    if (fa != NULL && work != NULL) {
+        for (int l = 0; l < sim->n_links; l++)
+            fa[sim->link_slot[l]] = fmax;
+        rho = anet_hessian_gershgorin(lat, sim->x, sim->y, fa, sim->scene->activity.cutoff, work);
+    }
+    free(fa);
+    free(work);
+    return rho;
+}
+
 int anet_cmd_info(int argc, char **argv)
 {
     anet_error err;
@@ -38,30 +56,13 @@ int anet_cmd_info(int argc, char **argv)
     const anet_lattice *lat = sim->lat;
     double f = scene->activity.force;
     /* worst case: every active link ON at the largest force of the protocol */
-    double fmax = 0.0;
-    for (int k = 0; k < sim->n_segments; k++)
-        if (sim->segments[k].force > fmax)
-            fmax = sim->segments[k].force;
-    double *fa = calloc(lat->n_slots > 0 ? lat->n_slots : 1, sizeof *fa);
-    double lam = 0.0, lam_s = 0.0, rho = 0.0;
-    if (rc == ANET_OK && fa == NULL)
-        rc = anet_error_set(&err, ANET_ENOMEM, "out of memory");
-    if (rc == ANET_OK) {
-        for (int l = 0; l < sim->n_links; l++)
-            fa[sim->link_slot[l]] = fmax;
-        rc = anet_hessian_lambda_max(lat, sim->x, sim->y, fa, scene->activity.cutoff, 2000, 1e-8,
-                                     &lam);
-        /* the bound rkc sizes its stages by, in the same worst case */
-        double *work = rc == ANET_OK ? malloc((size_t)lat->n_nodes * sizeof *work) : NULL;
-        if (rc == ANET_OK && work == NULL)
-            rc = anet_error_set(&err, ANET_ENOMEM, "out of memory");
-        if (work != NULL)
-            rho = anet_hessian_gershgorin(lat, sim->x, sim->y, fa, scene->activity.cutoff, work);
-        free(work);
-    }
+    double lam = 0.0, lam_s = 0.0, rho = 0.0, fmax = 0.0;
+    if (rc == ANET_OK)
+        rc = anet_sim_lambda_worst(sim, 1e-8, &lam, &fmax, &err);
     if (rc == ANET_OK)
         rc = anet_hessian_lambda_max(lat, sim->x, sim->y, NULL, 0.0, 2000, 1e-8, &lam_s);
-    free(fa);
+    if (rc == ANET_OK && (rho = rkc_bound(sim, fmax)) < 0.0)
+        rc = anet_error_set(&err, ANET_ENOMEM, "out of memory");
     if (rc != ANET_OK) {
         anet_cli_release(scene, sim);
         return anet_cli_fail(&err);
@@ -149,15 +150,12 @@ int anet_cmd_info(int argc, char **argv)
     if (!out->observables.enabled && !out->summary.enabled && !out->state.enabled &&
         scene->n_snapshots == 0 && !out->movie.enabled && scene->n_heatmaps == 0)
         printf("computes: nothing but the resolved scene (no outputs asked for)\n");
-    /* the explicit methods' limits (rkc sizes its stages to any dt) */
-    const char *m = sim->stepper->type->name;
-    double c = strcmp(m, "rk4") == 0 ? ANET_STABILITY_RK4 : ANET_STABILITY_HEUN;
-    if (strcmp(m, "rkc") != 0 && sim->dt > c / lam)
-        printf("warning: dt = %g exceeds dt_max_%s = %.6g\n", sim->dt,
-               strcmp(m, "rk4") == 0     ? "rk4"
-               : strcmp(m, "euler") == 0 ? "euler"
-                                         : "heun",
-               c / lam);
+    /* the method's own limit (rkc sizes its stages to any dt) */
+    const anet_stepper_type *mt = sim->stepper->type;
+    if (mt->stability > 0.0 && sim->dt > mt->stability / lam)
+        printf("warning: dt = %g exceeds the stability limit of %s, %.6g: `anet run` refuses it "
+               "unless dynamics.allow_unstable = true\n",
+               sim->dt, mt->name, mt->stability / lam);
     anet_cli_release(scene, sim);
     return 0;
 }

@@ -1,5 +1,7 @@
 #include "run/run.h"
 
+#include "sim/stepper.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -225,6 +227,29 @@ static int check_time(const anet_scene *scene, const anet_sim *sim, const char *
     return ANET_OK;
 }
 
+/* A dt beyond the method's predicted limit c / lambda_max (worst case at
+ * the start) is refused unless dynamics.allow_unstable; rkc has no limit. */
+int anet_run_check_stability(const anet_scene *scene, const anet_sim *sim, anet_error *err)
+{
+    const anet_stepper_type *t = sim->stepper->type;
+    if (t->stability <= 0.0 || scene->dynamics.allow_unstable)
+        return ANET_OK;
+    double lam = 0.0, fmax = 0.0;
+    int rc = anet_sim_lambda_worst(sim, 1e-6, &lam, &fmax, err);
+    if (rc != ANET_OK || !(lam > 0.0))
+        return rc;
+    double limit = t->stability / lam;
+    if (sim->dt <= limit)
+        return ANET_OK;
+    return anet_error_set(err, ANET_EINPUT,
+                          "%s: dynamics.dt = %g exceeds the stability limit of %s, %.4g / "
+                          "lambda_max = %.6g (lambda_max = %.6g at the start, every active link "
+                          "ON at f = %g): use dt <= %.6g, a method without the limit "
+                          "(dynamics.method = \"rkc\"), or dynamics.allow_unstable = true to run "
+                          "it anyway",
+                          scene->source, sim->dt, t->name, t->stability, limit, lam, fmax, limit);
+}
+
 int anet_run_validate(const anet_scene *scene, const anet_sim *sim, anet_error *err)
 {
     const anet_scene_state *st = &scene->outputs.state;
@@ -289,6 +314,8 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
     char path[1100];
 
     int rc = anet_run_validate(scene, sim, err);
+    if (rc == ANET_OK)
+        rc = anet_run_check_stability(scene, sim, err);
     if (rc == ANET_OK)
         rc = anet_mkdirs(desc->outdir, err);
     /* the images first: their fonts are opened now, so a missing one fails

@@ -24,6 +24,13 @@ typedef struct {
  * of the run): ANET_OK or ANET_EINPUT naming the key. */
 int anet_run_validate(const anet_scene *scene, const anet_sim *sim, anet_error *err);
 
+/* Refuses (ANET_EINPUT, naming the limit) a dt beyond the method's
+ * predicted stability limit c / lambda_max, lambda_max at the start with
+ * every active link ON at the protocol's largest force, unless
+ * dynamics.allow_unstable; methods without a limit (rkc) pass. anet_run_scene
+ * calls it after anet_run_validate. */
+int anet_run_check_stability(const anet_scene *scene, const anet_sim *sim, anet_error *err);
+
 /* Runs the scene's protocol on sim writing its outputs under desc->outdir.
  * Returns ANET_OK or the failure (ANET_EIO, ANET_ENUMERIC, ...) with err set;
  * streamed outputs keep the rows written before a failure. */

@@ -394,6 +394,13 @@ static const key schema[] = {
      .lo = 0,
      .unit = "gamma/K",
      .meaning = "time between checks that every position is finite"},
+    {.path = "dynamics.allow_unstable",
+     .kind = K_BOOL,
+     SC(dynamics.allow_unstable),
+     .def = 0,
+     .meaning = "run even when dt exceeds the method's predicted stability limit c / lambda_max "
+                "(lambda_max at the start, every active link ON at the protocol's largest "
+                "force); false refuses such a scene, naming the limit"},
 
     {.path = "protocol",
      .kind = K_LIST,

@@ -7,6 +7,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "core/rng.h"
+#include "sim/hessian.h"
 #include "sim/observables.h"
 
 void anet_sim_free(anet_sim *sim)
@@ -307,4 +308,26 @@ int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn 
     if (rc == ANET_OK && progress)
         progress(progress_ctx, sim, sim->step, sim->total_steps);
     return rc;
+}
+
+int anet_sim_lambda_worst(const anet_sim *sim, double rel_tol, double *lambda, double *f_max,
+                          anet_error *err)
+{
+    const anet_lattice *lat = sim->lat;
+    double f = 0.0;
+    for (int k = 0; k < sim->n_segments; k++)
+        f = fmax(f, sim->segments[k].force);
+    if (f_max != NULL)
+        *f_max = f;
+    double *fa = calloc((size_t)(lat->n_slots > 0 ? lat->n_slots : 1), sizeof *fa);
+    if (fa == NULL)
+        return anet_error_set(err, ANET_ENOMEM, "out of memory for the stability estimate");
+    for (int l = 0; l < sim->n_links; l++)
+        fa[sim->link_slot[l]] = f;
+    int rc = anet_hessian_lambda_max(lat, sim->x, sim->y, fa, sim->scene->activity.cutoff, 2000,
+                                     rel_tol, lambda);
+    free(fa);
+    if (rc != ANET_OK)
+        return anet_error_set(err, rc, "out of memory for the stability estimate");
+    return ANET_OK;
 }

@@ -123,6 +123,14 @@ int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn 
  * switching between steps. */
 void anet_sim_advance(anet_sim *sim, int64_t to);
 
+/* The largest eigenvalue of the frozen-state Hessian at the current
+ * positions in the worst case of the protocol: every active link ON at its
+ * largest force (f_max = max(0, largest f of the protocol), into *f_max if
+ * not NULL), by Lanczos iteration to rel_tol (hessian.h). ANET_OK or
+ * ANET_ENOMEM with err set. */
+int anet_sim_lambda_worst(const anet_sim *sim, double rel_tol, double *lambda, double *f_max,
+                          anet_error *err);
+
 /* Current Rg (for progress lines). */
 double anet_sim_rg(const anet_sim *sim);
 

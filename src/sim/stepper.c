@@ -180,8 +180,8 @@ static void rkc_step(anet_stepper *st, const double *fa, double dt, double *x, d
     st->force_evals += s;
 }
 
-static const anet_stepper_type euler_type = {"euler",   "forward Euler, first order", 1, 1, 2,
-                                             euler_step};
+static const anet_stepper_type euler_type = {"euler",    "forward Euler, first order", 1, 1, 2,
+                                             euler_step, ANET_STABILITY_EULER};
 static const anet_stepper_type heun_type = {
     "heun",
     "the study's Heun predictor-corrector: active force evaluated once per step, only the "
@@ -190,13 +190,18 @@ static const anet_stepper_type heun_type = {
     2,
     2,
     6,
-    heun_step};
+    heun_step,
+    ANET_STABILITY_HEUN};
 static const anet_stepper_type heun_full_type = {
-    "heun-full", "textbook Heun (explicit trapezoid): both stages see all forces, second order",
-    2,           2,
-    6,           heun_full_step};
-static const anet_stepper_type rk4_type = {"rk4",   "classical Runge-Kutta, fourth order", 4, 4, 6,
-                                           rk4_step};
+    "heun-full",
+    "textbook Heun (explicit trapezoid): both stages see all forces, second order",
+    2,
+    2,
+    6,
+    heun_full_step,
+    ANET_STABILITY_HEUN};
+static const anet_stepper_type rk4_type = {
+    "rk4", "classical Runge-Kutta, fourth order", 4, 4, 6, rk4_step, ANET_STABILITY_RK4};
 
 static const anet_stepper_type rkc_type = {
     "rkc",
@@ -205,7 +210,8 @@ static const anet_stepper_type rkc_type = {
     0,
     2,
     9,
-    rkc_step};
+    rkc_step,
+    0.0};
 
 static const anet_stepper_type *const all_types[] = {&euler_type, &heun_type, &heun_full_type,
                                                      &rk4_type,   &rkc_type,  NULL};

@@ -35,6 +35,8 @@ typedef struct {
                         rotating ON active links) */
     int n_scratch;   /* node-sized scratch arrays it needs */
     void (*step)(anet_stepper *st, const double *fa, double dt, double *x, double *y);
+    double stability; /* c of dt_max = c / lambda_max on the negative real axis; 0: none
+                         (rkc sizes its stages to the step) */
 } anet_stepper_type;
 
 struct anet_stepper {

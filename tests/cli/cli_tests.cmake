@@ -14,8 +14,17 @@ anet_cli_test(info_fields 0
   info)
 anet_cli_test(info_set 0 "nodes: 144.*steps: 2000" info --set network.rows=12 --set network.cols=12
   "--set=protocol.[0].time=20.0")
+# a dt beyond the predicted limit: refused, naming it; run anyway when allowed,
+# it fails at run time with exit 3; rkc has no such limit
+anet_cli_test(unstable_refused 2
+  "tiny.scene: dynamics.dt = 1 exceeds the stability limit of heun, 2 / lambda_max = 0.149[0-9]* .*use dt <= 0.149.*dynamics.allow_unstable = true"
+  run tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_refused --quiet --set dynamics.dt=1.0)
 anet_cli_test(unstable_run 3 "numerical failure at t = .*dt_max|numerical failure at t = .*stability"
-  run tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_unstable --quiet --set dynamics.dt=1.0)
+  run tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_unstable --quiet --set dynamics.dt=1.0
+  --set dynamics.allow_unstable=true)
+anet_cli_test(rkc_large_dt 0 ""
+  run tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_rkc --quiet --set dynamics.dt=1.0
+  "--set=dynamics.method=\"rkc\"")
 anet_cli_test(unwritable_output 4 "cannot create"
   run tiny.scene -o /proc/anet-cannot-write --quiet)
 anet_cli_test(state_after_end 2 "outputs.state.at: time 500 is after the end"
