@@ -240,7 +240,10 @@ static void dimer_relaxation(void **state)
 
 /* ---- convergence orders on a small sheet with rotating bonds ---- */
 
-static anet_sim *sheet(const char *method, double dt, double f)
+/* The 6 x 7 sheet, 35% of its bonds active, jittered so bonds rotate, with
+ * the given switching (and, if not NULL, tau setting). */
+static anet_sim *sheet_with(const char *method, double dt, double f, const char *switching,
+                            const char *tau)
 {
     const char *sets[] = {"network.rows=6",
                           "network.cols=7",
@@ -248,21 +251,32 @@ static anet_sim *sheet(const char *method, double dt, double f)
                           "activity.pattern=\"uniform\"",
                           "activity.phi=0.35",
                           "activity.pattern_seed=3",
-                          "activity.switching=\"frozen\""};
-    return with_method(sets, 7, method, dt, f);
+                          switching,
+                          tau};
+    return with_method(sets, tau != NULL ? 8 : 7, method, dt, f);
 }
 
-static double rms_after(const char *method, double dt, double f, double t, const double *rx,
-                        const double *ry)
+static anet_sim *sheet(const char *method, double dt, double f)
 {
-    anet_sim *sim = sheet(method, dt, f);
-    anet_sim_advance(sim, (int64_t)llround(t / dt));
+    return sheet_with(method, dt, f, "activity.switching=\"frozen\"", NULL);
+}
+
+/* RMS distance of sim's nodes after time t from (rx, ry); frees sim. */
+static double rms_from(anet_sim *sim, double t, const double *rx, const double *ry)
+{
+    anet_sim_advance(sim, (int64_t)llround(t / sim->dt));
     double s = 0.0;
     int n = sim->lat->n_nodes;
     for (int i = 0; i < n; i++)
         s += pow(sim->x[i] - rx[i], 2) + pow(sim->y[i] - ry[i], 2);
     free_sim(sim);
     return sqrt(s / n);
+}
+
+static double rms_after(const char *method, double dt, double f, double t, const double *rx,
+                        const double *ry)
+{
+    return rms_from(sheet(method, dt, f), t, rx, ry);
 }
 
 static void convergence_orders(void **state)
@@ -509,6 +523,36 @@ static void rkc_stable_beyond_heun(void **state)
     free_sim(ref);
 }
 
+/* ---- events switching: one realisation for every dt ---- */
+
+/* With activity.switching = "events" every dt sees the same switching
+ * times, so trajectories converge as dt shrinks. Applying each switch at
+ * the next step boundary moves it by up to dt, an O(dt) error whatever the
+ * method's order: rk4 and heun-full both converge at order 1 here, against
+ * rk4 at dt = 1e-4 (same realisation). */
+static anet_sim *events_sheet(const char *method, double dt)
+{
+    return sheet_with(method, dt, 0.6, "activity.switching=\"events\"", "activity.tau=0.2");
+}
+
+static void events_convergence(void **state)
+{
+    (void)state;
+    anet_sim *ref = events_sheet("rk4", 1e-4);
+    anet_sim_advance(ref, 10000);
+    const char *methods2[] = {"rk4", "heun-full"};
+    for (int m = 0; m < 2; m++) {
+        double e[3];
+        for (int k = 0; k < 3; k++)
+            e[k] = rms_from(events_sheet(methods2[m], 0.02 / (1 << k)), 1.0, ref->x, ref->y);
+        double p = log2(e[1] / e[2]);
+        print_message("events, %-9s err %.3e %.3e %.3e  order %.3f (%.3f)\n", methods2[m], e[0],
+                      e[1], e[2], p, log2(e[0] / e[1]));
+        assert_true(p > 0.7 && p < 1.4);
+    }
+    free_sim(ref);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -518,6 +562,7 @@ int main(void)
         cmocka_unit_test(convergence_orders),
         cmocka_unit_test(rkc_stages_and_interval),
         cmocka_unit_test(rkc_stable_beyond_heun),
+        cmocka_unit_test(events_convergence),
         cmocka_unit_test(uniform_contraction),
         cmocka_unit_test(centre_of_mass_does_not_drift),
         cmocka_unit_test(zero_length_active_bond),

@@ -99,9 +99,13 @@ static anet_switching *new_sw(anet_switching_kind kind, int n, double p, double 
     return sw;
 }
 
+/* The kind the statistical tests below run: the study's telegraph, or the
+ * events process, which sampled on the grid has the same law (switching.h). */
+static anet_switching_kind g_kind = ANET_SWITCH_TELEGRAPH;
+
 static anet_switching *new_telegraph(const law *L, int n, uint64_t seed)
 {
-    return new_sw(ANET_SWITCH_TELEGRAPH, n, L->p_on, L->tau, L->dt, seed);
+    return new_sw(g_kind, n, L->p_on, L->tau, L->dt, seed);
 }
 
 static void *xcalloc(size_t n, size_t size)
@@ -895,6 +899,60 @@ static void test_stream_per_link(void **unused)
     free(b);
 }
 
+/* ---- events: one realisation for every dt ---------------------------- */
+
+/* The events process sampled on grids of dt = 0.05, 0.01 and 0.002: at
+ * every time the grids share (multiples of 0.05) the states are the same,
+ * link by link, and so is each link's next switching time: the realisation
+ * does not depend on dt. */
+static void test_events_same_realisation(void **unused)
+{
+    (void)unused;
+    const int n = 400;
+    const double dts[3] = {0.05, 0.01, 0.002};
+    anet_switching *sw[3];
+    int *changed = xcalloc((size_t)n, sizeof *changed);
+    for (int g = 0; g < 3; g++)
+        sw[g] = new_sw(ANET_SWITCH_EVENTS, n, 0.3, 2.0, dts[g], 77);
+    long switches = 0;
+    for (int m = 0; m <= 2000; m++) { /* t = 0.05 m up to 100 */
+        for (int g = 0; g < 3; g++) {
+            int64_t target = lround(m * 0.05 / dts[g]);
+            while (anet_switching_step(sw[g]) < target)
+                switches += g == 2 ? anet_switching_advance(sw[g], changed)
+                                   : (anet_switching_advance(sw[g], changed), 0);
+        }
+        for (int g = 1; g < 3; g++) {
+            assert_memory_equal(anet_switching_states(sw[0]), anet_switching_states(sw[g]),
+                                (size_t)n);
+            for (int k = 0; k < n; k++)
+                assert_true(anet_switching_next_time(sw[0], k) ==
+                            anet_switching_next_time(sw[g], k));
+        }
+    }
+    printf("  [events] 400 links to t = 100: the same states at 2001 common times on three "
+           "grids; %ld changes of state on the finest\n",
+           switches);
+    /* expected changes of state: about n t 2 P (1 - P) / tau on a fine grid */
+    assert_true(fabs(switches - 400 * 100.0 * 2 * 0.3 * 0.7 / 2.0) < 0.1 * 400 * 100.0 * 0.21);
+    for (int g = 0; g < 3; g++)
+        anet_switching_free(sw[g]);
+    free(changed);
+}
+
+/* The events process sampled on the grid passes the telegraph law's own
+ * tests: ON fraction, dwell times (geometric in steps, with the telegraph's
+ * q), autocorrelation and switch counts. */
+static void test_events_law(void **unused)
+{
+    g_kind = ANET_SWITCH_EVENTS;
+    test_on_fraction(unused);
+    test_dwell_times(unused);
+    test_autocorrelation(unused);
+    test_switch_counts(unused);
+    g_kind = ANET_SWITCH_TELEGRAPH;
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -909,6 +967,8 @@ int main(void)
         cmocka_unit_test(test_degenerate_p),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_stream_per_link),
+        cmocka_unit_test(test_events_same_realisation),
+        cmocka_unit_test(test_events_law),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

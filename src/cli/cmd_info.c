@@ -19,6 +19,8 @@ static const char *switching_name(anet_switching_kind k)
         return "mean-field";
     case ANET_SWITCH_FROZEN:
         return "frozen";
+    case ANET_SWITCH_EVENTS:
+        return "events";
     }
     return "?";
 }

@@ -122,7 +122,7 @@ static int color_check(const char *v, char *why, size_t n)
 }
 
 static const char *const pattern_names[] = {"uniform", "core", "periphery", "patches", NULL};
-static const char *const switching_names[] = {"telegraph", "mean-field", "frozen", NULL};
+static const char *const switching_names[] = {"telegraph", "mean-field", "frozen", "events", NULL};
 static const char *const color_names[] = {"links", "stress", "both", NULL};
 static const char *const view_names[] = {"sheet", "fit", NULL};
 static const char *const layout_names[] = {"lattice", "network", NULL};
@@ -214,7 +214,8 @@ static const char *const preset_names[] = {"ultrafast", "superfast", "veryfast",
 _Static_assert(ANET_PATTERN_UNIFORM == 0 && ANET_PATTERN_CORE == 1 && ANET_PATTERN_PERIPHERY == 2 &&
                    ANET_PATTERN_PATCHES == 3,
                "pattern_names follows anet_pattern_kind");
-_Static_assert(ANET_SWITCH_TELEGRAPH == 0 && ANET_SWITCH_MEAN_FIELD == 1 && ANET_SWITCH_FROZEN == 2,
+_Static_assert(ANET_SWITCH_TELEGRAPH == 0 && ANET_SWITCH_MEAN_FIELD == 1 &&
+                   ANET_SWITCH_FROZEN == 2 && ANET_SWITCH_EVENTS == 3,
                "switching_names follows anet_switching_kind");
 _Static_assert(ANET_VIEW_SHEET == 0 && ANET_VIEW_FIT == 1, "view_names follows anet_view_kind");
 _Static_assert(ANET_LAYOUT_LATTICE == 0 && ANET_LAYOUT_NETWORK == 1,
@@ -341,8 +342,12 @@ static const key schema[] = {
      SC(activity.switching),
      .sdef = "telegraph",
      .choices = switching_names,
-     .meaning = "telegraph: stochastic ON/OFF switching; mean-field: a steady force P*f on "
-                "every active link; frozen: states drawn at t = 0 and kept"},
+     .meaning = "telegraph: stochastic ON/OFF switching, the study's law on the step grid "
+                "(a new realisation for every dt); mean-field: a steady force P*f on every "
+                "active link; frozen: states drawn at t = 0 and kept; events: the same "
+                "continuous-time telegraph process with its switching times drawn once from the "
+                "seed, so every dt and method sees the same realisation (applied at step "
+                "boundaries)"},
     {.path = "activity.seed",
      .kind = K_SEED,
      SC(activity.seed),

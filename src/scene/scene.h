@@ -32,7 +32,8 @@ typedef enum {
 typedef enum {
     ANET_SWITCH_TELEGRAPH,
     ANET_SWITCH_MEAN_FIELD,
-    ANET_SWITCH_FROZEN
+    ANET_SWITCH_FROZEN,
+    ANET_SWITCH_EVENTS
 } anet_switching_kind;
 
 typedef enum {

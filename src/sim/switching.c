@@ -29,6 +29,8 @@ struct anet_switching {
     int wheel[WHEEL];
     pending *heap; /* min-heap on (step, link) of switches >= WHEEL steps ahead */
     int n_heap;
+    double *t_next;           /* events: per link, the time of its next switch */
+    double rate_on, rate_off; /* events: rates of leaving ON, OFF */
     double q_on, q_off;       /* per-step leaving probabilities */
     double rlog_on, rlog_off; /* 1 / log(1 - q) */
     int n_on;
@@ -115,8 +117,27 @@ static int64_t dwell_steps(gsl_rng *r, double q, double rlog)
     return 1 + (int64_t)k;
 }
 
+/* events: the continuous time of link's next switch after time t:
+ * exponential dwell at the rate of leaving its current state. */
+static double next_switch_time(anet_switching *sw, int link, double t)
+{
+    double rate = sw->on[link] ? sw->rate_on : sw->rate_off;
+    if (!(rate > 0.0))
+        return INFINITY;
+    return t - log(gsl_rng_uniform_pos(sw->rng[link])) / rate;
+}
+
+/* events: the step at whose start a switch at time t has taken effect. */
+static int64_t step_of_time(const anet_switching *sw, double t)
+{
+    double k = ceil(t / sw->d.dt);
+    return k >= (double)NEVER ? NEVER : (int64_t)k;
+}
+
 static int64_t schedule(anet_switching *sw, int link)
 {
+    if (sw->t_next != NULL)
+        return step_of_time(sw, sw->t_next[link]);
     if (sw->on[link])
         return sw->step + dwell_steps(sw->rng[link], sw->q_on, sw->rlog_on);
     return sw->step + dwell_steps(sw->rng[link], sw->q_off, sw->rlog_off);
@@ -150,6 +171,15 @@ anet_switching *anet_switching_alloc(const anet_switching_desc *desc)
     }
     if (desc->kind == ANET_SWITCH_FROZEN)
         return sw;
+    if (desc->kind == ANET_SWITCH_EVENTS) {
+        sw->rate_on = (1.0 - desc->p_on) / desc->tau;
+        sw->rate_off = desc->p_on / desc->tau;
+        sw->t_next = malloc((n > 0 ? n : 1) * sizeof *sw->t_next);
+        if (sw->t_next == NULL)
+            goto fail;
+        for (int k = 0; k < n; k++)
+            sw->t_next[k] = next_switch_time(sw, k, 0.0);
+    }
     double leave = -expm1(-desc->dt / desc->tau);
     sw->q_on = (1.0 - desc->p_on) * leave;
     sw->q_off = desc->p_on * leave;
@@ -179,6 +209,7 @@ void anet_switching_free(anet_switching *sw)
     free(sw->rng);
     free(sw->heap);
     free(sw->next);
+    free(sw->t_next);
     free(sw->on);
     free(sw);
 }
@@ -217,9 +248,20 @@ int anet_switching_advance(anet_switching *sw, int *changed)
     sw->wheel[slot] = -1;
     while (link >= 0) {
         int following = sw->next[link];
+        unsigned char was = sw->on[link];
         sw->on[link] ^= 1;
-        sw->n_on += sw->on[link] ? 1 : -1;
-        changed[n_changed++] = link;
+        /* events: every further switch before this boundary too (an even
+         * number of them cancels) */
+        while (sw->t_next != NULL) {
+            sw->t_next[link] = next_switch_time(sw, link, sw->t_next[link]);
+            if (step_of_time(sw, sw->t_next[link]) > sw->step)
+                break;
+            sw->on[link] ^= 1;
+        }
+        if (sw->on[link] != was) {
+            sw->n_on += sw->on[link] ? 1 : -1;
+            changed[n_changed++] = link;
+        }
         place(sw, link, schedule(sw, link));
         link = following;
     }
@@ -229,6 +271,11 @@ int anet_switching_advance(anet_switching *sw, int *changed)
 int anet_switching_count_on(const anet_switching *sw)
 {
     return sw->n_on;
+}
+
+double anet_switching_next_time(const anet_switching *sw, int link)
+{
+    return sw->t_next != NULL ? sw->t_next[link] : INFINITY;
 }
 
 double anet_switching_weight(const anet_switching *sw, int link)

@@ -13,6 +13,15 @@
  *   within range), so a step costs O(1) plus O(1) per switch.
  * mean-field: no switching; every active link carries P*f (state reads ON).
  * frozen: states drawn once at step 0 with probability P, never switched.
+ * events: the continuous-time telegraph process itself: link k leaves ON at
+ *   rate (1-P)/tau and OFF at rate P/tau, its switching times drawn once
+ *   from its stream (exponential dwells in continuous time), so the
+ *   realisation is the same for every dt. A fixed-step method sees, during
+ *   step k, the state at t_k = k dt: a switch at time t takes effect at step
+ *   ceil(t / dt), and two switches before the same boundary cancel. Sampled
+ *   on the grid this is the telegraph law above, in law; against the
+ *   continuous process it moves each switch by less than dt (an O(dt)
+ *   error of the trajectory, docs/methods.md).
  *
  * Link k draws from its own stream (seed, k): results do not depend on the
  * order links are visited in.
@@ -60,6 +69,10 @@ int64_t anet_switching_next_event(const anet_switching *sw);
 
 /* Number of links currently ON. */
 int anet_switching_count_on(const anet_switching *sw);
+
+/* events: the time of link's next switch (INFINITY if none): for methods
+ * that stop on switching times. */
+double anet_switching_next_time(const anet_switching *sw, int link);
 
 /* The weight of a link's force for the current step: 1 or 0 (ON/OFF) for
  * telegraph and frozen, P for mean-field. */
