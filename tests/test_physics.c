@@ -553,6 +553,73 @@ static void events_convergence(void **state)
     free_sim(ref);
 }
 
+/* ---- relax: FIRE to the mean-field steady state ---- */
+
+/* Largest |bond length - L| over the kept bonds. */
+static double bond_error(const anet_sim *sim, double len)
+{
+    const anet_lattice *lat = sim->lat;
+    double worst = 0.0;
+    for (int s = 0; s < lat->n_slots; s++)
+        if (lat->km[s] > 0)
+            worst = fmax(worst, fabs(hypot(sim->x[lat->slot_b[s]] - sim->x[lat->slot_a[s]],
+                                           sim->y[lat->slot_b[s]] - sim->y[lat->slot_a[s]]) -
+                                     len));
+    return worst;
+}
+
+/* Steps until every bond is within tol of len (at most max). */
+static int64_t steps_to(anet_sim *sim, double len, double tol, int64_t max)
+{
+    while (sim->step < max && !(bond_error(sim, len) < tol))
+        anet_sim_advance(sim, sim->step + 1);
+    return sim->step;
+}
+
+/* Uniform contraction (every bond active, mean-field P f): the exact steady
+ * state has every bond at 1 - P f. relax reaches it to 1e-9 in a fraction
+ * of the force evaluations Heun needs at its own largest stable step (a
+ * count, not a timing); an active core in mean field: relax and a long
+ * Heun run settle in the same sheet (Rg to 1e-7). relax refuses the
+ * switching laws that change the energy in time. */
+static void relax_finds_the_steady_state(void **state)
+{
+    (void)state;
+    const char *sets[] = {"network.rows=8",
+                          "network.cols=8",
+                          "activity.pattern=\"uniform\"",
+                          "activity.phi=1.0",
+                          "activity.switching=\"mean-field\"",
+                          "activity.p_on=0.5",
+                          "network.jitter=0.05"};
+    const double len = 1.0 - 0.5 * 0.4;
+    anet_sim *h = with_method(sets, 7, "heun", 0.1, 0.4); /* below its limit 2/lambda ~ 0.33 */
+    anet_sim *r = with_method(sets, 7, "relax", 0.1, 0.4);
+    int64_t nh = steps_to(h, len, 1e-9, 200000), nr = steps_to(r, len, 1e-9, 200000);
+    print_message("uniform contraction to 1e-9: heun (dt 0.1) %lld force evaluations, relax %lld\n",
+                  (long long)h->stepper->force_evals, (long long)r->stepper->force_evals);
+    assert_true(bond_error(h, len) < 1e-9);
+    assert_true(bond_error(r, len) < 1e-9);
+    assert_true(r->stepper->force_evals * 3 < h->stepper->force_evals);
+    (void)nh;
+    (void)nr;
+    free_sim(h);
+    free_sim(r);
+
+    const char *core[] = {"network.rows=12", "network.cols=12", "activity.pattern=\"core\"",
+                          "activity.phi=0.25", "activity.switching=\"mean-field\""};
+    anet_sim *hc = with_method(core, 5, "heun", 0.05, 0.8);
+    anet_sim *rc = with_method(core, 5, "relax", 0.05, 0.8);
+    anet_sim_advance(hc, 40000); /* t = 2000: deep in steady state */
+    anet_sim_advance(rc, 4000);
+    print_message("active core, mean field: Rg heun (t = 2000) %.12f, relax (4000 iterations) "
+                  "%.12f\n",
+                  anet_sim_rg(hc), anet_sim_rg(rc));
+    assert_close(anet_sim_rg(rc), anet_sim_rg(hc), 1e-7);
+    free_sim(hc);
+    free_sim(rc);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -563,6 +630,7 @@ int main(void)
         cmocka_unit_test(rkc_stages_and_interval),
         cmocka_unit_test(rkc_stable_beyond_heun),
         cmocka_unit_test(events_convergence),
+        cmocka_unit_test(relax_finds_the_steady_state),
         cmocka_unit_test(uniform_contraction),
         cmocka_unit_test(centre_of_mass_does_not_drift),
         cmocka_unit_test(zero_length_active_bond),

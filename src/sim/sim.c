@@ -76,6 +76,15 @@ anet_sim *anet_sim_alloc(const anet_scene *scene, anet_error *err)
                        scene->dynamics.method);
         return NULL;
     }
+    if (strcmp(stype->name, "relax") == 0 && ac->switching != ANET_SWITCH_MEAN_FIELD &&
+        ac->switching != ANET_SWITCH_FROZEN && ac->phi > 0.0) {
+        anet_error_set(err, ANET_EINPUT,
+                       "%s: dynamics.method: \"relax\" descends to the minimum of a fixed "
+                       "energy: it needs activity.switching = \"mean-field\" or \"frozen\" "
+                       "(telegraph and events switch the active links in time)",
+                       scene->source);
+        return NULL;
+    }
     anet_sim *sim = calloc(1, sizeof *sim);
     if (sim == NULL)
         goto nomem;

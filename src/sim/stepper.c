@@ -180,6 +180,68 @@ static void rkc_step(anet_stepper *st, const double *fa, double dt, double *x, d
     st->force_evals += s;
 }
 
+/* ---- relax: FIRE ------------------------------------------------------- */
+
+/* FIRE's constants, as Bitzek et al. (2006) give them. */
+#define FIRE_N_MIN   5
+#define FIRE_F_INC   1.1
+#define FIRE_F_DEC   0.5
+#define FIRE_ALPHA0  0.1
+#define FIRE_F_ALPHA 0.99
+
+/* One FIRE iteration: F = F(r); P = F.v; v mixed towards F's direction,
+ * v = (1 - alpha) v + alpha |v| F/|F|; after N_MIN steps of P > 0 the step
+ * grows (x F_INC, up to dt_max) and alpha shrinks, at P <= 0 the step halves,
+ * alpha resets and v stops; then a semi-implicit Euler step of unit masses,
+ * v += h F, r += h v. The step starts at the scene's dt (at most dt_max)
+ * and is capped at dt_max = 1 / sqrt(rho), rho the Gershgorin bound on the
+ * largest eigenvalue at the first step: half the leapfrog limit 2 / sqrt(rho). */
+static void relax_step(anet_stepper *st, const double *fa, double dt, double *x, double *y)
+{
+    int n = st->n;
+    double *vx = st->s[0], *vy = st->s[1], *fx = st->s[2], *fy = st->s[3];
+    if (st->fire_dt_max == 0.0) {
+        double rho = anet_hessian_gershgorin(st->lat, x, y, fa, st->cutoff, st->s[4]);
+        st->fire_dt_max = rho > 0.0 ? 1.0 / sqrt(rho) : dt;
+        st->fire_dt = dt < st->fire_dt_max ? dt : st->fire_dt_max;
+        st->fire_alpha = FIRE_ALPHA0;
+        st->fire_positive = 0;
+    }
+    anet_forces_out o = {.fx = fx, .fy = fy};
+    anet_forces_eval(st->forces, x, y, fa, &o);
+    st->force_evals++;
+    double p = 0.0, vv = 0.0, ff = 0.0;
+    for (int i = 0; i < n; i++) {
+        p += fx[i] * vx[i] + fy[i] * vy[i];
+        vv += vx[i] * vx[i] + vy[i] * vy[i];
+        ff += fx[i] * fx[i] + fy[i] * fy[i];
+    }
+    double a = st->fire_alpha, mix = ff > 0.0 ? a * sqrt(vv / ff) : 0.0;
+    for (int i = 0; i < n; i++) {
+        vx[i] = (1.0 - a) * vx[i] + mix * fx[i];
+        vy[i] = (1.0 - a) * vy[i] + mix * fy[i];
+    }
+    if (p > 0.0) {
+        if (++st->fire_positive > FIRE_N_MIN) {
+            st->fire_dt = fmin(st->fire_dt * FIRE_F_INC, st->fire_dt_max);
+            st->fire_alpha *= FIRE_F_ALPHA;
+        }
+    } else {
+        st->fire_positive = 0;
+        st->fire_dt *= FIRE_F_DEC;
+        st->fire_alpha = FIRE_ALPHA0;
+        memset(vx, 0, (size_t)n * sizeof *vx);
+        memset(vy, 0, (size_t)n * sizeof *vy);
+    }
+    double h = st->fire_dt;
+    for (int i = 0; i < n; i++) {
+        vx[i] += h * fx[i];
+        vy[i] += h * fy[i];
+        x[i] += h * vx[i];
+        y[i] += h * vy[i];
+    }
+}
+
 static const anet_stepper_type euler_type = {"euler",    "forward Euler, first order", 1, 1, 2,
                                              euler_step, ANET_STABILITY_EULER};
 static const anet_stepper_type heun_type = {
@@ -213,8 +275,18 @@ static const anet_stepper_type rkc_type = {
     rkc_step,
     0.0};
 
-static const anet_stepper_type *const all_types[] = {&euler_type, &heun_type, &heun_full_type,
-                                                     &rk4_type,   &rkc_type,  NULL};
+static const anet_stepper_type relax_type = {
+    "relax",
+    "FIRE descent to the minimum of the frozen-state (mean-field) energy, one iteration per "
+    "step: steady states only, its time has no meaning",
+    1,
+    0,
+    5,
+    relax_step,
+    0.0};
+
+static const anet_stepper_type *const all_types[] = {
+    &euler_type, &heun_type, &heun_full_type, &rk4_type, &rkc_type, &relax_type, NULL};
 
 const anet_stepper_type *const *anet_stepper_types(void)
 {

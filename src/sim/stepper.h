@@ -19,6 +19,11 @@
  *              active bonds shorten), so its dt is limited by accuracy, not
  *              by stiffness. Both the spring and the active force in every
  *              stage, as heun-full.
+ *   relax      not a time integrator: FIRE (Bitzek et al. 2006), one
+ *              iteration per step, descending to the minimum of the
+ *              frozen-state energy (for mean-field switching: the
+ *              mean-field steady state). Its "time" has no meaning; only
+ *              the state it settles in does (docs/methods.md).
  */
 #ifndef ANET_STEPPER_H
 #define ANET_STEPPER_H
@@ -47,8 +52,10 @@ struct anet_stepper {
     long force_evals;        /* evaluations done so far */
     const anet_lattice *lat; /* the network, and the forces' cutoff (rkc's bound) */
     double cutoff;
-    int stages; /* rkc: the stages of the last step */
-    double rho; /* rkc: the spectral-radius bound of the last step */
+    int stages;                              /* rkc: the stages of the last step */
+    double rho;                              /* rkc: the spectral-radius bound of the last step */
+    double fire_dt, fire_dt_max, fire_alpha; /* relax: FIRE's step, its cap, its mixing */
+    int fire_positive;                       /* relax: steps since the power was last <= 0 */
 };
 
 /* rkc: the stability interval beta(s) of s >= 1 damped stages, and the

@@ -22,6 +22,9 @@ anet_cli_test(unstable_refused 2
 anet_cli_test(unstable_run 3 "numerical failure at t = .*dt_max|numerical failure at t = .*stability"
   run tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_unstable --quiet --set dynamics.dt=1.0
   --set dynamics.allow_unstable=true)
+anet_cli_test(relax_needs_mean_field 2
+  "dynamics.method: \"relax\" descends to the minimum of a fixed energy: it needs activity.switching = \"mean-field\" or \"frozen\""
+  info tiny.scene "--set=dynamics.method=\"relax\"")
 anet_cli_test(rkc_large_dt 0 ""
   run tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_rkc --quiet --set dynamics.dt=1.0
   "--set=dynamics.method=\"rkc\"")
