@@ -61,6 +61,7 @@ add_library(anet_core STATIC
   src/sim/observables.c
   src/sim/hessian.c
   src/sim/sim.c
+  src/sim/stability.c
   src/io/csv.c
   src/io/png.c
   src/io/movie.c

@@ -6,6 +6,7 @@
 
 #include "sim/hessian.h"
 #include "sim/observables.h"
+#include "sim/stability.h"
 #include "sim/stepper.h"
 
 #include <float.h>
@@ -620,6 +621,80 @@ static void relax_finds_the_steady_state(void **state)
     free_sim(rc);
 }
 
+/* ---- where explicit methods fail ---- */
+
+/* On the jittered 12 x 12 sheet of springs, each explicit method with a
+ * limit c / lambda_max (euler, heun, heun-full: c = 2; rk4: 2.785) run at
+ * 0.95 times its limit lowers E = H at every one of 300 steps; at 1.05 times
+ * it, E rises within them (the stiffest mode grows). lambda_max moves a
+ * little as the sheet relaxes (6.10 at the start, 5.89 at rest), so "below"
+ * uses the start's, "above" the relaxed sheet's. */
+static void explicit_methods_fail_just_beyond_their_limit(void **state)
+{
+    (void)state;
+    const char *base[] = {"network.rows=12", "network.cols=12", "network.jitter=0.2",
+                          "activity.phi=0.0"};
+    anet_sim *sim = with_method(base, 4, "heun", 0.01, 0.0);
+    double lam0 = 0.0, lam1 = 0.0;
+    assert_int_equal(anet_hessian_lambda_max(sim->lat, sim->x, sim->y, NULL, 1e-9, 0, 1e-8, &lam0),
+                     ANET_OK);
+    anet_sim *rest = with_method(base, 4, "rk4", 0.05, 0.0);
+    anet_sim_advance(rest, 2000);
+    assert_int_equal(
+        anet_hessian_lambda_max(rest->lat, rest->x, rest->y, NULL, 1e-9, 0, 1e-8, &lam1), ANET_OK);
+    free_sim(rest);
+    const char *explicit_methods[] = {"euler", "heun", "heun-full", "rk4"};
+    for (int m = 0; m < 4; m++) {
+        const anet_stepper_type *t = anet_stepper_lookup(explicit_methods[m]);
+        assert_non_null(t);
+        anet_stability_probe below, above;
+        anet_error err;
+        anet_error_reset(&err);
+        assert_int_equal(
+            anet_stability_run(sim, t->name, 0.95 * t->stability / lam0, 300, &below, &err),
+            ANET_OK);
+        assert_int_equal(
+            anet_stability_run(sim, t->name, 1.05 * t->stability / lam1, 300, &above, &err),
+            ANET_OK);
+        print_message("%-9s limit %.4f: at 0.95x E %.4g -> %.4g, largest rise %.2g; at 1.05x E "
+                      "rises first at step %d (largest rise %.3g)\n",
+                      t->name, t->stability / lam0, below.e0, below.e_end, below.max_rise,
+                      above.first_step, above.max_rise);
+        assert_false(below.rose);
+        assert_true(below.finite);
+        assert_true(below.e_end < 0.01 * below.e0);
+        assert_true(above.rose);
+    }
+    free_sim(sim);
+
+    /* With frozen ON active links (E = H + f sum |r_i - r_j|, its Hessian
+     * carrying the transverse f / L) for the methods whose stages all see
+     * the active force (the study's heun takes it once, from the start of
+     * the step, so its amplification is not the polynomial of c). */
+    sim = sheet("heun-full", 0.01, 0.6);
+    assert_int_equal(
+        anet_hessian_lambda_max(sim->lat, sim->x, sim->y, sim->fa, 1e-9, 0, 1e-8, &lam0), ANET_OK);
+    const char *full[] = {"euler", "heun-full", "rk4"};
+    for (int m = 0; m < 3; m++) {
+        const anet_stepper_type *t = anet_stepper_lookup(full[m]);
+        anet_stability_probe below, above;
+        anet_error err;
+        anet_error_reset(&err);
+        assert_int_equal(
+            anet_stability_run(sim, t->name, 0.95 * t->stability / lam0, 300, &below, &err),
+            ANET_OK);
+        assert_int_equal(
+            anet_stability_run(sim, t->name, 1.05 * t->stability / lam0, 300, &above, &err),
+            ANET_OK);
+        print_message(
+            "active, %-9s limit %.4f: at 0.95x no rise: %s; at 1.05x E rises at step %d\n", t->name,
+            t->stability / lam0, below.rose ? "no" : "yes", above.first_step);
+        assert_false(below.rose);
+        assert_true(above.rose);
+    }
+    free_sim(sim);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -631,6 +706,7 @@ int main(void)
         cmocka_unit_test(rkc_stable_beyond_heun),
         cmocka_unit_test(events_convergence),
         cmocka_unit_test(relax_finds_the_steady_state),
+        cmocka_unit_test(explicit_methods_fail_just_beyond_their_limit),
         cmocka_unit_test(uniform_contraction),
         cmocka_unit_test(centre_of_mass_does_not_drift),
         cmocka_unit_test(zero_length_active_bond),
