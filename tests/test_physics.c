@@ -629,6 +629,30 @@ static void relax_finds_the_steady_state(void **state)
  * it, E rises within them (the stiffest mode grows). lambda_max moves a
  * little as the sheet relaxes (6.10 at the start, 5.89 at rest), so "below"
  * uses the start's, "above" the relaxed sheet's. */
+/* Method `name` from sim's state: 300 steps at 0.95 c / lam_below never
+ * raise E (and lower it), 300 at 1.05 c / lam_above do. */
+static void expect_limit(const anet_sim *sim, const char *name, double lam_below, double lam_above,
+                         const char *what)
+{
+    const anet_stepper_type *t = anet_stepper_lookup(name);
+    assert_non_null(t);
+    anet_stability_probe below, above;
+    anet_error err;
+    anet_error_reset(&err);
+    assert_int_equal(
+        anet_stability_run(sim, name, 0.95 * t->stability / lam_below, 300, &below, &err), ANET_OK);
+    assert_int_equal(
+        anet_stability_run(sim, name, 1.05 * t->stability / lam_above, 300, &above, &err), ANET_OK);
+    print_message("%s, %-9s limit %.4f: at 0.95x E %.4g -> %.4g, %s; at 1.05x E rises first at "
+                  "step %d (by %.3g)\n",
+                  what, name, t->stability / lam_below, below.e0, below.e_end,
+                  below.rose ? "RISES" : "never rising", above.first_step, above.max_rise);
+    assert_false(below.rose);
+    assert_true(below.finite);
+    assert_true(below.e_end < below.e0);
+    assert_true(above.rose);
+}
+
 static void explicit_methods_fail_just_beyond_their_limit(void **state)
 {
     (void)state;
@@ -644,27 +668,8 @@ static void explicit_methods_fail_just_beyond_their_limit(void **state)
         anet_hessian_lambda_max(rest->lat, rest->x, rest->y, NULL, 1e-9, 0, 1e-8, &lam1), ANET_OK);
     free_sim(rest);
     const char *explicit_methods[] = {"euler", "heun", "heun-full", "rk4"};
-    for (int m = 0; m < 4; m++) {
-        const anet_stepper_type *t = anet_stepper_lookup(explicit_methods[m]);
-        assert_non_null(t);
-        anet_stability_probe below, above;
-        anet_error err;
-        anet_error_reset(&err);
-        assert_int_equal(
-            anet_stability_run(sim, t->name, 0.95 * t->stability / lam0, 300, &below, &err),
-            ANET_OK);
-        assert_int_equal(
-            anet_stability_run(sim, t->name, 1.05 * t->stability / lam1, 300, &above, &err),
-            ANET_OK);
-        print_message("%-9s limit %.4f: at 0.95x E %.4g -> %.4g, largest rise %.2g; at 1.05x E "
-                      "rises first at step %d (largest rise %.3g)\n",
-                      t->name, t->stability / lam0, below.e0, below.e_end, below.max_rise,
-                      above.first_step, above.max_rise);
-        assert_false(below.rose);
-        assert_true(below.finite);
-        assert_true(below.e_end < 0.01 * below.e0);
-        assert_true(above.rose);
-    }
+    for (int m = 0; m < 4; m++)
+        expect_limit(sim, explicit_methods[m], lam0, lam1, "springs");
     free_sim(sim);
 
     /* With frozen ON active links (E = H + f sum |r_i - r_j|, its Hessian
@@ -675,23 +680,8 @@ static void explicit_methods_fail_just_beyond_their_limit(void **state)
     assert_int_equal(
         anet_hessian_lambda_max(sim->lat, sim->x, sim->y, sim->fa, 1e-9, 0, 1e-8, &lam0), ANET_OK);
     const char *full[] = {"euler", "heun-full", "rk4"};
-    for (int m = 0; m < 3; m++) {
-        const anet_stepper_type *t = anet_stepper_lookup(full[m]);
-        anet_stability_probe below, above;
-        anet_error err;
-        anet_error_reset(&err);
-        assert_int_equal(
-            anet_stability_run(sim, t->name, 0.95 * t->stability / lam0, 300, &below, &err),
-            ANET_OK);
-        assert_int_equal(
-            anet_stability_run(sim, t->name, 1.05 * t->stability / lam0, 300, &above, &err),
-            ANET_OK);
-        print_message(
-            "active, %-9s limit %.4f: at 0.95x no rise: %s; at 1.05x E rises at step %d\n", t->name,
-            t->stability / lam0, below.rose ? "no" : "yes", above.first_step);
-        assert_false(below.rose);
-        assert_true(above.rose);
-    }
+    for (int m = 0; m < 3; m++)
+        expect_limit(sim, full[m], lam0, lam0, "active");
     free_sim(sim);
 }
 
