@@ -288,10 +288,17 @@ static void convergence_orders(void **state)
         const char *method;
         double f, dt, expect;
     } cases[] = {
-        {"euler", 0.6, 0.01, 1.0},     {"heun-full", 0.6, 0.01, 2.0}, {"rk4", 0.6, 0.04, 4.0},
-        {"heun", 0.0, 0.01, 2.0},      {"heun", 0.6, 0.01, 1.0},      {"euler", 0.0, 0.01, 1.0},
-        {"heun-full", 0.0, 0.01, 2.0}, {"rk4", 0.0, 0.04, 4.0},       {"rkc", 0.6, 0.04, 2.0},
+        {"euler", 0.6, 0.01, 1.0},
+        {"heun-full", 0.6, 0.01, 2.0},
+        {"rk4", 0.6, 0.04, 4.0},
+        {"heun", 0.0, 0.01, 2.0},
+        {"heun", 0.6, 0.01, 1.0},
+        {"euler", 0.0, 0.01, 1.0},
+        {"heun-full", 0.0, 0.01, 2.0},
+        {"rk4", 0.0, 0.04, 4.0},
+        {"rkc", 0.6, 0.04, 2.0},
         {"rkc", 0.0, 0.04, 2.0},
+        {"backward-euler", 0.6, 0.01, 1.0},
     };
     for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
         double f = cases[c].f;
@@ -408,6 +415,34 @@ static void zero_length_active_bond(void **state)
     free_sim(sim);
 }
 
+/* RMS distance between a's and b's nodes after the rotation about the
+ * centroid that best aligns a with b: the relaxed free sheet is only
+ * defined up to a rigid rotation (a zero mode each method's rounding of the
+ * path turns a little), and both keep the centroid. */
+static double rms_rigid(const anet_sim *a, const anet_sim *b)
+{
+    int nn = a->lat->n_nodes;
+    double cx = 0, cy = 0, rx = 0, ry = 0;
+    for (int i = 0; i < nn; i++) {
+        cx += a->x[i] / nn;
+        cy += a->y[i] / nn;
+        rx += b->x[i] / nn;
+        ry += b->y[i] / nn;
+    }
+    double sc = 0.0, ss = 0.0;
+    for (int i = 0; i < nn; i++) {
+        double ax = a->x[i] - cx, ay = a->y[i] - cy, bx = b->x[i] - rx, by = b->y[i] - ry;
+        sc += ax * bx + ay * by;
+        ss += ax * by - ay * bx;
+    }
+    double th = atan2(ss, sc), c = cos(th), sn = sin(th), s2 = 0.0;
+    for (int i = 0; i < nn; i++) {
+        double ax = a->x[i] - cx, ay = a->y[i] - cy;
+        s2 += pow(c * ax - sn * ay - (b->x[i] - rx), 2) + pow(sn * ax + c * ay - (b->y[i] - ry), 2);
+    }
+    return sqrt(s2 / nn);
+}
+
 /* ---- rkc: stable far beyond the explicit methods' limit ---- */
 
 /* The stability interval of the damped Chebyshev stages grows as about
@@ -489,31 +524,7 @@ static void rkc_stable_beyond_heun(void **state)
         assert_true(e <= e_prev * (1.0 + 1e-12) + 1e-300);
         e_prev = e;
     }
-    /* The relaxed sheet is only defined up to a rigid rotation (a zero mode
-     * that each method's rounding of the path turns a little): compare
-     * after the best rotation about the centroid (both keep the centroid). */
-    int nn = rkc->lat->n_nodes;
-    double cx = 0, cy = 0, rx = 0, ry = 0;
-    for (int i = 0; i < nn; i++) {
-        cx += rkc->x[i] / nn;
-        cy += rkc->y[i] / nn;
-        rx += ref->x[i] / nn;
-        ry += ref->y[i] / nn;
-    }
-    double sc = 0.0, ss = 0.0;
-    for (int i = 0; i < nn; i++) {
-        double ax = rkc->x[i] - cx, ay = rkc->y[i] - cy, bx = ref->x[i] - rx, by = ref->y[i] - ry;
-        sc += ax * bx + ay * by;
-        ss += ax * by - ay * bx;
-    }
-    double th = atan2(ss, sc), c = cos(th), sn = sin(th), s2 = 0.0;
-    for (int i = 0; i < nn; i++) {
-        double ax = rkc->x[i] - cx, ay = rkc->y[i] - cy;
-        s2 += pow(c * ax - sn * ay - (ref->x[i] - rx), 2) +
-              pow(sn * ax + c * ay - (ref->y[i] - ry), 2);
-    }
-    double rms = sqrt(s2 / nn);
-    print_message("centroids %.3g apart, rotation %.3g rad\n", hypot(cx - rx, cy - ry), th);
+    double rms = rms_rigid(rkc, ref);
     print_message("rkc at 10 x heun's limit (dt %.3f, %d stages, %.1f force evaluations a step): "
                   "rms from rk4 %.3g of the %.3g the relaxation moves, energy %.3g\n",
                   dt, rkc->stepper->stages, (double)rkc->stepper->force_evals / steps, rms, moved,
@@ -685,6 +696,45 @@ static void explicit_methods_fail_just_beyond_their_limit(void **state)
     free_sim(sim);
 }
 
+/* ---- backward-euler: stable at any dt ---- */
+
+/* The jittered 12 x 12 sheet of springs relaxing with backward Euler at
+ * 100 times the explicit limit 2 / lambda_max: E falls at every step (the
+ * implicit step is the minimiser of E + |r - r0|^2 / (2 dt), so it cannot
+ * rise), and after 400 time units the sheet is where a fine RK4 run puts it
+ * (after removing the rigid rotation of the free sheet). */
+static void backward_euler_stable_at_any_dt(void **state)
+{
+    (void)state;
+    const char *base[] = {"network.rows=12", "network.cols=12", "network.jitter=0.2",
+                          "activity.phi=0.0"};
+    anet_sim *ref = with_method(base, 4, "rk4", 0.05, 0.0);
+    anet_sim_advance(ref, 8000);
+    anet_sim *probe = with_method(base, 4, "rk4", 0.05, 0.0);
+    double lam = 0.0;
+    assert_int_equal(
+        anet_hessian_lambda_max(probe->lat, probe->x, probe->y, NULL, 1e-9, 0, 1e-8, &lam),
+        ANET_OK);
+    free_sim(probe);
+    double dt = 100.0 * 2.0 / lam;
+    anet_sim *be = with_method(base, 4, "backward-euler", dt, 0.0);
+    int64_t steps = (int64_t)llround(400.0 / dt);
+    double e_prev = anet_obs_energy(be->lat, be->x, be->y);
+    for (int64_t k = 0; k < steps; k++) {
+        anet_sim_advance(be, be->step + 1);
+        double e = anet_obs_energy(be->lat, be->x, be->y);
+        assert_true(e <= e_prev * (1.0 + 1e-12) + 1e-300);
+        e_prev = e;
+    }
+    double rms = rms_rigid(be, ref);
+    print_message("backward-euler at 100 x the explicit limit (dt %.2f, %lld steps, %.1f force "
+                  "evaluations and Hessian products a step): rms from rk4 %.3g, energy %.3g\n",
+                  dt, (long long)steps, (double)be->stepper->force_evals / steps, rms, e_prev);
+    assert_true(rms < 1e-3);
+    free_sim(be);
+    free_sim(ref);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -697,6 +747,7 @@ int main(void)
         cmocka_unit_test(events_convergence),
         cmocka_unit_test(relax_finds_the_steady_state),
         cmocka_unit_test(explicit_methods_fail_just_beyond_their_limit),
+        cmocka_unit_test(backward_euler_stable_at_any_dt),
         cmocka_unit_test(uniform_contraction),
         cmocka_unit_test(centre_of_mass_does_not_drift),
         cmocka_unit_test(zero_length_active_bond),

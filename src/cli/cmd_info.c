@@ -98,12 +98,16 @@ int anet_cmd_info(int argc, char **argv)
     printf("steps: %lld\n", (long long)sim->total_steps);
     printf("t_end: %.10g\n", sim->total_steps * sim->dt);
     int evals = sim->stepper->type->force_evals;
-    if (evals == 0) { /* rkc: its stages at the start (they follow the sheet as it deforms) */
+    if (strcmp(sim->stepper->type->name, "rkc") == 0) {
+        /* its stages at the start (they follow the sheet as it deforms) */
         evals = anet_rkc_stages(sim->dt * rho);
         printf("rkc_spectral_bound: %.6g\n", rho);
         printf("rkc_stages: %d\n", evals);
     }
-    printf("force_evaluations: %lld\n", (long long)sim->total_steps * evals);
+    if (evals > 0)
+        printf("force_evaluations: %lld\n", (long long)sim->total_steps * evals);
+    else
+        printf("force_evaluations: varies (Newton and conjugate-gradient iterations a step)\n");
     if (out->observables.enabled)
         printf("computes: %s: rg, rg_a, rg_p, energy, n_on every %g (%lld rows)\n",
                out->observables.file, out->observables.every,

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "sim/hessian.h"
+#include "sim/stability.h"
 
 /* Every stage goes through anet_forces_eval, which writes the stage's new
  * positions itself (o = b + a g + c F), so no stage needs a separate pass
@@ -180,6 +181,110 @@ static void rkc_step(anet_stepper *st, const double *fa, double dt, double *x, d
     st->force_evals += s;
 }
 
+/* ---- backward-euler: Newton-CG, matrix-free ------------------------------ */
+
+#define BE_MAX_NEWTON 30
+#define BE_MAX_CG     500
+#define BE_TOL        1e-10 /* Newton stops when |r - r0 - dt F(r)| < this (b), max norm */
+
+static double dot2(const double *a, const double *b, size_t n)
+{
+    double s = 0.0;
+    for (size_t i = 0; i < n; i++)
+        s += a[i] * b[i];
+    return s;
+}
+
+/* dt-scaled Phi: dt E(r) + |r - r0|^2 / 2, whose gradient is
+ * G = r - r0 - dt F(r) and Hessian I + dt H(r). */
+static double be_phi(const anet_stepper *st, const double *fa, double dt, const double *x,
+                     const double *y, const double *x0, const double *y0)
+{
+    double d2 = 0.0;
+    for (int i = 0; i < st->n; i++)
+        d2 += (x[i] - x0[i]) * (x[i] - x0[i]) + (y[i] - y0[i]) * (y[i] - y0[i]);
+    return dt * anet_frozen_energy(st->lat, x, y, fa) + 0.5 * d2;
+}
+
+/* Solves (I + dt H) d = b by conjugate gradients from d = 0 to the
+ * relative residual eta, stopping at a direction of non-positive curvature
+ * (then d so far, or b itself if that happens first: still a descent
+ * direction of Phi). Vectors interleaved, length 2n. Returns iterations. */
+static int be_cg(anet_stepper *st, const double *fa, double dt, const double *x, const double *y,
+                 const double *b, double eta, double *d, double *r, double *p, double *ap)
+{
+    size_t n2 = 2 * (size_t)st->n;
+    memset(d, 0, n2 * sizeof *d);
+    memcpy(r, b, n2 * sizeof *r);
+    memcpy(p, b, n2 * sizeof *p);
+    double rr = dot2(r, r, n2), stop = eta * eta * rr;
+    int k = 0;
+    for (; k < BE_MAX_CG && rr > stop; k++) {
+        anet_hessian_apply(st->lat, x, y, fa, st->cutoff, p, ap);
+        for (size_t i = 0; i < n2; i++)
+            ap[i] = p[i] + dt * ap[i];
+        double pap = dot2(p, ap, n2);
+        if (!(pap > 0.0)) {
+            if (k == 0)
+                memcpy(d, b, n2 * sizeof *d);
+            break;
+        }
+        double a = rr / pap;
+        for (size_t i = 0; i < n2; i++) {
+            d[i] += a * p[i];
+            r[i] -= a * ap[i];
+        }
+        double rr1 = dot2(r, r, n2);
+        for (size_t i = 0; i < n2; i++)
+            p[i] = r[i] + (rr1 / rr) * p[i];
+        rr = rr1;
+    }
+    return k;
+}
+
+static void be_step(anet_stepper *st, const double *fa, double dt, double *x, double *y)
+{
+    int n = st->n;
+    size_t n2 = 2 * (size_t)n;
+    double *x0 = st->s[0], *y0 = st->s[1], *fx = st->s[2], *fy = st->s[3];
+    double *tx = st->s[4], *ty = st->s[5];
+    double *b = st->work, *d = b + n2, *r = d + n2, *p = r + n2, *ap = p + n2;
+    memcpy(x0, x, (size_t)n * sizeof *x0);
+    memcpy(y0, y, (size_t)n * sizeof *y0);
+    st->newton_iters = st->cg_iters = 0;
+    for (int it = 0; it < BE_MAX_NEWTON; it++) {
+        anet_forces_out o = {.fx = fx, .fy = fy};
+        anet_forces_eval(st->forces, x, y, fa, &o);
+        st->force_evals++;
+        double gmax = 0.0;
+        for (int i = 0; i < n; i++) { /* b = -G */
+            b[2 * i] = -(x[i] - x0[i] - dt * fx[i]);
+            b[2 * i + 1] = -(y[i] - y0[i] - dt * fy[i]);
+            gmax = fmax(gmax, fmax(fabs(b[2 * i]), fabs(b[2 * i + 1])));
+        }
+        if (gmax < BE_TOL)
+            break;
+        st->newton_iters++;
+        /* inexact Newton: the linear solve only as good as the step needs */
+        double eta = fmin(0.5, sqrt(gmax));
+        int k = be_cg(st, fa, dt, x, y, b, eta, d, r, p, ap);
+        st->cg_iters += k;
+        st->force_evals += k; /* a Hessian-vector product costs about a force evaluation */
+        /* backtracking on Phi, Armijo with c = 1e-4; grad Phi . d = -b . d */
+        double phi0 = be_phi(st, fa, dt, x, y, x0, y0), slope = -dot2(b, d, n2), s = 1.0;
+        for (int ls = 0; ls < 40; ls++, s *= 0.5) {
+            for (int i = 0; i < n; i++) {
+                tx[i] = x[i] + s * d[2 * i];
+                ty[i] = y[i] + s * d[2 * i + 1];
+            }
+            if (be_phi(st, fa, dt, tx, ty, x0, y0) <= phi0 + 1e-4 * s * slope)
+                break;
+        }
+        memcpy(x, tx, (size_t)n * sizeof *x);
+        memcpy(y, ty, (size_t)n * sizeof *y);
+    }
+}
+
 /* ---- relax: FIRE ------------------------------------------------------- */
 
 /* FIRE's constants, as Bitzek et al. (2006) give them. */
@@ -275,6 +380,16 @@ static const anet_stepper_type rkc_type = {
     rkc_step,
     0.0};
 
+static const anet_stepper_type backward_euler_type = {
+    "backward-euler",
+    "implicit backward Euler, first order, L-stable (stable at any dt): Newton's method with "
+    "matrix-free conjugate gradients on I + dt H",
+    0,
+    1,
+    6,
+    be_step,
+    0.0};
+
 static const anet_stepper_type relax_type = {
     "relax",
     "FIRE descent to the minimum of the frozen-state (mean-field) energy, one iteration per "
@@ -285,8 +400,9 @@ static const anet_stepper_type relax_type = {
     relax_step,
     0.0};
 
-static const anet_stepper_type *const all_types[] = {
-    &euler_type, &heun_type, &heun_full_type, &rk4_type, &rkc_type, &relax_type, NULL};
+static const anet_stepper_type *const all_types[] = {&euler_type, &heun_type, &heun_full_type,
+                                                     &rk4_type,   &rkc_type,  &backward_euler_type,
+                                                     &relax_type, NULL};
 
 const anet_stepper_type *const *anet_stepper_types(void)
 {
@@ -319,6 +435,8 @@ anet_stepper *anet_stepper_alloc(const anet_stepper_type *t, const anet_lattice 
         if (st->s[i] == NULL)
             goto fail;
     }
+    if (t->step == be_step && (st->work = calloc(10 * (size_t)st->n, sizeof(double))) == NULL)
+        goto fail;
     return st;
 fail:
     anet_stepper_free(st);
@@ -333,6 +451,7 @@ void anet_stepper_free(anet_stepper *st)
         for (int i = 0; i < st->type->n_scratch; i++)
             free(st->s[i]);
     free(st->s);
+    free(st->work);
     anet_forces_free(st->forces);
     free(st);
 }

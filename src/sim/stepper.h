@@ -19,6 +19,13 @@
  *              active bonds shorten), so its dt is limited by accuracy, not
  *              by stiffness. Both the spring and the active force in every
  *              stage, as heun-full.
+ *   backward-euler  implicit: r1 = r + dt F(r1), first order, L-stable, so
+ *              stable at any dt. r1 minimises Phi(r) = E(r) + |r - r0|^2 /
+ *              (2 dt) (E the frozen-state energy), found by Newton's method
+ *              with the Hessian I + dt H applied matrix-free
+ *              (anet_hessian_apply) inside conjugate gradients (truncated
+ *              at negative curvature) and a backtracking line search on
+ *              Phi; no matrix is formed.
  *   relax      not a time integrator: FIRE (Bitzek et al. 2006), one
  *              iteration per step, descending to the minimum of the
  *              frozen-state energy (for mean-field switching: the
@@ -56,6 +63,8 @@ struct anet_stepper {
     double rho;                              /* rkc: the spectral-radius bound of the last step */
     double fire_dt, fire_dt_max, fire_alpha; /* relax: FIRE's step, its cap, its mixing */
     int fire_positive;                       /* relax: steps since the power was last <= 0 */
+    int newton_iters, cg_iters;              /* backward-euler: of the last step */
+    double *work; /* backward-euler: 5 interleaved vectors of 2 n doubles (made at alloc) */
 };
 
 /* rkc: the stability interval beta(s) of s >= 1 damped stages, and the
