@@ -242,9 +242,9 @@ static void dimer_relaxation(void **state)
 /* ---- convergence orders on a small sheet with rotating bonds ---- */
 
 /* The 6 x 7 sheet, 35% of its bonds active, jittered so bonds rotate, with
- * the given switching (and, if not NULL, tau setting). */
-static anet_sim *sheet_with(const char *method, double dt, double f, const char *switching,
-                            const char *tau)
+ * the given switching and up to two more settings (NULL: none). */
+static anet_sim *sheet_with2(const char *method, double dt, double f, const char *switching,
+                             const char *more, const char *more2)
 {
     const char *sets[] = {"network.rows=6",
                           "network.cols=7",
@@ -253,8 +253,15 @@ static anet_sim *sheet_with(const char *method, double dt, double f, const char 
                           "activity.phi=0.35",
                           "activity.pattern_seed=3",
                           switching,
-                          tau};
-    return with_method(sets, tau != NULL ? 8 : 7, method, dt, f);
+                          more,
+                          more2};
+    return with_method(sets, more == NULL ? 7 : more2 == NULL ? 8 : 9, method, dt, f);
+}
+
+static anet_sim *sheet_with(const char *method, double dt, double f, const char *switching,
+                            const char *more)
+{
+    return sheet_with2(method, dt, f, switching, more, NULL);
 }
 
 static anet_sim *sheet(const char *method, double dt, double f)
@@ -735,6 +742,71 @@ static void backward_euler_stable_at_any_dt(void **state)
     free_sim(ref);
 }
 
+/* ---- adaptive: error control, stepping onto the switching times ---- */
+
+/* With events switching the adaptive method integrates each piece between
+ * switching times, so at a tight tolerance it is the continuous process's
+ * trajectory: fixed-step rk4, which applies switches at its step
+ * boundaries, converges to it at first order (its error falls 10 times
+ * per 10 times smaller dt). The adaptive method's own error stays within
+ * its tolerance (here the switches keep its steps short); with frozen
+ * states it follows the tolerance. */
+static anet_sim *adaptive_sheet(const char *method, double dt, double tol)
+{
+    char t[64];
+    snprintf(t, sizeof t, "dynamics.tolerance=%g", tol);
+    return sheet_with2(method, dt, 0.6, "activity.switching=\"events\"", "activity.tau=0.2", t);
+}
+
+static void adaptive_steps_onto_switches(void **state)
+{
+    (void)state;
+    anet_sim *exact = adaptive_sheet("adaptive", 0.05, 1e-11);
+    anet_sim_advance(exact, 20); /* t = 1 */
+    assert_int_equal(exact->stepper->ode_failures, 0);
+    double e3 = rms_from(events_sheet("rk4", 1e-3), 1.0, exact->x, exact->y);
+    double e4 = rms_from(events_sheet("rk4", 1e-4), 1.0, exact->x, exact->y);
+    print_message("rk4 (switches at step boundaries) against adaptive at 1e-11: dt 1e-3 %.3e, "
+                  "1e-4 %.3e (ratio %.2f)\n",
+                  e3, e4, e3 / e4);
+    assert_true(e3 / e4 > 6.0 && e3 / e4 < 14.0);
+    double prev = INFINITY;
+    for (int k = 0; k < 3; k++) {
+        double tol = pow(10.0, -5.0 - 2.0 * k);
+        anet_sim *a = adaptive_sheet("adaptive", 0.05, tol);
+        anet_sim_advance(a, 20);
+        long evals = a->stepper->force_evals, steps = a->stepper->ode_steps;
+        double e = rms_from(a, 0.0, exact->x, exact->y);
+        print_message("adaptive at tolerance %.0e: error %.3e, %ld steps, %ld force evaluations\n",
+                      tol, e, steps, evals);
+        assert_true(e < 10.0 * tol);
+    }
+    free_sim(exact);
+
+    /* frozen states (no switches to cut the steps short): the error follows
+     * the tolerance, against rk4 at dt = 1e-4 */
+    anet_sim *ref = sheet("rk4", 1e-4, 0.6);
+    anet_sim_advance(ref, 10000);
+    for (int k = 0; k < 3; k++) {
+        double tol = pow(10.0, -4.0 - 2.0 * k);
+        char ts[64];
+        snprintf(ts, sizeof ts, "dynamics.tolerance=%g", tol);
+        anet_sim *a = sheet_with("adaptive", 1.0, 0.6, "activity.switching=\"frozen\"", ts);
+        anet_sim_advance(a, 1); /* one interval of 1: its own steps inside */
+        long evals = a->stepper->force_evals, steps = a->stepper->ode_steps;
+        double e = rms_from(a, 0.0, ref->x, ref->y);
+        print_message("adaptive, frozen states, tolerance %.0e: error %.3e, %ld steps, %ld force "
+                      "evaluations\n",
+                      tol, e, steps, evals);
+        assert_true(e < 10.0 * tol);
+        if (k == 0)
+            assert_true(e > 1e-3 * tol); /* it does use its tolerance */
+        prev = e;
+    }
+    (void)prev;
+    free_sim(ref);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -748,6 +820,7 @@ int main(void)
         cmocka_unit_test(relax_finds_the_steady_state),
         cmocka_unit_test(explicit_methods_fail_just_beyond_their_limit),
         cmocka_unit_test(backward_euler_stable_at_any_dt),
+        cmocka_unit_test(adaptive_steps_onto_switches),
         cmocka_unit_test(uniform_contraction),
         cmocka_unit_test(centre_of_mass_does_not_drift),
         cmocka_unit_test(zero_length_active_bond),

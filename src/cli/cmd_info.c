@@ -107,7 +107,7 @@ int anet_cmd_info(int argc, char **argv)
     if (evals > 0)
         printf("force_evaluations: %lld\n", (long long)sim->total_steps * evals);
     else
-        printf("force_evaluations: varies (Newton and conjugate-gradient iterations a step)\n");
+        printf("force_evaluations: varies (the method chooses its own steps or iterations)\n");
     if (out->observables.enabled)
         printf("computes: %s: rg, rg_a, rg_p, energy, n_on every %g (%lld rows)\n",
                out->observables.file, out->observables.every,

@@ -68,6 +68,8 @@ typedef struct {
     char method[ANET_NAME_MAX]; /* dynamics.method: stepper name ("heun", "heun-full", ...) */
     double dt;                  /* dynamics.dt: time step, > 0 */
     double check_every;         /* dynamics.check_every: time between finiteness checks, > 0 */
+    double tolerance;           /* dynamics.tolerance: local error tolerance of the adaptive
+                                   method (b), > 0 */
     int allow_unstable;         /* dynamics.allow_unstable: run a dt beyond the method's
                                    predicted stability limit */
 } anet_scene_dynamics;

@@ -25,6 +25,8 @@ void anet_sim_free(anet_sim *sim)
     free(sim->fa);
     free(sim->segments);
     free(sim->changed);
+    free(sim->ev_time);
+    free(sim->ev_link);
     for (int i = 0; i < 4; i++)
         free(sim->stress[i]);
     free(sim);
@@ -142,6 +144,15 @@ anet_sim *anet_sim_alloc(const anet_scene *scene, anet_error *err)
     anet_switching_desc sd = {ac->switching, sim->n_links, ac->p_on, ac->tau, sim->dt, ac->seed};
     sim->sw = anet_switching_alloc(&sd);
     sim->stepper = anet_stepper_alloc(stype, lat, ac->cutoff);
+    if (sim->stepper != NULL)
+        sim->stepper->tol = scene->dynamics.tolerance;
+    if (stype->stops_on_switches && ac->switching == ANET_SWITCH_EVENTS) {
+        sim->ev_cap = 4 * sim->n_links + 64;
+        sim->ev_time = malloc((size_t)sim->ev_cap * sizeof *sim->ev_time);
+        sim->ev_link = malloc((size_t)sim->ev_cap * sizeof *sim->ev_link);
+        if (sim->ev_time == NULL || sim->ev_link == NULL)
+            goto nomem;
+    }
     if (sim->sw == NULL || sim->stepper == NULL)
         goto nomem;
     if (build_segments(sim, err) != ANET_OK)
@@ -243,9 +254,68 @@ static int check_finite(const anet_sim *sim, anet_error *err)
     return ANET_OK;
 }
 
+/* Orders the step's switches by time (insertion sort on the few of a step). */
+static void sort_events(double *t, int *l, int n)
+{
+    for (int i = 1; i < n; i++) {
+        double ti = t[i];
+        int li = l[i], j = i - 1;
+        for (; j >= 0 && t[j] > ti; j--) {
+            t[j + 1] = t[j];
+            l[j + 1] = l[j];
+        }
+        t[j + 1] = ti;
+        l[j + 1] = li;
+    }
+}
+
+/* One step of a stepper that stops on switches, with events switching: the
+ * switches of the step are taken first (with their times), then the step
+ * is integrated piece by piece between them, each link's force changing at
+ * its own switching time. Returns 0 when the log overflowed (the caller
+ * then applies the switches at the boundary, as for other methods). */
+static int advance_piecewise(anet_sim *sim)
+{
+    double t0 = sim->step * sim->dt;
+    /* the forces as they are during the step's first piece */
+    int n_ev = 0;
+    int nc = anet_switching_advance_log(sim->sw, sim->changed, sim->ev_time, sim->ev_link,
+                                        sim->ev_cap, &n_ev);
+    (void)nc;
+    if (n_ev < 0)
+        return 0;
+    sort_events(sim->ev_time, sim->ev_link, n_ev);
+    double t = t0;
+    const double *fa = sim->n_links > 0 ? sim->fa : NULL;
+    for (int k = 0; k < n_ev; k++) {
+        double te = fmin(fmax(sim->ev_time[k], t), t0 + sim->dt);
+        if (te > t)
+            anet_stepper_apply(sim->stepper, fa, te - t, sim->x, sim->y);
+        t = te;
+        int s = sim->link_slot[sim->ev_link[k]];
+        sim->fa[s] = sim->fa[s] != 0.0 ? 0.0 : sim->force; /* the link switches */
+    }
+    if (t0 + sim->dt > t)
+        anet_stepper_apply(sim->stepper, fa, t0 + sim->dt - t, sim->x, sim->y);
+    sim->step++;
+    return 1;
+}
+
 void anet_sim_advance(anet_sim *sim, int64_t to)
 {
     while (sim->step < to) {
+        if (sim->ev_time != NULL) {
+            if (advance_piecewise(sim))
+                continue;
+            /* the log overflowed: the switches were taken; their forces
+             * take effect at the boundary */
+            anet_stepper_apply(sim->stepper, sim->n_links > 0 ? sim->fa : NULL, sim->dt, sim->x,
+                               sim->y);
+            sim->step++;
+            for (int l = 0; l < sim->n_links; l++)
+                sim->fa[sim->link_slot[l]] = sim->force * anet_switching_weight(sim->sw, l);
+            continue;
+        }
         anet_stepper_apply(sim->stepper, sim->n_links > 0 ? sim->fa : NULL, sim->dt, sim->x,
                            sim->y);
         sim->step++;

@@ -96,7 +96,9 @@ struct anet_sim {
     int n_segments;
     anet_segment *segments;
     int64_t total_steps;
-    int *changed;      /* scratch for switching */
+    int *changed;    /* scratch for switching */
+    double *ev_time; /* events with a stepper that stops on switches: the step's switches */
+    int *ev_link, ev_cap;
     double *stress[4]; /* sxx, syy, sxy, sigma_mean, allocated on first need */
 };
 

@@ -4,6 +4,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+
 #include "sim/hessian.h"
 #include "sim/stability.h"
 
@@ -285,6 +288,102 @@ static void be_step(anet_stepper *st, const double *fa, double dt, double *x, do
     }
 }
 
+/* ---- adaptive: GSL's embedded Runge-Kutta ---------------------------------- */
+
+typedef struct {
+    gsl_odeiv2_step *step;
+    gsl_odeiv2_control *control;
+    gsl_odeiv2_evolve *evolve;
+    double *y;        /* 2 n: x then y */
+    double h;         /* the last step size, kept across intervals */
+    double tol;       /* the control's tolerance */
+    const double *fa; /* the active forces of the piece being integrated */
+    anet_stepper *st;
+} ode_state;
+
+static int ode_rhs(double t, const double y[], double dydt[], void *params)
+{
+    (void)t;
+    ode_state *o = params;
+    int n = o->st->n;
+    anet_forces_out out = {.fx = dydt, .fy = dydt + n};
+    anet_forces_eval(o->st->forces, y, y + n, o->fa, &out);
+    o->st->force_evals++;
+    return GSL_SUCCESS;
+}
+
+static void ode_free(ode_state *o)
+{
+    if (o == NULL)
+        return;
+    if (o->evolve != NULL)
+        gsl_odeiv2_evolve_free(o->evolve);
+    if (o->control != NULL)
+        gsl_odeiv2_control_free(o->control);
+    if (o->step != NULL)
+        gsl_odeiv2_step_free(o->step);
+    free(o->y);
+    free(o);
+}
+
+static ode_state *ode_alloc(anet_stepper *st)
+{
+    ode_state *o = calloc(1, sizeof *o);
+    if (o == NULL)
+        return NULL;
+    size_t dim = 2 * (size_t)st->n;
+    o->st = st;
+    o->step = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rkck, dim);
+    o->evolve = gsl_odeiv2_evolve_alloc(dim);
+    o->y = malloc(dim * sizeof *o->y);
+    if (o->step == NULL || o->evolve == NULL || o->y == NULL) {
+        ode_free(o);
+        return NULL;
+    }
+    return o;
+}
+
+/* Across one interval dt: evolve in GSL's adaptive steps, ending exactly at
+ * dt (gsl_odeiv2_evolve_apply never steps past its end). An interval it
+ * cannot finish (a step size underflow: the method is beyond its means)
+ * leaves non-finite positions, which the simulation's check reports. */
+static void adaptive_step(anet_stepper *st, const double *fa, double dt, double *x, double *y)
+{
+    ode_state *o = st->ode;
+    int n = st->n;
+    if (o->control == NULL || o->tol != st->tol) {
+        if (o->control != NULL)
+            gsl_odeiv2_control_free(o->control);
+        o->tol = st->tol;
+        o->control = gsl_odeiv2_control_standard_new(o->tol, 0.0, 1.0, 0.0);
+        if (o->control == NULL) {
+            x[0] = NAN;
+            return;
+        }
+    }
+    o->fa = fa;
+    memcpy(o->y, x, (size_t)n * sizeof *x);
+    memcpy(o->y + n, y, (size_t)n * sizeof *y);
+    gsl_odeiv2_system sys = {ode_rhs, NULL, 2 * (size_t)n, o};
+    double t = 0.0;
+    if (!(o->h > 0.0) || o->h > dt)
+        o->h = dt;
+    gsl_odeiv2_evolve_reset(o->evolve);
+    while (t < dt) {
+        int status =
+            gsl_odeiv2_evolve_apply(o->evolve, o->control, o->step, &sys, &t, dt, &o->h, o->y);
+        if (status != GSL_SUCCESS) {
+            st->ode_failures++;
+            for (int i = 0; i < n; i++)
+                x[i] = y[i] = NAN;
+            return;
+        }
+        st->ode_steps++;
+    }
+    memcpy(x, o->y, (size_t)n * sizeof *x);
+    memcpy(y, o->y + n, (size_t)n * sizeof *y);
+}
+
 /* ---- relax: FIRE ------------------------------------------------------- */
 
 /* FIRE's constants, as Bitzek et al. (2006) give them. */
@@ -348,7 +447,7 @@ static void relax_step(anet_stepper *st, const double *fa, double dt, double *x,
 }
 
 static const anet_stepper_type euler_type = {"euler",    "forward Euler, first order", 1, 1, 2,
-                                             euler_step, ANET_STABILITY_EULER};
+                                             euler_step, ANET_STABILITY_EULER,         0};
 static const anet_stepper_type heun_type = {
     "heun",
     "the study's Heun predictor-corrector: active force evaluated once per step, only the "
@@ -358,7 +457,8 @@ static const anet_stepper_type heun_type = {
     2,
     6,
     heun_step,
-    ANET_STABILITY_HEUN};
+    ANET_STABILITY_HEUN,
+    0};
 static const anet_stepper_type heun_full_type = {
     "heun-full",
     "textbook Heun (explicit trapezoid): both stages see all forces, second order",
@@ -366,9 +466,10 @@ static const anet_stepper_type heun_full_type = {
     2,
     6,
     heun_full_step,
-    ANET_STABILITY_HEUN};
+    ANET_STABILITY_HEUN,
+    0};
 static const anet_stepper_type rk4_type = {
-    "rk4", "classical Runge-Kutta, fourth order", 4, 4, 6, rk4_step, ANET_STABILITY_RK4};
+    "rk4", "classical Runge-Kutta, fourth order", 4, 4, 6, rk4_step, ANET_STABILITY_RK4, 0};
 
 static const anet_stepper_type rkc_type = {
     "rkc",
@@ -378,7 +479,8 @@ static const anet_stepper_type rkc_type = {
     2,
     9,
     rkc_step,
-    0.0};
+    0.0,
+    0};
 
 static const anet_stepper_type backward_euler_type = {
     "backward-euler",
@@ -388,7 +490,19 @@ static const anet_stepper_type backward_euler_type = {
     1,
     6,
     be_step,
-    0.0};
+    0.0,
+    0};
+
+static const anet_stepper_type adaptive_type = {
+    "adaptive",
+    "embedded Runge-Kutta with error control (GSL's Cash-Karp 4(5)) to dynamics.tolerance, "
+    "stepping exactly onto the switching times of events switching",
+    0,
+    5,
+    0,
+    adaptive_step,
+    0.0,
+    1};
 
 static const anet_stepper_type relax_type = {
     "relax",
@@ -398,11 +512,12 @@ static const anet_stepper_type relax_type = {
     0,
     5,
     relax_step,
-    0.0};
+    0.0,
+    0};
 
-static const anet_stepper_type *const all_types[] = {&euler_type, &heun_type, &heun_full_type,
-                                                     &rk4_type,   &rkc_type,  &backward_euler_type,
-                                                     &relax_type, NULL};
+static const anet_stepper_type *const all_types[] = {
+    &euler_type,          &heun_type,     &heun_full_type, &rk4_type, &rkc_type,
+    &backward_euler_type, &adaptive_type, &relax_type,     NULL};
 
 const anet_stepper_type *const *anet_stepper_types(void)
 {
@@ -437,6 +552,9 @@ anet_stepper *anet_stepper_alloc(const anet_stepper_type *t, const anet_lattice 
     }
     if (t->step == be_step && (st->work = calloc(10 * (size_t)st->n, sizeof(double))) == NULL)
         goto fail;
+    st->tol = 1e-6;
+    if (t->step == adaptive_step && (st->ode = ode_alloc(st)) == NULL)
+        goto fail;
     return st;
 fail:
     anet_stepper_free(st);
@@ -452,6 +570,7 @@ void anet_stepper_free(anet_stepper *st)
             free(st->s[i]);
     free(st->s);
     free(st->work);
+    ode_free(st->ode);
     anet_forces_free(st->forces);
     free(st);
 }

@@ -26,6 +26,11 @@
  *              (anet_hessian_apply) inside conjugate gradients (truncated
  *              at negative curvature) and a backtracking line search on
  *              Phi; no matrix is formed.
+ *   adaptive   explicit embedded Runge-Kutta with error control (GSL's
+ *              gsl_odeiv2 Cash-Karp 4(5)): across each dt, as many steps of
+ *              its own as dynamics.tolerance needs; with events switching
+ *              the simulation hands it the pieces between switching times,
+ *              so it steps exactly onto them (stops_on_switches).
  *   relax      not a time integrator: FIRE (Bitzek et al. 2006), one
  *              iteration per step, descending to the minimum of the
  *              frozen-state energy (for mean-field switching: the
@@ -47,8 +52,10 @@ typedef struct {
                         rotating ON active links) */
     int n_scratch;   /* node-sized scratch arrays it needs */
     void (*step)(anet_stepper *st, const double *fa, double dt, double *x, double *y);
-    double stability; /* c of dt_max = c / lambda_max on the negative real axis; 0: none
-                         (rkc sizes its stages to the step) */
+    double stability;      /* c of dt_max = c / lambda_max on the negative real axis; 0: none
+                              (rkc sizes its stages to the step) */
+    int stops_on_switches; /* 1: integrate each piece between the switching times of events
+                              switching exactly (the simulation splits the step) */
 } anet_stepper_type;
 
 struct anet_stepper {
@@ -65,6 +72,9 @@ struct anet_stepper {
     int fire_positive;                       /* relax: steps since the power was last <= 0 */
     int newton_iters, cg_iters;              /* backward-euler: of the last step */
     double *work; /* backward-euler: 5 interleaved vectors of 2 n doubles (made at alloc) */
+    void *ode;    /* adaptive: GSL's stepper, control and evolve state (stepper.c) */
+    double tol;   /* adaptive: absolute local error tolerance (b); set by the simulation */
+    long ode_steps, ode_failures; /* adaptive: steps taken, and intervals it could not finish */
 };
 
 /* rkc: the stability interval beta(s) of s >= 1 damped stages, and the

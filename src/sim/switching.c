@@ -234,8 +234,25 @@ int64_t anet_switching_next_event(const anet_switching *sw)
     return sw->n_heap > 0 ? sw->heap[0].step : INT64_MAX;
 }
 
-int anet_switching_advance(anet_switching *sw, int *changed)
+/* Records one switch of link at time t in the log, if there is room. */
+static void log_event(double t, int link, double *ev_time, int *ev_link, int ev_cap, int *n_ev)
 {
+    if (n_ev == NULL || *n_ev < 0)
+        return;
+    if (*n_ev >= ev_cap) {
+        *n_ev = -1;
+        return;
+    }
+    ev_time[*n_ev] = t;
+    ev_link[*n_ev] = link;
+    ++*n_ev;
+}
+
+int anet_switching_advance_log(anet_switching *sw, int *changed, double *ev_time, int *ev_link,
+                               int ev_cap, int *n_ev)
+{
+    if (n_ev != NULL)
+        *n_ev = 0;
     sw->step++;
     if (sw->next == NULL)
         return 0;
@@ -253,6 +270,7 @@ int anet_switching_advance(anet_switching *sw, int *changed)
         /* events: every further switch before this boundary too (an even
          * number of them cancels) */
         while (sw->t_next != NULL) {
+            log_event(sw->t_next[link], link, ev_time, ev_link, ev_cap, n_ev);
             sw->t_next[link] = next_switch_time(sw, link, sw->t_next[link]);
             if (step_of_time(sw, sw->t_next[link]) > sw->step)
                 break;
@@ -266,6 +284,11 @@ int anet_switching_advance(anet_switching *sw, int *changed)
         link = following;
     }
     return n_changed;
+}
+
+int anet_switching_advance(anet_switching *sw, int *changed)
+{
+    return anet_switching_advance_log(sw, changed, NULL, NULL, 0, NULL);
 }
 
 int anet_switching_count_on(const anet_switching *sw)

@@ -63,6 +63,14 @@ int64_t anet_switching_step(const anet_switching *sw);
  * entries); returns their number. */
 int anet_switching_advance(anet_switching *sw, int *changed);
 
+/* As anet_switching_advance, and for events also every individual switch
+ * of the step in the order processed: ev_time[k] (absolute time, within
+ * (t_step, t_step + dt]) and ev_link[k] for k < *n_ev (the arrays must hold
+ * ev_cap entries; beyond that the log stops, *n_ev = -1). Two switches of
+ * one link in the step both appear. For other kinds *n_ev = 0. */
+int anet_switching_advance_log(anet_switching *sw, int *changed, double *ev_time, int *ev_link,
+                               int ev_cap, int *n_ev);
+
 /* Step at which the next switch of any link happens (INT64_MAX if none), so a
  * caller can skip the steps in between without calling advance for each. */
 int64_t anet_switching_next_event(const anet_switching *sw);
