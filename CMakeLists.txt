@@ -92,6 +92,7 @@ add_executable(anet
   src/cli/cmd_info.c
   src/cli/cmd_bench.c
   src/cli/cmd_compare.c
+  src/cli/cmd_accuracy.c
   src/cli/common.c
   src/cli/progress.c
 )

@@ -240,6 +240,8 @@ static const char general_help[] =
     "  bench --movie       speed of filming: render, encode and the pipeline at 720p\n"
     "  compare EXPECTED.png ACTUAL.png [--diff OUT.png] [--json] [tolerances]\n"
     "                      compare two images for CI (exit 0 same, 1 different, 2 error)\n"
+    "  accuracy [SCENE] [-o DIR] [--time T] [--frozen]\n"
+    "                      work-precision of every method on the scene's sheet: CSV, charts\n"
     "  help [COMMAND]      help on a command; `anet help scene` prints the scene keys\n"
     "\n"
     "  --version, --help\n"
@@ -306,6 +308,21 @@ static const char compare_help[] =
     "exit: 0 within every tolerance, 1 outside one or sizes differ, 2 an error\n"
     "(missing or unreadable file, not a PNG, truncated, bad option).\n";
 
+static const char accuracy_help[] =
+    "usage: anet accuracy [SCENE] [-o DIR] [--set KEY=VALUE]... [--time T] [--frozen]\n"
+    "                     [--budget N]\n"
+    "\n"
+    "Runs every method (euler, heun, heun-full, rk4, rkc, backward-euler over six step sizes;\n"
+    "adaptive over tolerances 1e-3 to 1e-8) on the scene's sheet to time T (default the\n"
+    "run's end, at most 5) on one forcing realisation (activity.switching = \"events\"; with\n"
+    "--frozen the states of t = 0 kept), against the adaptive method at tolerance 1e-11\n"
+    "stepping onto every switching time. Prints and writes to DIR (default ./accuracy)\n"
+    "accuracy.csv (method, dt, tolerance, RMS node error at T, force evaluations, CPU\n"
+    "seconds), the charts work_precision.png/.svg (error against force evaluations) and\n"
+    "convergence.png/.svg (error against dt, fitted orders in the legend), drawn by gnuplot,\n"
+    "and accuracy.gp, the script that drew them. A run stops after --budget force\n"
+    "evaluations (default 2e7) and counts as failed. docs/methods.md.\n";
+
 static const char bench_help[] =
     "usage: anet bench [--steps N] [--rows R] [--cols C] [--method NAME]\n"
     "       anet bench --movie\n"
@@ -330,6 +347,8 @@ int anet_cli_help(const char *command, FILE *out)
         fputs(bench_help, out);
     else if (strcmp(command, "compare") == 0)
         fputs(compare_help, out);
+    else if (strcmp(command, "accuracy") == 0)
+        fputs(accuracy_help, out);
     else if (strcmp(command, "scene") == 0)
         anet_scene_reference(out);
     else if (strcmp(command, "help") == 0)

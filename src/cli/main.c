@@ -25,7 +25,7 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "help") == 0) {
         if (anet_cli_help(argc > 2 ? argv[2] : NULL, stdout) != 0) {
             fprintf(stderr,
-                    "anet: no help on '%s' (commands: run, info, bench, compare, help; "
+                    "anet: no help on '%s' (commands: run, info, bench, compare, accuracy, help; "
                     "topics: scene)\n",
                     argv[2]);
             return 2;
@@ -43,7 +43,10 @@ int main(int argc, char **argv)
         return anet_cmd_bench(argc, argv);
     if (strcmp(cmd, "compare") == 0)
         return anet_cmd_compare(argc, argv);
-    fprintf(stderr, "anet: unknown command '%s' (commands: run, info, bench, compare, help)\n",
+    if (strcmp(cmd, "accuracy") == 0)
+        return anet_cmd_accuracy(argc, argv);
+    fprintf(stderr,
+            "anet: unknown command '%s' (commands: run, info, bench, compare, accuracy, help)\n",
             cmd);
     return 2;
 }

@@ -372,7 +372,7 @@ static void adaptive_step(anet_stepper *st, const double *fa, double dt, double 
     while (t < dt) {
         int status =
             gsl_odeiv2_evolve_apply(o->evolve, o->control, o->step, &sys, &t, dt, &o->h, o->y);
-        if (status != GSL_SUCCESS) {
+        if (status != GSL_SUCCESS || (st->eval_budget > 0 && st->force_evals > st->eval_budget)) {
             st->ode_failures++;
             for (int i = 0; i < n; i++)
                 x[i] = y[i] = NAN;

@@ -75,6 +75,8 @@ struct anet_stepper {
     void *ode;    /* adaptive: GSL's stepper, control and evolve state (stepper.c) */
     double tol;   /* adaptive: absolute local error tolerance (b); set by the simulation */
     long ode_steps, ode_failures; /* adaptive: steps taken, and intervals it could not finish */
+    long eval_budget;             /* adaptive: give an interval up (non-finite positions) once
+                                     force_evals passes this; 0: no limit */
 };
 
 /* rkc: the stability interval beta(s) of s >= 1 damped stages, and the

@@ -37,6 +37,12 @@ anet_cli_test(odd_movie_note 0 "note: outputs.movie: 1281 x 721 rounded down to 
 anet_cli_test(missing_font 4
   "nofont.scene:7: outputs.snapshot.\\[0\\].font: font '/no/such/font.ttf': cannot open: No such file"
   run nofont.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_nofont --quiet)
+add_test(NAME cli_accuracy_frozen
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/accuracy_check.sh $<TARGET_FILE:anet>
+          ${CMAKE_CURRENT_BINARY_DIR}/cli_accuracy)
+anet_cli_test(accuracy_stiff_reference 3
+  "the reference \\(adaptive, tolerance 1e-11\\) did not reach T = 1 within 20000 force evaluations"
+  accuracy tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_accuracy_stiff --time 1 --budget 20000)
 add_test(NAME cli_reproducible
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/repro.sh $<TARGET_FILE:anet>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_repro

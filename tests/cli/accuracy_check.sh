@@ -1,0 +1,34 @@
+#!/bin/sh
+# accuracy_check.sh ANET WORKDIR: anet accuracy on the tiny sheet with frozen
+# states: the fitted orders are the methods' own (euler 1, the study's heun
+# 1 with ON links rotating, heun-full 2, rk4 4, rkc 2, backward-euler 1),
+# and it writes the CSV, both charts as PNG (decoded back) and SVG, and the
+# gnuplot script.
+set -u
+anet=$1; work=$2
+here=$(cd "$(dirname "$0")" && pwd)
+fail() { echo "accuracy_check.sh: $*" >&2; exit 1; }
+rm -rf "$work"
+out=$("$anet" accuracy "$here/tiny.scene" -o "$work" --time 1 --set activity.force=0.8 --frozen) \
+    || fail "anet accuracy failed: $out"
+printf '%s\n' "$out"
+orders=$(printf '%s\n' "$out" | sed -n 's/^fitted orders (error against dt): //p')
+order() { printf '%s\n' "$orders" | tr ',' '\n' | sed -n "s/^ *$1 \([0-9.]*\)$/\1/p"; }
+check() { # method lo hi
+    o=$(order "$1")
+    [ -n "$o" ] || fail "no fitted order for $1"
+    awk -v o="$o" -v lo="$2" -v hi="$3" 'BEGIN { exit !(o >= lo && o <= hi) }' \
+        || fail "$1: order $o outside [$2, $3]"
+}
+check euler 0.8 1.2; check heun 0.8 1.3; check heun-full 1.8 2.5; check rk4 3.6 4.6
+check rkc 1.8 2.5; check backward-euler 0.8 1.2
+for f in accuracy.csv accuracy.gp work_precision.svg convergence.svg; do
+    [ -s "$work/$f" ] || fail "no $f"
+done
+for f in work_precision.png convergence.png; do
+    "$anet" compare "$work/$f" "$work/$f" > /dev/null || fail "$f is not a readable PNG"
+done
+rows=$(($(wc -l < "$work/accuracy.csv") - 1))
+[ "$rows" = 42 ] || fail "accuracy.csv has $rows rows, expected 42 (7 methods x 6)"
+grep -q '^rk4,' "$work/accuracy.csv" || fail "no rk4 rows"
+echo "accuracy_check.sh: ok"
