@@ -12,6 +12,8 @@
  */
 #include "testutil.h"
 
+#include "sim/hessian.h"
+
 #include <dirent.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -707,6 +709,49 @@ static void test_numerical_failure(void **state)
     assert_int_equal(count_tmp_files(dir), 0);
 }
 
+/* ---- 10. the stability limit as it moves ---- */
+
+/* outputs.observables.stability: lambda_max at the first row is the
+ * Hessian's at the start (independently computed, the links ON then),
+ * never above its Gershgorin bound, dt_max = 2 / lambda_max for heun; an
+ * active core at f = 2 > K b collapses, so the limit shrinks as it folds. */
+static void test_stability_columns(void **state)
+{
+    (void)state;
+    const char *sets[] = {"network.rows=8",
+                          "network.cols=8",
+                          "activity.pattern=\"core\"",
+                          "activity.phi=0.25",
+                          "activity.force=2.0",
+                          "activity.switching=\"frozen\"",
+                          "activity.p_on=1.0",
+                          "protocol=( { time = 20.0; } )",
+                          "outputs={ observables = { every = 5.0; stability = true; }; }"};
+    anet_sim *sim = make_sim(sets, NSETS(sets));
+    double lam0 = 0.0;
+    assert_int_equal(anet_hessian_lambda_max(sim->lat, sim->x, sim->y, sim->fa,
+                                             sim->scene->activity.cutoff, 0, 1e-10, &lam0),
+                     ANET_OK);
+    anet_error err;
+    const char *dir = dir_of("stability");
+    assert_int_equal(run_into(sim, dir, &err), ANET_OK);
+    free_sim(sim);
+    char path[1200];
+    snprintf(path, sizeof path, "%s/observables.csv", dir);
+    csv_table t = read_csv(path);
+    assert_int_equal(t.n_rows, 5);
+    assert_close(num(&t, 0, "lambda_max"), lam0, 1e-5 * lam0);
+    for (int r = 0; r < t.n_rows; r++) {
+        double lam = num(&t, r, "lambda_max");
+        print_message("t = %g: lambda_max %.6g, bound %.6g, dt_max %.6g\n", num(&t, r, "t"), lam,
+                      num(&t, r, "lambda_bound"), num(&t, r, "dt_max"));
+        assert_true(num(&t, r, "lambda_bound") >= lam);
+        assert_close(num(&t, r, "dt_max"), 2.0 / lam, 1e-9 * (2.0 / lam));
+    }
+    assert_true(num(&t, t.n_rows - 1, "lambda_max") > 1.5 * lam0);
+    free_csv(&t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -719,6 +764,7 @@ int main(void)
         cmocka_unit_test(test_resolved_scene),
         cmocka_unit_test(test_outputs_atomic_and_io_failure),
         cmocka_unit_test(test_numerical_failure),
+        cmocka_unit_test(test_stability_columns),
     };
     return cmocka_run_group_tests(tests, setup_root, teardown_root);
 }

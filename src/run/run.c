@@ -1,5 +1,6 @@
 #include "run/run.h"
 
+#include "sim/hessian.h"
 #include "sim/stepper.h"
 
 #include <math.h>
@@ -53,7 +54,9 @@ typedef struct {
     anet_csv *csv;
     const anet_sim *sim;
     double every;
-    int64_t last; /* last step observed */
+    int64_t last;  /* last step observed */
+    int stability; /* observables: the dt limit columns too */
+    double *work;  /* n_nodes doubles for the Gershgorin bound */
 } series_obs;
 
 /* smallest step llround(k*every/dt) >= from and > last */
@@ -82,8 +85,20 @@ static int observables_observe(void *ctx, const anet_frame *fr, anet_error *err)
 {
     series_obs *o = ctx;
     o->last = fr->step;
-    return anet_csv_row(o->csv, err, "%.10g,%.10g,%.12g,%.12g,%.12g,%.12g,%d", fr->t,
-                        fr->segment->force, fr->rg, fr->rg_a, fr->rg_p, fr->energy, fr->n_on);
+    if (!o->stability)
+        return anet_csv_row(o->csv, err, "%.10g,%.10g,%.12g,%.12g,%.12g,%.12g,%d", fr->t,
+                            fr->segment->force, fr->rg, fr->rg_a, fr->rg_p, fr->energy, fr->n_on);
+    /* the limit at these positions with the links ON now */
+    const anet_sim *sim = o->sim;
+    const double *fa = sim->n_links > 0 ? sim->fa : NULL;
+    double cut = sim->scene->activity.cutoff, lam = 0.0;
+    if (anet_hessian_lambda_max(sim->lat, fr->x, fr->y, fa, cut, 200, 1e-6, &lam) != ANET_OK)
+        return anet_error_set(err, ANET_ENOMEM, "out of memory for the stability columns");
+    double bound = anet_hessian_gershgorin(sim->lat, fr->x, fr->y, fa, cut, o->work);
+    double c = sim->stepper->type->stability;
+    return anet_csv_row(o->csv, err, "%.10g,%.10g,%.12g,%.12g,%.12g,%.12g,%d,%.10g,%.10g,%.10g",
+                        fr->t, fr->segment->force, fr->rg, fr->rg_a, fr->rg_p, fr->energy, fr->n_on,
+                        lam, bound, c > 0.0 && lam > 0.0 ? c / lam : INFINITY);
 }
 
 /* ---- summary.csv: one row per force value ---- */
@@ -305,7 +320,7 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
                    anet_error *err)
 {
     const anet_scene_outputs *out = &scene->outputs;
-    series_obs obs_o = {NULL, sim, out->observables.every, -1};
+    series_obs obs_o = {NULL, sim, out->observables.every, -1, 0, NULL};
     summary_obs sum_o = {0};
     state_obs st_o = {0};
     anet_observer obs[5];
@@ -329,7 +344,16 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
         rc = write_resolved(scene, sim, desc, err);
     if (rc == ANET_OK && out->observables.enabled) {
         out_path(path, sizeof path, desc->outdir, out->observables.file);
-        obs_o.csv = anet_csv_open(path, "t,force,rg,rg_a,rg_p,energy,n_on", err);
+        obs_o.stability = scene->outputs.stability;
+        if (obs_o.stability &&
+            (obs_o.work = malloc((size_t)sim->lat->n_nodes * sizeof *obs_o.work)) == NULL)
+            rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
+        if (rc == ANET_OK)
+            obs_o.csv = anet_csv_open(path,
+                                      obs_o.stability ? "t,force,rg,rg_a,rg_p,energy,n_on,"
+                                                        "lambda_max,lambda_bound,dt_max"
+                                                      : "t,force,rg,rg_a,rg_p,energy,n_on",
+                                      err);
         if (obs_o.csv == NULL)
             rc = err->status;
         else
@@ -393,6 +417,7 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
     rc2 |= anet_csv_close(sum_o.csv, err);
     rc2 |= anet_csv_close(st_o.nodes, err);
     rc2 |= anet_csv_close(st_o.links, err);
+    free(obs_o.work);
     free(sum_o.rg);
     free(sum_o.rg_a);
     free(sum_o.rg_p);

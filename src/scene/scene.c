@@ -498,6 +498,14 @@ static const key schema[] = {
      .lo = 0,
      .unit = "gamma/K",
      .meaning = "time between rows, counted from the start of the run"},
+    {.path = "outputs.observables.stability",
+     .kind = K_BOOL,
+     SC(outputs.stability),
+     .def = 0,
+     .meaning = "add the columns lambda_max (the frozen-state Hessian's largest eigenvalue at "
+                "the row's positions and ON links, by Lanczos), lambda_bound (its Gershgorin "
+                "bound) and dt_max (the method's limit c / lambda_max, inf for methods without "
+                "one): the limit as it moves with the sheet (a few ms a row on 50 x 50)"},
     {.path = "outputs.summary",
      .kind = K_OUTPUT,
      SC(outputs.summary.enabled),
