@@ -450,6 +450,21 @@ static double rms_rigid(const anet_sim *a, const anet_sim *b)
     return sqrt(s2 / nn);
 }
 
+/* Advances sim by `steps` steps one at a time, asserting the spring energy
+ * never rises (springs alone: the flow is its gradient flow); returns the
+ * last energy. */
+static double advance_downhill(anet_sim *sim, int64_t steps)
+{
+    double e_prev = anet_obs_energy(sim->lat, sim->x, sim->y);
+    for (int64_t k = 0; k < steps; k++) {
+        anet_sim_advance(sim, sim->step + 1);
+        double e = anet_obs_energy(sim->lat, sim->x, sim->y);
+        assert_true(e <= e_prev * (1.0 + 1e-12) + 1e-300);
+        e_prev = e;
+    }
+    return e_prev;
+}
+
 /* ---- rkc: stable far beyond the explicit methods' limit ---- */
 
 /* The stability interval of the damped Chebyshev stages grows as about
@@ -524,13 +539,7 @@ static void rkc_stable_beyond_heun(void **state)
         moved += pow(rkc->x[i] - ref->x[i], 2) + pow(rkc->y[i] - ref->y[i], 2);
     moved = sqrt(moved / rkc->lat->n_nodes);
     steps = (int64_t)llround(t / dt);
-    double e_prev = anet_obs_energy(rkc->lat, rkc->x, rkc->y);
-    for (int64_t k = 0; k < steps; k++) {
-        anet_sim_advance(rkc, rkc->step + 1);
-        double e = anet_obs_energy(rkc->lat, rkc->x, rkc->y);
-        assert_true(e <= e_prev * (1.0 + 1e-12) + 1e-300);
-        e_prev = e;
-    }
+    double e_prev = advance_downhill(rkc, steps);
     double rms = rms_rigid(rkc, ref);
     print_message("rkc at 10 x heun's limit (dt %.3f, %d stages, %.1f force evaluations a step): "
                   "rms from rk4 %.3g of the %.3g the relaxation moves, energy %.3g\n",
@@ -726,13 +735,7 @@ static void backward_euler_stable_at_any_dt(void **state)
     double dt = 100.0 * 2.0 / lam;
     anet_sim *be = with_method(base, 4, "backward-euler", dt, 0.0);
     int64_t steps = (int64_t)llround(400.0 / dt);
-    double e_prev = anet_obs_energy(be->lat, be->x, be->y);
-    for (int64_t k = 0; k < steps; k++) {
-        anet_sim_advance(be, be->step + 1);
-        double e = anet_obs_energy(be->lat, be->x, be->y);
-        assert_true(e <= e_prev * (1.0 + 1e-12) + 1e-300);
-        e_prev = e;
-    }
+    double e_prev = advance_downhill(be, steps);
     double rms = rms_rigid(be, ref);
     print_message("backward-euler at 100 x the explicit limit (dt %.2f, %lld steps, %.1f force "
                   "evaluations and Hessian products a step): rms from rk4 %.3g, energy %.3g\n",

@@ -387,6 +387,22 @@ static void test_faces_show_the_colour_map(void **state)
     anet_renderer_free(r);
 }
 
+/* The largest channel difference of two images of n bytes; *ndiff gets the
+ * number of bytes that differ. */
+static int image_diff(const unsigned char *a, const unsigned char *b, size_t n, size_t *ndiff)
+{
+    int worst = 0;
+    *ndiff = 0;
+    for (size_t i = 0; i < n; i++) {
+        int dv = abs(a[i] - b[i]);
+        if (dv > 0)
+            (*ndiff)++;
+        if (dv > worst)
+            worst = dv;
+    }
+    return worst;
+}
+
 /* Without MSAA (samples = 1) the links' coverage anti-aliasing gives the
  * image MSAA gives, within 1/255 (docs/rendering.md): 60 links at random
  * angles and lengths, random widths from 0.5 to 4 pixels, with nodes. */
@@ -455,10 +471,8 @@ static void test_single_sample_matches_msaa(void **state)
             img[m] = draw(r, &dl, W, H);
             anet_renderer_free(r);
         }
-        int worst = 0;
-        for (size_t i = 0; i < (size_t)W * H * 4; i++)
-            if (abs(img[0][i] - img[1][i]) > worst)
-                worst = abs(img[0][i] - img[1][i]);
+        size_t ndiff;
+        int worst = image_diff(img[0], img[1], (size_t)W * H * 4, &ndiff);
         if (worst > 1)
             fail_msg("width %g: samples 1 and 4 differ by %d/255", widths[k], worst);
         free(img[0]);
@@ -637,22 +651,6 @@ static unsigned char *draw_on(const char *backend, anet_render_desc d, const ane
     unsigned char *img = draw(r, dl, d.width, d.height);
     anet_renderer_free(r);
     return img;
-}
-
-/* The largest channel difference of two images of n bytes; *ndiff gets the
- * number of bytes that differ. */
-static int image_diff(const unsigned char *a, const unsigned char *b, size_t n, size_t *ndiff)
-{
-    int worst = 0;
-    *ndiff = 0;
-    for (size_t i = 0; i < n; i++) {
-        int dv = abs(a[i] - b[i]);
-        if (dv > 0)
-            (*ndiff)++;
-        if (dv > worst)
-            worst = dv;
-    }
-    return worst;
 }
 
 /* Both backends run llvmpipe, so the same draw list should give the same

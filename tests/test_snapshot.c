@@ -336,52 +336,6 @@ static void movie_written(void **state)
     free_sim(sim);
 }
 
-/* A heat map of a uniformly stretched sheet (by 1 + e): interior nodes have
- * sigma_mean = 3 T L with T = K e, L = 1 + e (six bonds, sum of n n^T = 3 I),
- * the largest value, so the automatic range is exactly that and the centre
- * cell shows the map's red end; the PNG records the range. */
-static void heatmap_written(void **state)
-{
-    (void)state;
-    const char *sets[] = {"network.rows=9", "network.cols=10", "activity.phi=0.0",
-                          "protocol=({time=0.01;})",
-                          "outputs.heatmap=({file=\"s.png\"; at=0.0; scale=6;})"};
-    anet_sim *sim = make_sim(sets, 5);
-    const double e = 0.1;
-    for (int i = 0; i < sim->lat->n_nodes; i++) {
-        sim->x[i] = (1 + e) * sim->lat->x0[i];
-        sim->y[i] = (1 + e) * sim->lat->y0[i];
-    }
-    anet_error err;
-    anet_error_reset(&err);
-    char dir[512], path[600];
-    snprintf(dir, sizeof dir, "%s/heat", root);
-    anet_run_desc desc = {dir, "test", NULL, NULL, NULL};
-    assert_int_equal(anet_run_scene(sim->scene, sim, &desc, &err), ANET_OK);
-    snprintf(path, sizeof path, "%s/s.png", dir);
-    anet_png_image img = {0};
-    assert_int_equal(anet_png_read(path, &img, &err), ANET_OK);
-    assert_non_null(text_of(&img, "anet:range"));
-    assert_close(atof(text_of(&img, "anet:range")), 3 * e * (1 + e), 1e-9);
-    assert_true(img.width > 10 * 6 && img.height > 9 * 6);
-    /* somewhere in the image, a red cell of the interior (the map's end) and
-     * the lighter cells of the edge */
-    int red = 0;
-    for (int i = 0; i < img.width * img.height; i++) {
-        const unsigned char *q = img.rgba + 4 * i;
-        red += q[0] > 150 && q[1] < 60 && q[2] < 80;
-    }
-    print_message("heat map %dx%d, %d pixels at the red end\n", img.width, img.height, red);
-    assert_true(red >= (10 - 2) * (9 - 2) * 6 * 6); /* every interior cell */
-    anet_png_image_free(&img);
-    free_sim(sim);
-}
-
-/* The stretched sheet of heatmap_written, on the network: every triangle
- * whose three nodes are interior has sigma_mean = 3 e (1 + e) at its
- * corners, the automatic range, so it is the map's red end throughout; at
- * least 90% of their area (pixels, from the fit view's scale) is that red,
- * and the red end covers no more than the sheet and the colour bar. */
 static int is_red_end(const unsigned char *q)
 {
     return q[0] > 150 && q[1] < 60 && q[2] < 80;
@@ -397,6 +351,41 @@ static anet_sim *stretched(const char **sets, int n, double e)
     return sim;
 }
 
+/* A heat map of a uniformly stretched sheet (by 1 + e): interior nodes have
+ * sigma_mean = 3 T L with T = K e, L = 1 + e (six bonds, sum of n n^T = 3 I),
+ * the largest value, so the automatic range is exactly that and the centre
+ * cell shows the map's red end; the PNG records the range. */
+static void heatmap_written(void **state)
+{
+    (void)state;
+    const char *sets[] = {"network.rows=9", "network.cols=10", "activity.phi=0.0",
+                          "protocol=({time=0.01;})",
+                          "outputs.heatmap=({file=\"s.png\"; at=0.0; scale=6;})"};
+    const double e = 0.1;
+    anet_sim *sim = stretched(sets, 5, e);
+    char dir[512];
+    run_ok(sim, "heat", dir, sizeof dir);
+    anet_png_image img = {0};
+    read_png(dir, "s.png", &img);
+    assert_non_null(text_of(&img, "anet:range"));
+    assert_close(atof(text_of(&img, "anet:range")), 3 * e * (1 + e), 1e-9);
+    assert_true(img.width > 10 * 6 && img.height > 9 * 6);
+    /* somewhere in the image, a red cell of the interior (the map's end) and
+     * the lighter cells of the edge */
+    int red = 0;
+    for (int i = 0; i < img.width * img.height; i++)
+        red += is_red_end(img.rgba + 4 * i);
+    print_message("heat map %dx%d, %d pixels at the red end\n", img.width, img.height, red);
+    assert_true(red >= (10 - 2) * (9 - 2) * 6 * 6); /* every interior cell */
+    anet_png_image_free(&img);
+    free_sim(sim);
+}
+
+/* The stretched sheet of heatmap_written, on the network: every triangle
+ * whose three nodes are interior has sigma_mean = 3 e (1 + e) at its
+ * corners, the automatic range, so it is the map's red end throughout; at
+ * least 90% of their area (pixels, from the fit view's scale) is that red,
+ * and the red end covers no more than the sheet and the colour bar. */
 static void network_heatmap_written(void **state)
 {
     (void)state;

@@ -139,6 +139,8 @@ int anet_cli_parse_scene_opts(int argc, char **argv, int run, anet_cli_scene_opt
                                       val, names);
             }
             o->gl = val;
+        } else if (missing) {
+            return anet_error_set(err, ANET_EUSAGE, "%s needs a value", a);
         } else if (run && (val = option_value(argc, argv, &i, "--compare-to", &missing)) != NULL) {
             if (val[0] == '\0')
                 return anet_error_set(err, ANET_EUSAGE, "--compare-to needs a directory");

@@ -186,6 +186,22 @@ static const char *const preset_names[] = {"ultrafast", "superfast", "veryfast",
 #define IMAGE_COLOR_KEY(d, what)                                                                   \
     .kind = K_STRING, .sdef = (d), .check = color_check, .allowed = "`\"#rrggbb\"`",               \
     .meaning = "colour of " what " (8-bit sRGB, hexadecimal)"
+/* How a snapshot or the movie is drawn: the keys they share, with path
+ * prefix P, fields through F, the "auto" range's meaning and the default
+ * overlay. */
+#define IMAGE_DRAWING_KEYS(P, F, RANGE_WHAT, OVERLAY_DEF)                                          \
+    {.path = P ".link_width", F(pic.link_width), IMAGE_LINK_WIDTH},                                \
+        {.path = P ".node_radius", F(pic.node_radius), IMAGE_NODE_RADIUS},                         \
+        {.path = P ".view", F(pic.view), IMAGE_VIEW},                                              \
+        {.path = P ".margin", F(pic.margin), IMAGE_MARGIN},                                        \
+        {.path = P ".samples", F(pic.samples), IMAGE_SAMPLES},                                     \
+        {.path = P ".range", F(pic.range), IMAGE_RANGE(RANGE_WHAT)},                               \
+        {.path = P ".colorbar", F(pic.colorbar), IMAGE_COLORBAR},                                  \
+        {.path = P ".overlay", F(pic.overlay), IMAGE_OVERLAY(OVERLAY_DEF)},                        \
+        {.path = P ".font", F(pic.font), IMAGE_FONT},                                              \
+    {                                                                                              \
+        .path = P ".font_size", F(pic.font_size), IMAGE_FONT_SIZE(20)                              \
+    }
 /* The five colour keys of an image with path prefix P, fields through F. */
 #define IMAGE_COLOR_KEYS(P, F)                                                                     \
     {.path = P ".passive_color",                                                                   \
@@ -564,16 +580,7 @@ static const key schema[] = {
      SN(pic.height),
      IMAGE_SIZE(720),
      .meaning = "height of the image"},
-    {.path = "outputs.snapshot.[].link_width", SN(pic.link_width), IMAGE_LINK_WIDTH},
-    {.path = "outputs.snapshot.[].node_radius", SN(pic.node_radius), IMAGE_NODE_RADIUS},
-    {.path = "outputs.snapshot.[].view", SN(pic.view), IMAGE_VIEW},
-    {.path = "outputs.snapshot.[].margin", SN(pic.margin), IMAGE_MARGIN},
-    {.path = "outputs.snapshot.[].samples", SN(pic.samples), IMAGE_SAMPLES},
-    {.path = "outputs.snapshot.[].range", SN(pic.range), IMAGE_RANGE(RANGE_FROM_DATA)},
-    {.path = "outputs.snapshot.[].colorbar", SN(pic.colorbar), IMAGE_COLORBAR},
-    {.path = "outputs.snapshot.[].overlay", SN(pic.overlay), IMAGE_OVERLAY("")},
-    {.path = "outputs.snapshot.[].font", SN(pic.font), IMAGE_FONT},
-    {.path = "outputs.snapshot.[].font_size", SN(pic.font_size), IMAGE_FONT_SIZE(20)},
+    IMAGE_DRAWING_KEYS("outputs.snapshot.[]", SN, RANGE_FROM_DATA, ""),
     IMAGE_COLOR_KEYS("outputs.snapshot.[]", SN),
 
     {.path = "outputs.movie",
@@ -648,18 +655,7 @@ static const key schema[] = {
      .sdef = "veryfast",
      .choices = preset_names,
      .meaning = "x264 preset: slower presets give smaller files at the same quality"},
-    {.path = "outputs.movie.link_width", SC(outputs.movie.pic.link_width), IMAGE_LINK_WIDTH},
-    {.path = "outputs.movie.node_radius", SC(outputs.movie.pic.node_radius), IMAGE_NODE_RADIUS},
-    {.path = "outputs.movie.view", SC(outputs.movie.pic.view), IMAGE_VIEW},
-    {.path = "outputs.movie.margin", SC(outputs.movie.pic.margin), IMAGE_MARGIN},
-    {.path = "outputs.movie.samples", SC(outputs.movie.pic.samples), IMAGE_SAMPLES},
-    {.path = "outputs.movie.range", SC(outputs.movie.pic.range), IMAGE_RANGE(RANGE_FROM_FORCE)},
-    {.path = "outputs.movie.colorbar", SC(outputs.movie.pic.colorbar), IMAGE_COLORBAR},
-    {.path = "outputs.movie.overlay",
-     SC(outputs.movie.pic.overlay),
-     IMAGE_OVERLAY("t = {t}   f = {f}   Rg = {rg}")},
-    {.path = "outputs.movie.font", SC(outputs.movie.pic.font), IMAGE_FONT},
-    {.path = "outputs.movie.font_size", SC(outputs.movie.pic.font_size), IMAGE_FONT_SIZE(20)},
+    IMAGE_DRAWING_KEYS("outputs.movie", MV, RANGE_FROM_FORCE, "t = {t}   f = {f}   Rg = {rg}"),
     IMAGE_COLOR_KEYS("outputs.movie", MV),
 
     {.path = "outputs.heatmap",
