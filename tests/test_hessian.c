@@ -106,10 +106,25 @@ static double vec_dist(const double *u, const double *v, int n)
     return sqrt(s);
 }
 
+/* Soft length of the smooth-law cases: long enough that most bonds of a
+ * deformed sheet lie below it. */
+#define SOFT 0.9
+
+/* The active tension's factor, written from the law's definition
+ * (docs/methods.md): 1 above ls, the smoothstep of L/ls below. */
+static double smoothstep_law(double len, double ls)
+{
+    if (len >= ls)
+        return 1.0;
+    double x = len / ls;
+    return 3.0 * x * x - 2.0 * x * x * x;
+}
+
 /* Gradient of E written from the energy alone: per bond
- * e = (K/2)(L - 1)^2 + fa L, de/dr_b = (K (L - 1) + fa) (r_b - r_a)/L. */
+ * e = (K/2)(L - 1)^2 + fa v(L) with v' = s (the law above),
+ * de/dr_b = (K (L - 1) + fa s(L)) (r_b - r_a)/L. */
 static void energy_gradient(const anet_lattice *lat, const double *x, const double *y,
-                            const double *fa, double *g)
+                            const double *fa, double ls, double *g)
 {
     memset(g, 0, 2 * lat->n_nodes * sizeof *g);
     for (int s = 0; s < lat->n_slots; s++) {
@@ -118,7 +133,8 @@ static void energy_gradient(const anet_lattice *lat, const double *x, const doub
         int a = lat->slot_a[s], b = lat->slot_b[s];
         double dx = x[b] - x[a], dy = y[b] - y[a];
         double len = hypot(dx, dy);
-        double coef = (lat->km[s] * (len - 1.0) + (fa ? fa[s] : 0.0)) / len;
+        double coef =
+            (lat->km[s] * (len - 1.0) + (fa ? fa[s] * smoothstep_law(len, ls) : 0.0)) / len;
         g[2 * b] += coef * dx;
         g[2 * b + 1] += coef * dy;
         g[2 * a] -= coef * dx;
@@ -128,7 +144,7 @@ static void energy_gradient(const anet_lattice *lat, const double *x, const doub
 
 /* Central difference of the gradient along v: (g(r + h v) - g(r - h v)) / 2h. */
 static void fd_hessian_vector(const anet_lattice *lat, const double *x, const double *y,
-                              const double *fa, const double *v, double h, double *out)
+                              const double *fa, double ls, const double *v, double h, double *out)
 {
     int n = lat->n_nodes;
     double *xs = malloc(n * sizeof *xs), *ys = malloc(n * sizeof *ys);
@@ -140,7 +156,7 @@ static void fd_hessian_vector(const anet_lattice *lat, const double *x, const do
             xs[i] = x[i] + sign * h * v[2 * i];
             ys[i] = y[i] + sign * h * v[2 * i + 1];
         }
-        energy_gradient(lat, xs, ys, fa, sign > 0 ? gp : gm);
+        energy_gradient(lat, xs, ys, fa, ls, sign > 0 ? gp : gm);
     }
     for (int i = 0; i < 2 * n; i++)
         out[i] = (gp[i] - gm[i]) / (2.0 * h);
@@ -305,31 +321,36 @@ static void test_matches_finite_differences(void **state)
 
     double *v = vec_new(s.n2), *hv = vec_new(s.n2), *fd = vec_new(s.n2);
     double *hv0 = vec_new(s.n2);
-    double worst = 0.0, active_share = INFINITY;
-    for (int trial = 0; trial < 8; trial++) {
-        if (trial < 5) {
-            vec_random(v, s.n2);
-        } else {
-            memset(v, 0, s.n2 * sizeof *v);
-            v[(trial * 17) % s.n2] = 1.0; /* single coordinates */
+    /* the study's law (a tiny soft length) and the smooth one with most bonds
+     * below the soft length */
+    const double softs[] = {CUTOFF, SOFT};
+    for (int c = 0; c < 2; c++) {
+        double ls = softs[c], worst = 0.0, active_share = INFINITY;
+        for (int trial = 0; trial < 8; trial++) {
+            if (trial < 5) {
+                vec_random(v, s.n2);
+            } else {
+                memset(v, 0, s.n2 * sizeof *v);
+                v[(trial * 17) % s.n2] = 1.0; /* single coordinates */
+            }
+            anet_hessian_apply(s.lat, s.x, s.y, s.fa, ls, v, hv);
+            fd_hessian_vector(s.lat, s.x, s.y, s.fa, ls, v, 1e-5, fd);
+            double rel = vec_dist(hv, fd, s.n2) / vec_norm(fd, s.n2);
+            worst = fmax(worst, rel);
+            assert_true(rel < 1e-6);
+            /* the active terms are a visible part of the product */
+            anet_hessian_apply(s.lat, s.x, s.y, NULL, ls, v, hv0);
+            active_share = fmin(active_share, vec_dist(hv, hv0, s.n2) / vec_norm(hv, s.n2));
         }
-        anet_hessian_apply(s.lat, s.x, s.y, s.fa, CUTOFF, v, hv);
-        fd_hessian_vector(s.lat, s.x, s.y, s.fa, v, 1e-5, fd);
-        double rel = vec_dist(hv, fd, s.n2) / vec_norm(fd, s.n2);
-        worst = fmax(worst, rel);
-        assert_true(rel < 1e-6);
-        /* the active transverse term f/L is a visible part of the product */
-        anet_hessian_apply(s.lat, s.x, s.y, NULL, CUTOFF, v, hv0);
-        active_share = fmin(active_share, vec_dist(hv, hv0, s.n2) / vec_norm(hv, s.n2));
+        assert_true(active_share > 1e-2);
+        print_message("soft length %g: worst relative error %.2e, active share >= %.2f\n", ls,
+                      worst, active_share);
     }
-    assert_true(active_share > 1e-2);
     /* springs only: against the gradient without active forces */
     vec_random(v, s.n2);
     anet_hessian_apply(s.lat, s.x, s.y, NULL, CUTOFF, v, hv);
-    fd_hessian_vector(s.lat, s.x, s.y, NULL, v, 1e-5, fd);
+    fd_hessian_vector(s.lat, s.x, s.y, NULL, CUTOFF, v, 1e-5, fd);
     assert_true(vec_dist(hv, fd, s.n2) / vec_norm(fd, s.n2) < 1e-6);
-    print_message("finite differences: worst relative error %.2e, active share >= %.2f\n", worst,
-                  active_share);
     free(v);
     free(hv);
     free(fd);
@@ -414,41 +435,66 @@ static void test_triangle(void **state)
     gsl_matrix_free(m);
 }
 
-/* A bond of zero length, or shorter than the cutoff, has no direction: its
- * block is K I (the Jacobian of the force kernel's K d there), active force
- * ignored; the result is finite even with cutoff 0 at L = 0. */
+/* A bond of zero length has no direction: its block is K I (the Jacobian of
+ * the force kernel's K d there), with no active term whatever the soft
+ * length. Below the soft length the block is the smooth law's: eigenvalues
+ * 2 k_l = 2 (K + fa s'(L)) along the bond and 2 t = 2 (K (1 - 1/L) + fa s/L)
+ * across it, bounded as L -> 0; with a tiny soft length the study's f/L. */
 static void test_zero_length_bond(void **state)
 {
     (void)state;
     sheet s = sheet_new(1, 2);
+    const double fa = 2.5;
     for (int k = 0; k < s.lat->n_slots; k++)
         if (s.lat->km[k] != 0.0)
-            s.fa[k] = 2.5;
-    const double lens[] = {0.0, 0.4 * CUTOFF};
-    const double cutoffs[] = {0.0, CUTOFF};
+            s.fa[k] = fa;
+    const double softs[] = {0.0, CUTOFF, 0.3};
     double v[4] = {0.3, -1.1, 0.7, 0.25}, out[4];
-    for (int c = 0; c < 2; c++)
-        for (int l = 0; l < 2; l++) {
-            if (lens[l] > 0.0 && cutoffs[c] == 0.0)
-                continue; /* above a zero cutoff: an ordinary (very short) bond */
-            s.x[0] = s.x[1] = 0.3;
-            s.y[0] = s.y[1] = 0.4;
-            s.x[1] += lens[l];
-            anet_hessian_apply(s.lat, s.x, s.y, s.fa, cutoffs[c], v, out);
-            /* K I on u = v_1 - v_0: out_0 = -u, out_1 = +u */
-            double ux = v[2] - v[0], uy = v[3] - v[1];
-            assert_true(fabs(out[0] + ux) < 1e-15 && fabs(out[1] + uy) < 1e-15);
-            assert_true(fabs(out[2] - ux) < 1e-15 && fabs(out[3] - uy) < 1e-15);
-            double lam = NAN;
-            assert_int_equal(
-                anet_hessian_lambda_max(s.lat, s.x, s.y, s.fa, cutoffs[c], 10, 1e-14, &lam),
-                ANET_OK);
-            assert_true(fabs(lam - 2.0) < 1e-13);
-        }
-    /* just above the cutoff the block is the ordinary one: huge but finite */
+    for (int c = 0; c < 3; c++) {
+        s.x[0] = s.x[1] = 0.3;
+        s.y[0] = s.y[1] = 0.4;
+        anet_hessian_apply(s.lat, s.x, s.y, s.fa, softs[c], v, out);
+        /* K I on u = v_1 - v_0: out_0 = -u, out_1 = +u */
+        double ux = v[2] - v[0], uy = v[3] - v[1];
+        assert_true(fabs(out[0] + ux) < 1e-15 && fabs(out[1] + uy) < 1e-15);
+        assert_true(fabs(out[2] - ux) < 1e-15 && fabs(out[3] - uy) < 1e-15);
+        double lam = NAN;
+        assert_int_equal(anet_hessian_lambda_max(s.lat, s.x, s.y, s.fa, softs[c], 10, 1e-14, &lam),
+                         ANET_OK);
+        assert_true(fabs(lam - 2.0) < 1e-13);
+    }
+    /* below the soft length: the smooth law's blocks, from finite differences
+     * of the law written in this file */
+    const double ls = 0.3;
+    const double lens[] = {1e-6, 0.05, 0.15, 0.29};
+    for (int l = 0; l < 4; l++) {
+        double len = lens[l], h = 1e-7 * ls;
+        s.x[1] = s.x[0] + 0.6 * len;
+        s.y[1] = s.y[0] + 0.8 * len;
+        double kl =
+            1.0 + fa * (smoothstep_law(len + h, ls) - smoothstep_law(len - h, ls)) / (2 * h);
+        double t = (1.0 - 1.0 / len) + fa * smoothstep_law(len, ls) / len;
+        double lam = NAN;
+        assert_int_equal(anet_hessian_lambda_max(s.lat, s.x, s.y, s.fa, ls, 10, 1e-14, &lam),
+                         ANET_OK);
+        double want = 2.0 * fmax(kl, t);
+        assert_true(fabs(lam - want) <= 1e-6 * want);
+        /* the active stiffness stays below 3 fa / (2 ls) */
+        assert_true(kl - 1.0 <= 1.5 * fa / ls + 1e-6); /* finite-difference rounding */
+        assert_true(t - (1.0 - 1.0 / len) <= 1.5 * fa / ls + 1e-6);
+        /* the bound counts positive curvature only */
+        double work[2];
+        double bound = anet_hessian_gershgorin(s.lat, s.x, s.y, s.fa, ls, work);
+        print_message("L = %g: lambda_max %.12g, bound %.12g\n", len, lam, bound);
+        /* Lanczos rounds at eps times the spectrum's width (2 |t| ~ 5e6 at L = 1e-6) */
+        assert_true(bound >= lam - 1e-14 * fmax(lam, 2.0 * fabs(t)));
+        assert_true(bound <= 2.0 * fmax(fmax(kl, t), 0.0) * (1.0 + 1e-6));
+    }
+    /* with a tiny soft length, just above it the block is the study's: huge but finite */
     s.x[1] = s.x[0] + 2.0 * CUTOFF;
+    s.y[1] = s.y[0];
     double lam = lambda_max(&s, s.fa, 10, 1e-14);
-    double t = (1.0 - 1.0 / (2.0 * CUTOFF)) + 2.5 / (2.0 * CUTOFF);
+    double t = (1.0 - 1.0 / (2.0 * CUTOFF)) + fa / (2.0 * CUTOFF);
     assert_true(fabs(lam - 2.0 * t) <= 1e-9 * 2.0 * t);
     sheet_free(&s);
 }

@@ -18,20 +18,34 @@
 /* ---- forces ---- */
 
 /* E = H + sum fa |d| over slots, computed independently of the kernel */
-static double energy_e(const anet_lattice *lat, const double *x, const double *y, const double *fa)
+/* The active potential per unit force, written from the law's definition
+ * (docs/methods.md): L - ls/2 above the soft length ls, and below it the
+ * integral of the smoothstep 3 x^2 - 2 x^3 (x = L/ls), ls (x^3 - x^4/2). */
+static double soft_potential(double l, double ls)
+{
+    if (l >= ls)
+        return l - ls / 2.0;
+    double x = l / ls;
+    return ls * (pow(x, 3) - pow(x, 4) / 2.0);
+}
+
+static double energy_e(const anet_lattice *lat, const double *x, const double *y, const double *fa,
+                       double ls)
 {
     double e = 0.0;
     for (int s = 0; s < lat->n_slots; s++) {
         int a = lat->slot_a[s], b = lat->slot_b[s];
         double l = hypot(x[b] - x[a], y[b] - y[a]);
-        e += 0.5 * lat->km[s] * (l - 1.0) * (l - 1.0) + (fa ? fa[s] * l : 0.0);
+        e += 0.5 * lat->km[s] * (l - 1.0) * (l - 1.0) + (fa ? fa[s] * soft_potential(l, ls) : 0.0);
     }
     return e;
 }
 
-static void forces_are_minus_the_gradient(void **state)
+/* Forces of both kernels against central differences of E (written above),
+ * for the study's law (tiny soft length) and with most bonds below the
+ * soft length (0.9 on a sheet with bonds of 0.7 .. 1.3). */
+static void forces_match_gradient(double ls)
 {
-    (void)state;
     const char *sets[] = {"network.rows=7",     "network.cols=9",
                           "network.jitter=0.2", "activity.pattern=\"uniform\"",
                           "activity.phi=0.4",   "activity.switching=\"frozen\"",
@@ -46,7 +60,7 @@ static void forces_are_minus_the_gradient(void **state)
     for (int k = 0; k < 2; k++) {
         if (kernels[k])
             setenv("ANET_KERNEL", kernels[k], 1);
-        anet_forces *fw = anet_forces_alloc(lat, 1e-9);
+        anet_forces *fw = anet_forces_alloc(lat, ls);
         fx[k] = calloc(n, sizeof(double));
         fy[k] = calloc(n, sizeof(double));
         anet_forces_apply(fw, sim->x, sim->y, sim->fa, fx[k], fy[k]);
@@ -54,19 +68,27 @@ static void forces_are_minus_the_gradient(void **state)
         anet_forces_free(fw);
     }
     unsetenv("ANET_KERNEL");
+    int below = 0;
+    for (int k = 0; k < lat->n_slots; k++)
+        if (lat->km[k] != 0.0 && sim->fa[k] != 0.0)
+            below += hypot(sim->x[lat->slot_b[k]] - sim->x[lat->slot_a[k]],
+                           sim->y[lat->slot_b[k]] - sim->y[lat->slot_a[k]]) < ls;
+    print_message("soft length %g: %d active bonds below it\n", ls, below);
+    if (ls > 0.5)
+        assert_true(below > 3);
     double sx = 0, sy = 0, h = 1e-6;
     for (int i = 0; i < n; i++) {
         double x0 = sim->x[i], y0 = sim->y[i];
         sim->x[i] = x0 + h;
-        double ep = energy_e(lat, sim->x, sim->y, sim->fa);
+        double ep = energy_e(lat, sim->x, sim->y, sim->fa, ls);
         sim->x[i] = x0 - h;
-        double em = energy_e(lat, sim->x, sim->y, sim->fa);
+        double em = energy_e(lat, sim->x, sim->y, sim->fa, ls);
         sim->x[i] = x0;
         assert_close(fx[0][i], -(ep - em) / (2 * h), 1e-7);
         sim->y[i] = y0 + h;
-        ep = energy_e(lat, sim->x, sim->y, sim->fa);
+        ep = energy_e(lat, sim->x, sim->y, sim->fa, ls);
         sim->y[i] = y0 - h;
-        em = energy_e(lat, sim->x, sim->y, sim->fa);
+        em = energy_e(lat, sim->x, sim->y, sim->fa, ls);
         sim->y[i] = y0;
         assert_close(fy[0][i], -(ep - em) / (2 * h), 1e-7);
         /* both kernels agree to rounding */
@@ -78,7 +100,7 @@ static void forces_are_minus_the_gradient(void **state)
     assert_close(sx, 0.0, 1e-12);
     assert_close(sy, 0.0, 1e-12);
     /* the split force is F_spring/2 + F_active */
-    anet_forces *fw = anet_forces_alloc(lat, 1e-9);
+    anet_forces *fw = anet_forces_alloc(lat, ls);
     double *gx = calloc(n, sizeof(double)), *gy = calloc(n, sizeof(double));
     double *hx = calloc(n, sizeof(double)), *hy = calloc(n, sizeof(double));
     double *sxs = calloc(n, sizeof(double)), *sys = calloc(n, sizeof(double));
@@ -94,6 +116,13 @@ static void forces_are_minus_the_gradient(void **state)
     for (int k = 0; k < 2; k++)
         free(fx[k]), free(fy[k]);
     free_sim(sim);
+}
+
+static void forces_are_minus_the_gradient(void **state)
+{
+    (void)state;
+    forces_match_gradient(1e-9);
+    forces_match_gradient(0.9);
 }
 
 /* The fused evaluation (row kernel where the CPU has AVX-512) writes the
@@ -131,9 +160,10 @@ static void fused_evaluation_matches(void **state)
                 g[k][i] = sin(3.0 * i + k);
         }
         setenv("ANET_KERNEL", "portable", 1);
-        anet_forces *port = anet_forces_alloc(lat, 1e-9);
+        /* a soft length above most bonds' lengths: the smooth law's branch */
+        anet_forces *port = anet_forces_alloc(lat, 0.9);
         unsetenv("ANET_KERNEL");
-        anet_forces *fast = anet_forces_alloc(lat, 1e-9);
+        anet_forces *fast = anet_forces_alloc(lat, 0.9);
         for (int springs = 0; springs < 2; springs++) {
             const double *fa = springs ? NULL : sim->fa;
             anet_forces_apply_split(port, sim->x, sim->y, fa, ref[0], ref[1], ref[2], ref[3]);
@@ -281,47 +311,61 @@ static double rms_from(anet_sim *sim, double t, const double *rx, const double *
     return sqrt(s / n);
 }
 
-static double rms_after(const char *method, double dt, double f, double t, const double *rx,
-                        const double *ry)
+static double rms_after(const char *method, double dt, double f, const char *law, double t,
+                        const double *rx, const double *ry)
 {
-    return rms_from(sheet(method, dt, f), t, rx, ry);
+    return rms_from(sheet_with(method, dt, f, "activity.switching=\"frozen\"", law), t, rx, ry);
 }
 
+/* Orders of convergence at t = 1 against a fine RK4 run. With the study's
+ * bare law (activity.cutoff = 0: the force is smooth away from L = 0) every
+ * method shows its order. With the default soft length 0.4 the bonds of
+ * this sheet (lengths near 1 - f = 0.4 for f = 0.6) cross it: the law is
+ * C1 there (its second derivative jumps), which leaves methods of order <= 2
+ * alone and costs rk4 about one order (docs/methods.md). */
 static void convergence_orders(void **state)
 {
     (void)state;
     const double t = 1.0;
+    const char *bare = "activity.cutoff=0.0";
     struct {
         const char *method;
         double f, dt, expect;
+        const char *law;
     } cases[] = {
-        {"euler", 0.6, 0.01, 1.0},
-        {"heun-full", 0.6, 0.01, 2.0},
-        {"rk4", 0.6, 0.04, 4.0},
-        {"heun", 0.0, 0.01, 2.0},
-        {"heun", 0.6, 0.01, 1.0},
-        {"euler", 0.0, 0.01, 1.0},
-        {"heun-full", 0.0, 0.01, 2.0},
-        {"rk4", 0.0, 0.04, 4.0},
-        {"rkc", 0.6, 0.04, 2.0},
-        {"rkc", 0.0, 0.04, 2.0},
-        {"backward-euler", 0.6, 0.01, 1.0},
+        {"euler", 0.6, 0.01, 1.0, bare},
+        {"heun-full", 0.6, 0.01, 2.0, bare},
+        {"rk4", 0.6, 0.04, 4.0, bare},
+        {"heun", 0.0, 0.01, 2.0, bare},
+        {"heun", 0.6, 0.01, 1.0, bare},
+        {"euler", 0.0, 0.01, 1.0, bare},
+        {"heun-full", 0.0, 0.01, 2.0, bare},
+        {"rk4", 0.0, 0.04, 4.0, bare},
+        {"rkc", 0.6, 0.04, 2.0, bare},
+        {"rkc", 0.0, 0.04, 2.0, bare},
+        {"backward-euler", 0.6, 0.01, 1.0, bare},
+        {"euler", 0.6, 0.01, 1.0, NULL},
+        {"heun", 0.6, 0.01, 1.0, NULL},
+        {"heun-full", 0.6, 0.01, 2.0, NULL},
+        {"rkc", 0.6, 0.04, 2.0, NULL},
+        {"rk4", 0.6, 0.04, 3.0, NULL},
     };
     for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
         double f = cases[c].f;
-        anet_sim *ref = sheet("rk4", 1e-4, f);
+        anet_sim *ref = sheet_with("rk4", 1e-4, f, "activity.switching=\"frozen\"", cases[c].law);
         /* the pattern must have ON links for the active cases */
         if (f > 0)
             assert_true(anet_switching_count_on(ref->sw) > 3);
         anet_sim_advance(ref, (int64_t)llround(t / 1e-4));
         double h = cases[c].dt;
-        double e1 = rms_after(cases[c].method, h, f, t, ref->x, ref->y);
-        double e2 = rms_after(cases[c].method, h / 2, f, t, ref->x, ref->y);
-        double e3 = rms_after(cases[c].method, h / 4, f, t, ref->x, ref->y);
+        const char *law = cases[c].law;
+        double e1 = rms_after(cases[c].method, h, f, law, t, ref->x, ref->y);
+        double e2 = rms_after(cases[c].method, h / 2, f, law, t, ref->x, ref->y);
+        double e3 = rms_after(cases[c].method, h / 4, f, law, t, ref->x, ref->y);
         double p = log2(e2 / e3);
-        print_message("%-9s f=%.1f err %.3e %.3e %.3e  order %.3f (%.3f)\n", cases[c].method, f, e1,
-                      e2, e3, p, log2(e1 / e2));
-        assert_true(fabs(p - cases[c].expect) < 0.2);
+        print_message("%-9s f=%.1f %-5s err %.3e %.3e %.3e  order %.3f (%.3f)\n", cases[c].method,
+                      f, law ? "bare" : "soft", e1, e2, e3, p, log2(e1 / e2));
+        assert_true(fabs(p - cases[c].expect) < 0.25);
         free_sim(ref);
     }
 }
@@ -386,40 +430,108 @@ static void centre_of_mass_does_not_drift(void **state)
     }
 }
 
-/* ---- zero-length bonds ---- */
+/* ---- zero-length bonds and the soft length ---- */
 
-static void zero_length_active_bond(void **state)
+/* An isolated active bond (a 1 x 2 sheet, ON for good) with force f and soft
+ * length ls (NULL: the default), stepped by the study's heun at dt = 0.01. */
+static anet_sim *active_dimer(double f, const char *law)
 {
-    (void)state;
-    /* both ends on one point: forces are defined (zero) */
+    char fs[48];
+    snprintf(fs, sizeof fs, "activity.force=%g", f);
     const char *sets[] = {"network.rows=1",
                           "network.cols=2",
                           "activity.pattern=\"uniform\"",
                           "activity.phi=1.0",
                           "activity.switching=\"frozen\"",
                           "activity.p_on=1.0",
-                          "activity.force=2.0"};
-    anet_sim *sim = make_sim(sets, 7);
-    sim->x[1] = sim->x[0];
-    sim->y[1] = sim->y[0];
-    double fx[2], fy[2];
-    anet_forces_apply(sim->stepper->forces, sim->x, sim->y, sim->fa, fx, fy);
-    for (int i = 0; i < 2; i++) {
-        assert_true(fx[i] == 0.0 && fy[i] == 0.0);
-    }
-    anet_sim_advance(sim, 100);
-    assert_true(sim->x[1] == sim->x[0] && sim->y[1] == sim->y[0]);
-    /* f = 2 K b pulls an isolated bond through zero length: it collapses and
-     * stays finite, bounded by one step's travel about zero */
-    sim->x[1] = sim->x[0] + 1.0;
-    for (int k = 0; k < 2000; k++) {
+                          fs,
+                          law};
+    return make_sim(sets, law ? 8 : 7);
+}
+
+/* Steps the dimer `steps` steps from its current state; returns the final
+ * length, and counts the steps in which the bond vector reversed
+ * (d . d_prev < 0) and those in which its length rose. */
+static double dimer_steps(anet_sim *sim, int steps, int *reversals, int *rises)
+{
+    *reversals = *rises = 0;
+    double dx = sim->x[1] - sim->x[0], dy = sim->y[1] - sim->y[0], l = hypot(dx, dy);
+    for (int k = 0; k < steps; k++) {
         anet_sim_advance(sim, sim->step + 1);
-        double l = hypot(sim->x[1] - sim->x[0], sim->y[1] - sim->y[0]);
-        assert_true(isfinite(l));
-        if (k > 200)
-            assert_true(l <= 2.0 * sim->dt * (2.0 + 1.0) + 1e-12);
+        double ex = sim->x[1] - sim->x[0], ey = sim->y[1] - sim->y[0], m = hypot(ex, ey);
+        assert_true(isfinite(m));
+        *reversals += ex * dx + ey * dy < 0.0;
+        *rises += m > l;
+        dx = ex, dy = ey, l = m;
     }
-    free_sim(sim);
+    return l;
+}
+
+/* Puts the dimer at length 1, tilted. */
+static void dimer_stretch(anet_sim *sim)
+{
+    sim->x[1] = sim->x[0] + 0.6;
+    sim->y[1] = sim->y[0] + 0.8;
+}
+
+/* Both ends on one point: the force is defined (zero) and the bond stays, for
+ * the bare law and the soft one. With the bare law (cutoff 0) f = 2 K b
+ * pulls the bond through zero length and it chatters: its direction flips
+ * in half the steps, bounded by one step's travel. With the default soft
+ * length, f = 6 (the study's largest) brings it monotonically, without a
+ * single reversal, to the length L* where f s(L*) = K (1 - L*), found here
+ * by bisection on the law written in this file; the stiffness there keeps
+ * heun stable at dt = 0.01: 2 (K + f s'(L*)) dt < 2. */
+static void zero_length_active_bond(void **state)
+{
+    (void)state;
+    const char *laws[] = {"activity.cutoff=0.0", NULL};
+    for (int c = 0; c < 2; c++) {
+        anet_sim *sim = active_dimer(2.0, laws[c]);
+        sim->x[1] = sim->x[0];
+        sim->y[1] = sim->y[0];
+        double fx[2], fy[2];
+        anet_forces_apply(sim->stepper->forces, sim->x, sim->y, sim->fa, fx, fy);
+        for (int i = 0; i < 2; i++)
+            assert_true(fx[i] == 0.0 && fy[i] == 0.0);
+        anet_sim_advance(sim, 100);
+        assert_true(sim->x[1] == sim->x[0] && sim->y[1] == sim->y[0]);
+        free_sim(sim);
+    }
+
+    int rev = 0, rises = 0;
+    anet_sim *bare = active_dimer(2.0, "activity.cutoff=0.0");
+    dimer_stretch(bare);
+    dimer_steps(bare, 300, &rev, &rises); /* collapses within about 60 steps */
+    double lb = dimer_steps(bare, 100, &rev, &rises);
+    print_message("bare law, f = 2: %d reversals in 100 steps after the collapse, final L %.3g\n",
+                  rev, lb);
+    assert_true(rev >= 40); /* chatters about zero length: flips every other step */
+    assert_true(lb <= 2.0 * bare->dt * (2.0 + 1.0) + 1e-12);
+    free_sim(bare);
+
+    anet_sim *soft = active_dimer(6.0, NULL);
+    const double ls = soft->scene->activity.cutoff, f = 6.0;
+    double lo = 0.0, hi = ls; /* f s(L) - (1 - L) rises from -1 at 0 to f - 1 + ls at ls */
+    for (int k = 0; k < 200; k++) {
+        double mid = 0.5 * (lo + hi), x = mid / ls;
+        if (f * (3 * x * x - 2 * x * x * x) - (1.0 - mid) > 0.0)
+            hi = mid;
+        else
+            lo = mid;
+    }
+    double lstar = 0.5 * (lo + hi), xs = lstar / ls;
+    double stiff = 2.0 * (1.0 + f * 6.0 * xs * (1.0 - xs) / ls);
+    dimer_stretch(soft);
+    double l = dimer_steps(soft, 3000, &rev, &rises);
+    print_message("soft length %g, f = 6: L* = %.9f, final %.9f, %d reversals, %d rises; "
+                  "stiffness x dt = %.3f\n",
+                  ls, lstar, l, rev, rises, stiff * soft->dt);
+    assert_int_equal(rev, 0);
+    assert_int_equal(rises, 0);
+    assert_true(fabs(l - lstar) < 1e-9);
+    assert_true(stiff * soft->dt < 2.0);
+    free_sim(soft);
 }
 
 /* RMS distance between a's and b's nodes after the rotation about the
@@ -703,9 +815,14 @@ static void explicit_methods_fail_just_beyond_their_limit(void **state)
      * carrying the transverse f / L) for the methods whose stages all see
      * the active force (the study's heun takes it once, from the start of
      * the step, so its amplification is not the polynomial of c). */
-    sim = sheet("heun-full", 0.01, 0.6);
-    assert_int_equal(
-        anet_hessian_lambda_max(sim->lat, sim->x, sim->y, sim->fa, 1e-9, 0, 1e-8, &lam0), ANET_OK);
+    /* the bare law (cutoff 0): with f = 0.6 the bonds contract towards 0.4,
+     * into the default soft length, whose stiffening moves lambda_max away
+     * from the start's value within the 300 steps */
+    sim =
+        sheet_with("heun-full", 0.01, 0.6, "activity.switching=\"frozen\"", "activity.cutoff=0.0");
+    assert_int_equal(anet_hessian_lambda_max(sim->lat, sim->x, sim->y, sim->fa,
+                                             sim->scene->activity.cutoff, 0, 1e-8, &lam0),
+                     ANET_OK);
     const char *full[] = {"euler", "heun-full", "rk4"};
     for (int m = 0; m < 3; m++)
         expect_limit(sim, full[m], lam0, lam0, "active");

@@ -482,7 +482,7 @@ static void test_state_output(void **state)
     (void)state;
     const int rows = 6, cols = 6, n = rows * cols;
     const int intact = rows * (cols - 1) + (rows - 1) * (2 * cols - 1); /* 85 */
-    const double f = 3.0;
+    const double f = 3.0, ls = 0.4; /* the default soft length */
     const char *sets[] = {SMALL, "network.keep=0.9", "activity.force=3.0",
                           "protocol=( { time = 1.0; } )",
                           "outputs={ state = { at = ( 0.5, \"end\" ); }; }"};
@@ -528,7 +528,7 @@ static void test_state_output(void **state)
             act_seen[q] = 0;
         }
         /* bonds: distinct nearest-neighbour pairs of the undeformed lattice;
-         * sum over bonds of T L with T = K (L - 1) + f if ON */
+         * sum over bonds of T L with T = K (L - 1) + f s(L) if ON */
         double tl = 0.0, tl_abs = 0.0;
         unsigned char seen[36][36];
         memset(seen, 0, sizeof seen);
@@ -549,7 +549,9 @@ static void test_state_output(void **state)
             if (act)
                 act_seen[a] = act_seen[b] = 1;
             double L = hypot(x[a] - x[b], y[a] - y[b]);
-            double T = (L - 1.0) + (on ? f : 0.0);
+            /* the active tension below the soft length ls: f (3 u^2 - 2 u^3), u = L/ls */
+            double u = fmin(L / ls, 1.0);
+            double T = (L - 1.0) + (on ? f * u * u * (3.0 - 2.0 * u) : 0.0);
             tl += T * L;
             tl_abs += fabs(T * L);
         }
@@ -714,10 +716,12 @@ static void test_numerical_failure(void **state)
 /* outputs.observables.stability: lambda_max at the first row is the
  * Hessian's at the start (independently computed, the links ON then),
  * never above its Gershgorin bound, dt_max = 2 / lambda_max for heun; an
- * active core at f = 2 > K b collapses, so the limit shrinks as it folds. */
-static void test_stability_columns(void **state)
+ * active core at f = 2 > K b collapses, so the limit shrinks as it folds.
+ * With the bare law (soft length 1e-9) it falls below the study's
+ * dt = 0.01; with the default soft length it stays above it. Returns the
+ * smallest dt_max of the run. */
+static double stability_columns(const char *law, const char *name)
 {
-    (void)state;
     const char *sets[] = {"network.rows=8",
                           "network.cols=8",
                           "activity.pattern=\"core\"",
@@ -726,14 +730,16 @@ static void test_stability_columns(void **state)
                           "activity.switching=\"frozen\"",
                           "activity.p_on=1.0",
                           "protocol=( { time = 20.0; } )",
-                          "outputs={ observables = { every = 5.0; stability = true; }; }"};
-    anet_sim *sim = make_sim(sets, NSETS(sets));
+                          "outputs={ observables = { every = 5.0; stability = true; }; }",
+                          "dynamics.allow_unstable=true",
+                          law};
+    anet_sim *sim = make_sim(sets, NSETS(sets) - (law == NULL));
     double lam0 = 0.0;
     assert_int_equal(anet_hessian_lambda_max(sim->lat, sim->x, sim->y, sim->fa,
                                              sim->scene->activity.cutoff, 0, 1e-10, &lam0),
                      ANET_OK);
     anet_error err;
-    const char *dir = dir_of("stability");
+    const char *dir = dir_of(name);
     assert_int_equal(run_into(sim, dir, &err), ANET_OK);
     free_sim(sim);
     char path[1200];
@@ -741,15 +747,25 @@ static void test_stability_columns(void **state)
     csv_table t = read_csv(path);
     assert_int_equal(t.n_rows, 5);
     assert_close(num(&t, 0, "lambda_max"), lam0, 1e-5 * lam0);
+    double dt_min = INFINITY;
     for (int r = 0; r < t.n_rows; r++) {
         double lam = num(&t, r, "lambda_max");
-        print_message("t = %g: lambda_max %.6g, bound %.6g, dt_max %.6g\n", num(&t, r, "t"), lam,
-                      num(&t, r, "lambda_bound"), num(&t, r, "dt_max"));
+        print_message("%s: t = %g: lambda_max %.6g, bound %.6g, dt_max %.6g\n", name,
+                      num(&t, r, "t"), lam, num(&t, r, "lambda_bound"), num(&t, r, "dt_max"));
         assert_true(num(&t, r, "lambda_bound") >= lam);
         assert_close(num(&t, r, "dt_max"), 2.0 / lam, 1e-9 * (2.0 / lam));
+        dt_min = fmin(dt_min, num(&t, r, "dt_max"));
     }
     assert_true(num(&t, t.n_rows - 1, "lambda_max") > 1.5 * lam0);
     free_csv(&t);
+    return dt_min;
+}
+
+static void test_stability_columns(void **state)
+{
+    (void)state;
+    assert_true(stability_columns("activity.cutoff=1e-9", "stability_bare") < 0.01);
+    assert_true(stability_columns(NULL, "stability") > 0.01);
 }
 
 int main(void)

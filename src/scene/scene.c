@@ -383,12 +383,14 @@ static const key schema[] = {
     {.path = "activity.cutoff",
      .kind = K_FLOAT,
      SC(activity.cutoff),
-     .def = 1e-9,
+     .def = 0.4,
      .range = R_LO,
      .lo = 0,
      .unit = "b",
-     .meaning = "bond length below which the active force is zero (a bond of zero length has "
-                "no direction)"},
+     .meaning = "soft length: below it the active force falls smoothly to zero at zero length "
+                "(f (3 x^2 - 2 x^3), x = L / cutoff), so its stiffness stays below 1.5 f / cutoff; "
+                "0.4 keeps the study's runs (f up to 6, heun, dt = 0.01) stable; 0 is the bare "
+                "constant-magnitude dipole (docs/methods.md)"},
 
     {.path = "dynamics",
      .kind = K_GROUP,
@@ -2533,7 +2535,7 @@ static const char default_text[] =
     "    switching = \"telegraph\";\n"
     "    seed = 1;            # switching seed\n"
     "    pattern_seed = 1;    # used by the uniform pattern only\n"
-    "    cutoff = 1e-9;       # no active force on bonds shorter than this (b)\n"
+    "    cutoff = 0.4;        # soft length of the active force (b), docs/methods.md\n"
     "};\n"
     "\n"
     "dynamics = {\n"

@@ -60,8 +60,8 @@ typedef struct {
     anet_switching_kind switching; /* activity.switching: "telegraph"|"mean-field"|"frozen" */
     uint64_t seed;                 /* activity.seed: switching seed */
     uint64_t pattern_seed;         /* activity.pattern_seed: uniform pattern seed */
-    double cutoff;                 /* activity.cutoff: bond length below which the active
-                                      force is zero (b), >= 0 */
+    double cutoff;                 /* activity.cutoff: soft length of the active force
+                                      (sim/bond.h) (b), >= 0 */
 } anet_scene_activity;
 
 typedef struct {

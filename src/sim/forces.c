@@ -1,5 +1,7 @@
 #include "sim/forces.h"
 
+#include "sim/bond.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,8 +13,8 @@
 
 struct anet_forces {
     const anet_lattice *lat;
-    int simd; /* 1: the AVX-512 kernel */
-    double cut2;
+    int simd;       /* 1: the AVX-512 kernel */
+    double ls, ils; /* soft length (bond.h) and its inverse (0 for ls = 0) */
     int max_len;
     double *tx, *ty, *ux, *uy; /* per-run scratch rows */
     double *node[2];           /* portable eval: F when the caller does not keep it */
@@ -92,7 +94,8 @@ anet_forces *anet_forces_alloc(const anet_lattice *lat, double cutoff)
     if (fw == NULL)
         return NULL;
     fw->lat = lat;
-    fw->cut2 = cutoff * cutoff;
+    fw->ls = cutoff;
+    fw->ils = cutoff > 0.0 ? 1.0 / cutoff : 0.0;
 #ifdef ANET_HAVE_AVX512
     const char *env = getenv("ANET_KERNEL");
     fw->simd = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
@@ -155,43 +158,39 @@ const char *anet_forces_kernel(const anet_forces *fw)
 #endif
 
 /* Per-slot force on the first end, c d, for one run: springs only (fa NULL),
- * total, and with (ux, uy) non-NULL also the split part F_spring/2 + F_active. */
+ * total, and with (ux, uy) non-NULL also the split part F_spring/2 + F_active.
+ * The law is bond.h's, with q = x (3 - 2 x) / ls written branch-free. */
 ANET_CLONES
 static void bonds_portable(int len, const double *restrict xa, const double *restrict ya,
                            const double *restrict xb, const double *restrict yb,
-                           const double *restrict km, const double *restrict fa, double cut2,
-                           double *restrict tx, double *restrict ty, double *restrict ux,
-                           double *restrict uy)
+                           const double *restrict km, const double *restrict fa, double ls,
+                           double ils, double *restrict tx, double *restrict ty,
+                           double *restrict ux, double *restrict uy)
 {
     if (fa == NULL) {
         for (int k = 0; k < len; k++) {
             double dx = xb[k] - xa[k], dy = yb[k] - ya[k];
             double r2 = dx * dx + dy * dy;
-            double il = r2 > cut2 ? 1.0 / sqrt(r2) : 0.0;
+            double il = r2 > ANET_BOND_TINY2 ? 1.0 / sqrt(r2) : 0.0;
             double c = km[k] * (1.0 - il);
             tx[k] = c * dx;
             ty[k] = c * dy;
         }
-    } else if (ux == NULL) {
-        for (int k = 0; k < len; k++) {
-            double dx = xb[k] - xa[k], dy = yb[k] - ya[k];
-            double r2 = dx * dx + dy * dy;
-            double il = r2 > cut2 ? 1.0 / sqrt(r2) : 0.0;
-            double c = km[k] * (1.0 - il) + fa[k] * il;
-            tx[k] = c * dx;
-            ty[k] = c * dy;
-        }
-    } else {
-        for (int k = 0; k < len; k++) {
-            double dx = xb[k] - xa[k], dy = yb[k] - ya[k];
-            double r2 = dx * dx + dy * dy;
-            double il = r2 > cut2 ? 1.0 / sqrt(r2) : 0.0;
-            double cs = km[k] * (1.0 - il), ca = fa[k] * il;
-            double c = cs + ca, h = 0.5 * cs + ca;
-            tx[k] = c * dx;
-            ty[k] = c * dy;
-            ux[k] = h * dx;
-            uy[k] = h * dy;
+        return;
+    }
+    for (int k = 0; k < len; k++) {
+        double dx = xb[k] - xa[k], dy = yb[k] - ya[k];
+        double r2 = dx * dx + dy * dy;
+        double l = sqrt(r2);
+        double il = r2 > ANET_BOND_TINY2 ? 1.0 / l : 0.0;
+        double x = l * ils;
+        double q = l < ls ? x * (3.0 - 2.0 * x) * ils : il;
+        double cs = km[k] * (1.0 - il), ca = fa[k] * q;
+        tx[k] = (cs + ca) * dx;
+        ty[k] = (cs + ca) * dy;
+        if (ux != NULL) {
+            ux[k] = (0.5 * cs + ca) * dx;
+            uy[k] = (0.5 * cs + ca) * dy;
         }
     }
 }
@@ -235,11 +234,13 @@ __attribute__((target("bmi2"))) static inline __mmask8 lanes_bzhi(int left)
     }                                                                                              \
                                                                                                    \
     /* Slot forces for unit stiffness; lanes outside m (not a kept bond) give                      \
-     * zero, so m is the kept-bond mask and no stiffness is loaded. */                             \
+     * zero, so m is the kept-bond mask and no stiffness is loaded. 1/L by                         \
+     * vrsqrt14pd and a cubic correction; the active law is bond.h's. */                           \
     __attribute__((target("avx512f,avx512vl,fma"),                                                 \
                    always_inline)) static inline slots##SUF unit##SUF(__mmask8 m, V xa, V ya,      \
                                                                       V xb, V yb,                  \
-                                                                      const double *fa, V cut)     \
+                                                                      const double *fa, V ls,      \
+                                                                      V ils)                       \
     {                                                                                              \
         const V one = P##_set1_pd(1.0), half = P##_set1_pd(0.5);                                   \
         const V c2 = P##_set1_pd(3.0 / 8.0), c3 = P##_set1_pd(5.0 / 16.0);                         \
@@ -248,18 +249,24 @@ __attribute__((target("bmi2"))) static inline __mmask8 lanes_bzhi(int left)
         V g0 = P##_rsqrt14_pd(r2);                                                                 \
         V e = P##_fnmadd_pd(r2, P##_mul_pd(g0, g0), one);                                          \
         V p = P##_fmadd_pd(e, P##_fmadd_pd(e, P##_fmadd_pd(e, c3, c2), half), one);                \
-        V g = P##_maskz_mul_pd(P##_mask_cmp_pd_mask(m, r2, cut, _CMP_GT_OQ), g0, p);               \
+        __mmask8 far = P##_mask_cmp_pd_mask(m, r2, P##_set1_pd(ANET_BOND_TINY2), _CMP_GT_OQ);      \
+        V g = P##_maskz_mul_pd(far, g0, p);                                                        \
+        V cs = P##_maskz_sub_pd(m, one, g); /* K (1 - 1/L), K = 1 */                               \
         slots##SUF s;                                                                              \
         if (fa != NULL) {                                                                          \
             V w = P##_maskz_loadu_pd(m, fa);                                                       \
-            V c = P##_maskz_fmadd_pd(m, g, P##_sub_pd(w, one), one);                               \
-            V h = P##_maskz_fmadd_pd(m, g, P##_sub_pd(w, half), half);                             \
+            V x = P##_mul_pd(P##_mul_pd(r2, g), ils); /* L / ls */                                 \
+            V qs = P##_mul_pd(P##_mul_pd(x, P##_fnmadd_pd(P##_set1_pd(2.0), x, P##_set1_pd(3.0))), \
+                              ils);                                                                \
+            __mmask8 soft = P##_mask_cmp_pd_mask(m, P##_mul_pd(r2, g), ls, _CMP_LT_OQ);            \
+            V q = P##_mask_blend_pd(soft, g, qs);                                                  \
+            V c = P##_fmadd_pd(w, q, cs);                                                          \
+            V h = P##_fmadd_pd(w, q, P##_mul_pd(half, cs));                                        \
             s.tx = P##_mul_pd(c, dx);                                                              \
             s.ty = P##_mul_pd(c, dy);                                                              \
             s.ux = P##_mul_pd(h, dx);                                                              \
             s.uy = P##_mul_pd(h, dy);                                                              \
         } else {                                                                                   \
-            V cs = P##_maskz_sub_pd(m, one, g); /* K (1 - 1/L), K = 1 */                           \
             s.tx = P##_mul_pd(cs, dx);                                                             \
             s.ty = P##_mul_pd(cs, dy);                                                             \
             s.ux = s.uy = P##_setzero_pd(); /* unused: split needs fa */                           \
@@ -284,13 +291,13 @@ __attribute__((target("bmi2"))) static inline __mmask8 lanes_bzhi(int left)
         const anet_forces_out *out, int node, __mmask8 m, __mmask8 mh, const unsigned char *mk,    \
         const double *pin, double *pout, const double *xr, const double *yr, const double *xu,     \
         const double *yu, const double *fah, const double *fav, const double *fad, carry##SUF *k,  \
-        V cut, const int split, const int want_f, const int want_h, const int want_o,              \
+        V ls, V ils, const int split, const int want_f, const int want_h, const int want_o,        \
         const int want_g, const int even, const int up)                                            \
     {                                                                                              \
         V xa = P##_maskz_loadu_pd(m, xr), ya = P##_maskz_loadu_pd(m, yr);                          \
         V xn = P##_maskz_loadu_pd(mh, xr + 1), yn = P##_maskz_loadu_pd(mh, yr + 1);                \
         /* horizontal: (i) -> (i+1), i <= cols-2 */                                                \
-        slots##SUF sh = unit##SUF(mk[0], xa, ya, xn, yn, fah, cut);                                \
+        slots##SUF sh = unit##SUF(mk[0], xa, ya, xn, yn, fah, ls, ils);                            \
         V fx =                                                                                     \
             P##_sub_pd(P##_sub_pd(sh.tx, shift##SUF(sh.tx, k->hx)), P##_maskz_loadu_pd(m, pin));   \
         V fy = P##_sub_pd(P##_sub_pd(sh.ty, shift##SUF(sh.ty, k->hy)),                             \
@@ -308,14 +315,14 @@ __attribute__((target("bmi2"))) static inline __mmask8 lanes_bzhi(int left)
         }                                                                                          \
         if (up) {                                                                                  \
             slots##SUF sv = unit##SUF(mk[1], xa, ya, P##_maskz_loadu_pd(m, xu),                    \
-                                      P##_maskz_loadu_pd(m, yu), fav, cut);                        \
+                                      P##_maskz_loadu_pd(m, yu), fav, ls, ils);                    \
             slots##SUF sd;                                                                         \
             if (even)                                                                              \
                 sd = unit##SUF(mk[2], xn, yn, P##_maskz_loadu_pd(mh, xu),                          \
-                               P##_maskz_loadu_pd(mh, yu), fad, cut);                              \
+                               P##_maskz_loadu_pd(mh, yu), fad, ls, ils);                          \
             else                                                                                   \
                 sd = unit##SUF(mk[2], xa, ya, P##_maskz_loadu_pd(mh, xu + 1),                      \
-                               P##_maskz_loadu_pd(mh, yu + 1), fad, cut);                          \
+                               P##_maskz_loadu_pd(mh, yu + 1), fad, ls, ils);                      \
             /* the diagonal's share of row j (shifted for even rows) and of                        \
              * row j+1 (shifted for odd rows) */                                                   \
             V djx = even ? shift##SUF(sd.tx, k->dx) : sd.tx;                                       \
@@ -397,15 +404,15 @@ row_pass(anet_forces *fw, const double *x, const double *y, const double *fa,
     for (; cols - i > 4; i += 8, mk += 3, pin += 32, pout += 32)
         chunk512(out, base + i, lanes_bzhi(cols - i), lanes_bzhi(cols - 1 - i), mk, pin, pout,
                  xr + i, yr + i, xu + i, yu + i, fah ? fah + i : NULL, fav ? fav + i : NULL,
-                 fad ? fad + i : NULL, &k, _mm512_set1_pd(fw->cut2), split, want_f, want_h, want_o,
-                 want_g, even, up);
+                 fad ? fad + i : NULL, &k, _mm512_set1_pd(fw->ls), _mm512_set1_pd(fw->ils), split,
+                 want_f, want_h, want_o, want_g, even, up);
     if (i < cols) {
         carry256 q = {upper(k.hx), upper(k.hy), upper(k.hux), upper(k.huy),
                       upper(k.dx), upper(k.dy), upper(k.dux), upper(k.duy)};
         chunk256(out, base + i, lanes_bzhi(cols - i), lanes_bzhi(cols - 1 - i), mk, pin, pout,
                  xr + i, yr + i, xu + i, yu + i, fah ? fah + i : NULL, fav ? fav + i : NULL,
-                 fad ? fad + i : NULL, &q, _mm256_set1_pd(fw->cut2), split, want_f, want_h, want_o,
-                 want_g, even, up);
+                 fad ? fad + i : NULL, &q, _mm256_set1_pd(fw->ls), _mm256_set1_pd(fw->ils), split,
+                 want_f, want_h, want_o, want_g, even, up);
     }
 }
 
@@ -503,7 +510,7 @@ static void bonds(const anet_forces *fw, const anet_run *run, const double *x, c
     const double *xb = xa + run->off, *yb = ya + run->off;
     const double *km = lat->km + run->s0, *f = fa ? fa + run->s0 : NULL;
     double *ux = split ? fw->ux : NULL, *uy = split ? fw->uy : NULL;
-    bonds_portable(run->len, xa, ya, xb, yb, km, f, fw->cut2, fw->tx, fw->ty, ux, uy);
+    bonds_portable(run->len, xa, ya, xb, yb, km, f, fw->ls, fw->ils, fw->tx, fw->ty, ux, uy);
 }
 
 /* The first run (horizontal, a0 = 0, n-1 slots, off = 1) touches every node;
@@ -604,13 +611,13 @@ void anet_forces_apply_reference(const anet_lattice *lat, const double *x, const
             continue;
         int a = lat->slot_a[s], b = lat->slot_b[s];
         double dx = x[b] - x[a], dy = y[b] - y[a];
-        double l = sqrt(dx * dx + dy * dy);
-        if (l <= cutoff) {
+        double r2 = dx * dx + dy * dy, l = sqrt(r2);
+        if (r2 <= ANET_BOND_TINY2) { /* no direction: the spring's K d (bond.h) */
             fx[a] += lat->km[s] * dx, fy[a] += lat->km[s] * dy;
             fx[b] -= lat->km[s] * dx, fy[b] -= lat->km[s] * dy;
             continue;
         }
-        double t = lat->km[s] * (l - 1.0) + (fa ? fa[s] : 0.0); /* tension */
+        double t = lat->km[s] * (l - 1.0) + (fa ? fa[s] * anet_active_s(l, cutoff) : 0.0);
         double ux = dx / l, uy = dy / l;
         fx[a] += t * ux, fy[a] += t * uy;
         fx[b] -= t * ux, fy[b] -= t * uy;

@@ -2,14 +2,13 @@
  *
  * For the bond joining a (first end) and b, d = r_b - r_a, L = |d|:
  *   spring  F_a += K (L - b) d/L   (b = 1: rest length)
- *   active  F_a += w f d/L         (w f: the link's force this step; f > 0 pulls
+ *   active  F_a += w f s(L) d/L    (w f: the link's force this step; f > 0 pulls
  *                                   the ends together, f < 0 pushes them apart)
- * and F_b gets the opposite, so the net force is zero. With il = 1/L both are
- * one coefficient times d:
- *   F_a += (K (1 - il) + w f il) d.
- * Below the cutoff length (a scene key, default 1e-9 b) the bond has no
- * direction: il is taken as 0 there, so the active force vanishes and the
- * spring pulls with K d, which goes continuously to zero with d.
+ * and F_b gets the opposite, so the net force is zero. s = 1 except below
+ * the soft length (activity.cutoff), where it falls smoothly to 0 at L = 0
+ * (bond.h, which also fixes the case L = 0). With il = 1/L and q = s/L both
+ * are one coefficient times d:
+ *   F_a += (K (1 - il) + w f q) d.
  *
  * Two kernels (docs/architecture.md). The portable one walks the lattice's
  * runs (lattice.h): per run it computes the force of every slot into a
@@ -34,7 +33,8 @@ typedef struct anet_forces anet_forces;
  * environment forces the latter. */
 const char *anet_forces_kernel(const anet_forces *fw);
 
-/* Work space for the kernel on lat (cutoff: see above). NULL if out of memory. */
+/* Work space for the kernel on lat (cutoff: the soft length, see above).
+ * NULL if out of memory. */
 anet_forces *anet_forces_alloc(const anet_lattice *lat, double cutoff);
 
 /* Frees; NULL is a no-op. */

@@ -7,14 +7,19 @@
  * so B u = t u + (K - t) (n.u) n, and with u = v_b - v_a the product gets
  * -B u at node a and +B u at node b.
  *
- * Short bonds. Below the cutoff length (L < cutoff), and at L = 0 whatever
- * the cutoff, the bond has no direction. There the force kernel (forces.h)
- * takes 1/L as 0: the active force vanishes and the spring force is K d, the
- * gradient of (K/2)|d|^2. The block used here is the Jacobian of that same
- * regularised force, B = K I: no active term and no transverse -K/L from the
- * spring's cone singularity at d = 0 (a distribution supported on a set of
- * measure zero, which no smooth trajectory samples). So the linearisation
- * matches the dynamics actually integrated, and the product stays finite.
+ * with t the transverse stiffness T(L)/L and K the longitudinal one T'(L)
+ * of bond.h's tension T = K (L - 1) + fa s(L):
+ *   t = K (1 - 1/L) + fa q(L),   k_l = K + fa s'(L)   (s' = 0 above ls),
+ * so B u = t u + (k_l - t) (n.u) n. Below the soft length the active terms
+ * stay bounded (|fa q|, |fa s'| <= 3 |fa| / (2 ls)).
+ *
+ * Zero length. At L^2 <= ANET_BOND_TINY2 the bond has no direction; the
+ * force kernel takes 1/L as 0 there, and the spring force is K d, the
+ * gradient of (K/2)|d|^2 (the active force and its derivative vanish at
+ * L = 0 for ls > 0). The block used is the Jacobian of that same force,
+ * K I: no transverse -K/L from the spring's cone singularity at d = 0 (a set
+ * of measure zero, which no smooth trajectory samples), so the product stays
+ * finite and matches the dynamics actually integrated.
  *
  * Lanczos. Start vector: a fixed-seed SplitMix64 sequence, uniform in
  * [-1/2, 1/2) per component, normalised. Every Lanczos vector is kept and the
@@ -42,6 +47,8 @@
  */
 #include "sim/hessian.h"
 
+#include "sim/bond.h"
+
 #include <float.h>
 #include <math.h>
 #include <stddef.h>
@@ -55,6 +62,22 @@
 /* Seed of the start vector: fixed, so the result is deterministic. */
 #define START_SEED 0x616e65742d686573ULL
 
+/* The bond's block: transverse t and longitudinal k_l (see the top); 0 if
+ * it has no direction (then the block is K I). */
+static int bond_block(double k, double fa, double dx, double dy, double ls, double *nx, double *ny,
+                      double *t, double *kl)
+{
+    const double r2 = dx * dx + dy * dy;
+    if (!(r2 > ANET_BOND_TINY2))
+        return 0;
+    const double len = sqrt(r2), il = 1.0 / len;
+    *t = k * (1.0 - REST_LENGTH * il) + fa * anet_active_q(len, il, ls);
+    *kl = k + fa * anet_active_ds(len, ls);
+    *nx = dx * il;
+    *ny = dy * il;
+    return 1;
+}
+
 void anet_hessian_apply(const anet_lattice *lat, const double *x, const double *y, const double *fa,
                         double cutoff, const double *v, double *out)
 {
@@ -65,20 +88,10 @@ void anet_hessian_apply(const anet_lattice *lat, const double *x, const double *
         if (k == 0.0)
             continue; /* padding or removed bond */
         const size_t a = (size_t)lat->slot_a[s], b = (size_t)lat->slot_b[s];
-        const double dx = x[b] - x[a], dy = y[b] - y[a];
         const double ux = v[2 * b] - v[2 * a], uy = v[2 * b + 1] - v[2 * a + 1];
-        const double len = sqrt(dx * dx + dy * dy);
-        double hx, hy;
-        if (len < cutoff || len == 0.0) {
-            hx = k * ux;
-            hy = k * uy;
-        } else {
-            const double il = 1.0 / len;
-            double t = k * (1.0 - REST_LENGTH * il);
-            if (fa != NULL)
-                t += fa[s] * il;
-            const double nx = dx * il, ny = dy * il;
-            const double c = (k - t) * (nx * ux + ny * uy);
+        double nx, ny, t, kl, hx = k * ux, hy = k * uy;
+        if (bond_block(k, fa ? fa[s] : 0.0, x[b] - x[a], y[b] - y[a], cutoff, &nx, &ny, &t, &kl)) {
+            const double c = (kl - t) * (nx * ux + ny * uy);
             hx = t * ux + c * nx;
             hy = t * uy + c * ny;
         }
@@ -98,17 +111,11 @@ double anet_hessian_gershgorin(const anet_lattice *lat, const double *x, const d
         if (k == 0.0)
             continue;
         const int a = lat->slot_a[s], b = lat->slot_b[s];
-        const double dx = x[b] - x[a], dy = y[b] - y[a];
-        const double len = sqrt(dx * dx + dy * dy);
-        double norm = fabs(k);
-        if (!(len < cutoff || len == 0.0)) {
-            double t = k * (1.0 - REST_LENGTH / len);
-            if (fa != NULL)
-                t += fa[s] / len;
-            norm = fmax(norm, fabs(t));
-        }
-        work[a] += norm;
-        work[b] += norm;
+        double nx, ny, t, kl, top = fmax(k, 0.0);
+        if (bond_block(k, fa ? fa[s] : 0.0, x[b] - x[a], y[b] - y[a], cutoff, &nx, &ny, &t, &kl))
+            top = fmax(fmax(kl, t), 0.0);
+        work[a] += top;
+        work[b] += top;
     }
     double m = 0.0;
     for (int i = 0; i < lat->n_nodes; i++)

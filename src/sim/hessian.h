@@ -19,9 +19,9 @@
 
 /* out = Hessian(E) at (x, y) applied to v, where v and out are
  * interleaved (vx0, vy0, vx1, vy1, ...) of length 2*n_nodes (out must not
- * be v). fa holds the per-slot active force w f (NULL: springs only). A bond
- * shorter than cutoff (or of zero length) gets the block K I: the derivative
- * of the force K d the kernel uses there (forces.h), with no active term. */
+ * be v). fa holds the per-slot active force w f (NULL: springs only), cutoff
+ * the soft length of the active force (bond.h). A bond of zero length gets
+ * the block K I: the derivative of the force K d the kernel uses there. */
 void anet_hessian_apply(const anet_lattice *lat, const double *x, const double *y, const double *fa,
                         double cutoff, const double *v, double *out);
 
@@ -36,13 +36,18 @@ int anet_hessian_lambda_max(const anet_lattice *lat, const double *x, const doub
                             const double *fa, double cutoff, int max_iter, double rel_tol,
                             double *lambda);
 
-/* An upper bound on lambda_max at (x, y), from the block Gershgorin theorem:
- * each bond's block B has the eigenvalues K and t = K (1 - b/L) + w f / L
- * (K alone below the cutoff), so ||B|| = max(K, |t|), and every eigenvalue
- * lies below max over nodes of 2 * sum over its bonds of ||B||. One pass over
- * the bonds (about the cost of a force evaluation), no iteration, never
- * below the true value: about twice it on the flat sheet (12 K against 6 K
- * for a node with six bonds). work: n_nodes doubles. */
+/* An upper bound on lambda_max at (x, y). Each bond's block B has the
+ * eigenvalues k_l (longitudinal) and t (transverse; hessian.c), and the
+ * Hessian is the sum over bonds of A^T B A with A = (e_b - e_a) x I; replacing
+ * each B by its positive part B+ (negative eigenvalues set to 0) can only
+ * raise the top eigenvalue, and the block Gershgorin theorem bounds that of
+ * the sum by max over nodes of 2 * sum over its bonds of max(k_l, t, 0).
+ * Negative curvature (a compressed spring's transverse -K/L near zero
+ * length) thus does not inflate the bound; explicit methods are limited by
+ * the top of the spectrum only. One pass over the bonds (about the cost of a
+ * force evaluation), no iteration, never below the true value: about twice
+ * it on the flat sheet (12 K against 6 K for a node with six bonds).
+ * work: n_nodes doubles. */
 double anet_hessian_gershgorin(const anet_lattice *lat, const double *x, const double *y,
                                const double *fa, double cutoff, double *work);
 

@@ -1,5 +1,7 @@
 #include "sim/observables.h"
 
+#include "sim/bond.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -59,16 +61,15 @@ void anet_obs_stress(const anet_lattice *lat, const double *x, const double *y, 
     if (sxy)
         memset(sxy, 0, bytes);
     memset(sigma_mean, 0, bytes);
-    double cut2 = cutoff * cutoff;
     for (int s = 0; s < lat->n_slots; s++) {
         double f = fa ? fa[s] : 0.0;
         if (lat->km[s] == 0.0 && f == 0.0)
             continue;
         int a = lat->slot_a[s], b = lat->slot_b[s];
         double dx = x[b] - x[a], dy = y[b] - y[a];
-        double r2 = dx * dx + dy * dy;
-        double il = r2 > cut2 ? 1.0 / sqrt(r2) : 0.0;
-        double c = lat->km[s] * (1.0 - il) + f * il;
+        double r2 = dx * dx + dy * dy, l = sqrt(r2);
+        double il = anet_bond_il(r2, l);
+        double c = lat->km[s] * (1.0 - il) + f * anet_active_q(l, il, cutoff);
         double xx = c * dx * dx, yy = c * dy * dy, xy = c * dx * dy;
         if (sxx) {
             sxx[a] += xx;

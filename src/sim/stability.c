@@ -4,18 +4,20 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sim/bond.h"
 #include "sim/observables.h"
 #include "sim/stepper.h"
 
 double anet_frozen_energy(const anet_lattice *lat, const double *x, const double *y,
-                          const double *fa)
+                          const double *fa, double ls)
 {
     double e = anet_obs_energy(lat, x, y);
     if (fa != NULL)
         for (int s = 0; s < lat->n_slots; s++)
             if (fa[s] != 0.0)
-                e += fa[s] * hypot(x[lat->slot_b[s]] - x[lat->slot_a[s]],
-                                   y[lat->slot_b[s]] - y[lat->slot_a[s]]);
+                e += fa[s] * anet_active_v(hypot(x[lat->slot_b[s]] - x[lat->slot_a[s]],
+                                                 y[lat->slot_b[s]] - y[lat->slot_a[s]]),
+                                           ls);
     return e;
 }
 
@@ -39,12 +41,12 @@ int anet_stability_run(const anet_sim *sim, const char *method, double dt, int s
     memcpy(x, sim->x, n * sizeof *x);
     memcpy(y, sim->y, n * sizeof *y);
     const double *fa = sim->n_links > 0 ? sim->fa : NULL;
-    double e = anet_frozen_energy(lat, x, y, fa);
+    double e = anet_frozen_energy(lat, x, y, fa, sim->scene->activity.cutoff);
     probe->e0 = e;
     probe->finite = 1;
     for (int k = 1; k <= steps; k++) {
         anet_stepper_apply(st, fa, dt, x, y);
-        double e1 = anet_frozen_energy(lat, x, y, fa);
+        double e1 = anet_frozen_energy(lat, x, y, fa, sim->scene->activity.cutoff);
         if (!isfinite(e1)) {
             probe->finite = 0;
             probe->rose = 1;

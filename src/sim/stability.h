@@ -1,8 +1,9 @@
 /* Where explicit methods fail, detected (docs/methods.md, "Stability").
  *
  * With the ON/OFF states frozen the dynamics is the gradient flow of
- *   E = H + sum over slots of fa_s |r_i - r_j|
- * (fa_s the slot's active force w f), so along the exact flow E never
+ *   E = H + sum over slots of fa_s v(|r_i - r_j|)
+ * (fa_s the slot's active force w f, v(L) = L above the soft length up to
+ * a constant; bond.h), so along the exact flow E never
  * rises. A method inside its stability region inherits that for small
  * enough steps; beyond it the stiffest mode grows, as a blow-up or as a
  * bounded but wrong oscillation, and E rises in some step. The probe runs
@@ -15,9 +16,10 @@
 #include "core/error.h"
 #include "sim/sim.h"
 
-/* E at (x, y) with per-slot active forces fa (NULL: none). */
+/* E at (x, y) with per-slot active forces fa (NULL: none) and soft length
+ * ls: v(L) = L - ls/2 above ls, its smooth continuation below (bond.h). */
 double anet_frozen_energy(const anet_lattice *lat, const double *x, const double *y,
-                          const double *fa);
+                          const double *fa, double ls);
 
 typedef struct {
     int rose;         /* E rose by more than 1e-12 relative in some step */

@@ -206,7 +206,7 @@ static double be_phi(const anet_stepper *st, const double *fa, double dt, const 
     double d2 = 0.0;
     for (int i = 0; i < st->n; i++)
         d2 += (x[i] - x0[i]) * (x[i] - x0[i]) + (y[i] - y0[i]) * (y[i] - y0[i]);
-    return dt * anet_frozen_energy(st->lat, x, y, fa) + 0.5 * d2;
+    return dt * anet_frozen_energy(st->lat, x, y, fa, st->cutoff) + 0.5 * d2;
 }
 
 /* Solves (I + dt H) d = b by conjugate gradients from d = 0 to the

@@ -40,9 +40,13 @@ anet_cli_test(missing_font 4
 add_test(NAME cli_accuracy_frozen
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/accuracy_check.sh $<TARGET_FILE:anet>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_accuracy)
+# The bare law (a soft length of 1e-9: stiffness f/L as ON bonds collapse)
+# makes the reference too stiff for the budget; the default soft length
+# does not (cli_accuracy_frozen and the docs' charts).
 anet_cli_test(accuracy_stiff_reference 3
   "the reference \\(adaptive, tolerance 1e-11\\) did not reach T = 1 within 20000 force evaluations"
-  accuracy tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_accuracy_stiff --time 1 --budget 20000)
+  accuracy tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_accuracy_stiff --time 1 --budget 20000
+  --set activity.cutoff=1e-9)
 anet_cli_test(gl_needs_value 2 "--gl needs a value" run tiny.scene --gl)
 anet_cli_test(compare_to_needs_value 2 "--compare-to needs a value" run tiny.scene --compare-to)
 add_test(NAME cli_reproducible
