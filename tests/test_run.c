@@ -711,6 +711,62 @@ static void test_numerical_failure(void **state)
     assert_int_equal(count_tmp_files(dir), 0);
 }
 
+/* A run that becomes unstable stops: an 8 x 8 active core at f = 2, all ON,
+ * with the bare law (soft length 1e-9) passes the check at the start (its
+ * limit there is 0.157) but its collapsing bonds take the limit below
+ * dt = 0.01 within 10 time units; the run stops with the time, the step
+ * and the limit at that state, keeping whole rows. With the default soft
+ * length the same scene runs to its end. */
+static void test_becomes_unstable(void **state)
+{
+    (void)state;
+    const char *sets[] = {"network.rows=8",
+                          "network.cols=8",
+                          "activity.pattern=\"core\"",
+                          "activity.phi=0.25",
+                          "activity.force=2.0",
+                          "activity.switching=\"frozen\"",
+                          "activity.p_on=1.0",
+                          "protocol=( { time = 20.0; } )",
+                          "outputs={ observables = { every = 0.5; }; }",
+                          "activity.cutoff=1e-9"};
+    anet_sim *sim = make_sim(sets, NSETS(sets));
+    const char *dir = dir_of("unstable");
+    anet_error err;
+    int rc = run_into(sim, dir, &err);
+    free_sim(sim);
+    assert_int_equal(rc, ANET_ENUMERIC);
+    const char *p = strstr(err.text, "numerical instability at t =");
+    if (p == NULL)
+        fail_msg("unexpected message: %s", err.text);
+    double t_fail = strtod(p + strlen("numerical instability at t ="), NULL);
+    assert_true(t_fail > 0.0 && t_fail < 20.0);
+    assert_non_null(strstr(err.text, "(step "));
+    assert_true(strstr(err.text, "beyond the stability limit of 'heun' at this state") != NULL ||
+                strstr(err.text, "near the stability limit of 'heun' at this state") != NULL);
+    /* the limit it names is near or below the step: the stiffness of the
+     * collapsing bonds changes within a step, so the state's own limit may
+     * sit a little above dt (the portable kernel's rounding stops this run
+     * at t = 3, where it is 0.0107) */
+    p = strstr(err.text, "2 / lambda_max = ");
+    assert_non_null(p);
+    double limit = strtod(p + strlen("2 / lambda_max = "), NULL);
+    assert_true(limit < 2.0 * 0.01);
+    csv_table t = read_csv(file_in(dir, "observables.csv"));
+    assert_true(t.n_rows >= 2);
+    for (int r = 0; r < t.n_rows; r++)
+        assert_close(num(&t, r, "t"), 0.5 * r, 1e-12);
+    assert_true(num(&t, t.n_rows - 1, "t") <= t_fail);
+    print_message("bare law: unstable at t = %g (limit %g), %d whole rows kept\n", t_fail, limit,
+                  t.n_rows);
+    free_csv(&t);
+    assert_int_equal(count_tmp_files(dir), 0);
+
+    sim = make_sim(sets, NSETS(sets) - 1); /* the default soft length */
+    assert_int_equal(run_into(sim, dir_of("stable"), &err), ANET_OK);
+    free_sim(sim);
+}
+
 /* ---- 10. the stability limit as it moves ---- */
 
 /* outputs.observables.stability: lambda_max at the first row is the
@@ -780,6 +836,7 @@ int main(void)
         cmocka_unit_test(test_resolved_scene),
         cmocka_unit_test(test_outputs_atomic_and_io_failure),
         cmocka_unit_test(test_numerical_failure),
+        cmocka_unit_test(test_becomes_unstable),
         cmocka_unit_test(test_stability_columns),
     };
     return cmocka_run_group_tests(tests, setup_root, teardown_root);

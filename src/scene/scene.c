@@ -427,14 +427,17 @@ static const key schema[] = {
      .range = R_LO | R_LO_OPEN,
      .lo = 0,
      .unit = "gamma/K",
-     .meaning = "time between checks that every position is finite"},
+     .meaning = "time between checks that every position is finite and, for methods with a "
+                "stability limit, that the frozen-state energy does not rise over a step"},
     {.path = "dynamics.allow_unstable",
      .kind = K_BOOL,
      SC(dynamics.allow_unstable),
      .def = 0,
      .meaning = "run even when dt exceeds the method's predicted stability limit c / lambda_max "
                 "(lambda_max at the start, every active link ON at the protocol's largest "
-                "force); false refuses such a scene, naming the limit"},
+                "force), and on when the run becomes unstable; false refuses such a scene, "
+                "naming the limit, and stops a run whose energy rises over checked steps "
+                "(exit 3, time, step and the limit then)"},
 
     {.path = "protocol",
      .kind = K_LIST,

@@ -9,6 +9,7 @@
 #include "core/rng.h"
 #include "sim/hessian.h"
 #include "sim/observables.h"
+#include "sim/stability.h"
 
 void anet_sim_free(anet_sim *sim)
 {
@@ -27,6 +28,7 @@ void anet_sim_free(anet_sim *sim)
     free(sim->changed);
     free(sim->ev_time);
     free(sim->ev_link);
+    free(sim->fa_probe);
     for (int i = 0; i < 4; i++)
         free(sim->stress[i]);
     free(sim);
@@ -254,6 +256,73 @@ static int check_finite(const anet_sim *sim, anet_error *err)
     return ANET_OK;
 }
 
+/* The instability check: a first step, PROBE_MORE more when E rose in it,
+ * PROBE_RISES rises in all to fail, and the relative rise of E that counts
+ * (rounding in the sum of E is far below it). A blow-up raises E in every
+ * step; the bounded chatter of collapsed bonds beyond the limit raises it
+ * by percents in every other step or so. */
+#define PROBE_MORE  4
+#define PROBE_RISES 2
+#define PROBE_RISE  1e-12
+
+/* The run-time instability check (sim.h). The steps are the run's own, so
+ * the trajectory is unchanged; they go no further than step `last`
+ * (skipped when fewer than 1 + PROBE_MORE are left). */
+static int check_stable(anet_sim *sim, int64_t last, anet_error *err)
+{
+    const anet_stepper_type *t = sim->stepper->type;
+    if (t->stability <= 0.0 || sim->scene->dynamics.allow_unstable || sim->ev_time != NULL)
+        return ANET_OK;
+    if (sim->step + 1 + PROBE_MORE > last)
+        return ANET_OK;
+    const anet_lattice *lat = sim->lat;
+    if (sim->fa_probe == NULL) {
+        sim->fa_probe = malloc((size_t)(lat->n_slots > 0 ? lat->n_slots : 1) * sizeof(double));
+        if (sim->fa_probe == NULL)
+            return anet_error_set(err, ANET_ENOMEM, "out of memory for the instability check");
+    }
+    const double ls = sim->scene->activity.cutoff;
+    const int64_t step0 = sim->step;
+    double worst = 0.0;
+    int rises = 0;
+    for (int k = 0; k < 1 + PROBE_MORE; k++) {
+        const double *fa = NULL;
+        if (sim->n_links > 0) {
+            memcpy(sim->fa_probe, sim->fa, (size_t)lat->n_slots * sizeof(double));
+            fa = sim->fa_probe;
+        }
+        double e0 = anet_frozen_energy(lat, sim->x, sim->y, fa, ls);
+        anet_sim_advance(sim, sim->step + 1);
+        double e1 = anet_frozen_energy(lat, sim->x, sim->y, fa, ls);
+        double rise = (e1 - e0) / fmax(fabs(e0), 1e-300);
+        if (rise > PROBE_RISE) {
+            rises++;
+            worst = fmax(worst, rise);
+        } else if (k == 0) {
+            return ANET_OK;
+        }
+    }
+    if (rises < PROBE_RISES)
+        return ANET_OK;
+    double lam = NAN;
+    const double *fa = sim->n_links > 0 ? sim->fa : NULL;
+    if (anet_hessian_lambda_max(lat, sim->x, sim->y, fa, ls, 2000, 1e-6, &lam) != ANET_OK)
+        return anet_error_set(err, ANET_ENOMEM, "out of memory for the instability check");
+    double limit = t->stability / lam;
+    return anet_error_set(
+        err, ANET_ENUMERIC,
+        "numerical instability at t = %.10g (step %lld): the frozen-state energy E rose in %d "
+        "of %d steps (by up to %.3g relative), which the exact dynamics never does; "
+        "dynamics.dt = %g is %s the stability limit of '%s' at this state, %g / lambda_max = "
+        "%.6g (lambda_max = %.6g)%s; use a smaller dt, dynamics.method = \"rkc\" or "
+        "\"backward-euler\", a larger activity.cutoff (%g now), or dynamics.allow_unstable = "
+        "true to run on",
+        step0 * sim->dt, (long long)step0, rises, 1 + PROBE_MORE, worst, sim->dt,
+        limit < sim->dt ? "beyond" : "near", t->name, t->stability, limit, lam,
+        limit < sim->dt ? "" : ", and the stiffness changes within a step (bonds near zero length)",
+        ls);
+}
+
 /* Orders the step's switches by time (insertion sort on the few of a step). */
 static void sort_events(double *t, int *l, int n)
 {
@@ -340,7 +409,7 @@ int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn 
     if (check < 1)
         check = 1;
     int64_t next_check = sim->step + check, next_progress = sim->step + chunk;
-    int rc = ANET_OK;
+    int rc = ANET_OK, probe = 0;
     for (int k = 0; k < sim->n_segments && rc == ANET_OK; k++) {
         const anet_segment *seg = &sim->segments[k];
         if (seg->force != sim->force || k == 0)
@@ -358,10 +427,20 @@ int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn 
             if (sim->step >= next_check || sim->step == seg->step_end) {
                 rc = check_finite(sim, err);
                 next_check = sim->step + check;
+                probe = rc == ANET_OK;
                 if (rc != ANET_OK)
                     break;
             }
             rc = observe_due(sim, obs, n_obs, seg, err);
+            if (rc == ANET_OK && probe) {
+                /* the probe's steps stop short of the next observed step and
+                 * of the segment's end */
+                int64_t last = seg->step_end - 1;
+                for (int i = 0; i < n_obs; i++)
+                    last = min64(last, obs[i].next_step(obs[i].ctx, seg, sim->step + 1) - 1);
+                rc = check_stable(sim, last, err);
+                probe = 0;
+            }
             if (rc == ANET_OK && sim->step >= next_progress) {
                 next_progress = sim->step + chunk;
                 if (progress && progress(progress_ctx, sim, sim->step, sim->total_steps))

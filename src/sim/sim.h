@@ -100,6 +100,7 @@ struct anet_sim {
     double *ev_time; /* events with a stepper that stops on switches: the step's switches */
     int *ev_link, ev_cap;
     double *stress[4]; /* sxx, syy, sxy, sigma_mean, allocated on first need */
+    double *fa_probe;  /* the instability check's copy of fa, allocated on first need */
 };
 
 /* Builds the network of a scene, ready at step 0 (scene must outlive sim).
@@ -117,7 +118,13 @@ void anet_sim_set_force(anet_sim *sim, double f);
 
 /* Runs the whole protocol, calling the observers. Returns ANET_OK, an
  * observer's failure, or ANET_ENUMERIC (with time and step in err) when the
- * positions stop being finite or blow up. */
+ * positions stop being finite or blow up, or, for a method with a stability
+ * limit and unless dynamics.allow_unstable, when the run becomes unstable:
+ * at every check (dynamics.check_every) one step is taken with the
+ * frozen-state energy E measured before and after it (the step's own ON
+ * links); E never rises along the exact flow, so a rise is confirmed on two
+ * more steps, and three rises in a row stop the run with the limit at that
+ * state (docs/methods.md, "Stability limits"). */
 int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn progress,
                  void *progress_ctx, anet_error *err);
 
