@@ -370,6 +370,79 @@ static void convergence_orders(void **state)
     }
 }
 
+/* ---- dynamics.method = "auto" ---- */
+
+/* The 12 x 12 active core of tests/cli/tiny.scene at f = 0.8 (the sheet of
+ * the work-precision charts) with switching sw, method m and tolerance tol. */
+static anet_sim *auto_sheet(const char *sw, const char *m, double tol)
+{
+    char s1[64], s2[64], s3[64], s4[64];
+    /* without switching in time, an interval long enough for adaptive to
+     * choose its own steps */
+    snprintf(s4, sizeof s4, "dynamics.dt=%g",
+             strcmp(sw, "mean-field") == 0 || strcmp(sw, "frozen") == 0 ? 0.5 : 0.01);
+    snprintf(s1, sizeof s1, "activity.switching=\"%s\"", sw);
+    snprintf(s2, sizeof s2, "dynamics.method=\"%s\"", m);
+    snprintf(s3, sizeof s3, "dynamics.tolerance=%g", tol);
+    const char *sets[] = {"network.rows=12",
+                          "network.cols=12",
+                          "network.jitter=0.01",
+                          "activity.pattern=\"core\"",
+                          "activity.phi=0.2",
+                          "activity.force=0.8",
+                          s1,
+                          s2,
+                          s3,
+                          s4};
+    return make_sim(sets, 10);
+}
+
+/* auto picks by the kind of scene (sim.c, docs/methods.md) and what it
+ * picks meets the tolerance: RMS node error at t = 1 against adaptive at
+ * 1e-11 stepping onto every switch, on the charts' sheet. */
+static void auto_meets_its_tolerance(void **state)
+{
+    (void)state;
+    struct {
+        const char *sw;
+        double tol;
+        const char *want;
+    } cases[] = {{"events", 1e-3, "heun"},
+                 {"events", 1e-6, "adaptive"},
+                 {"mean-field", 1e-6, "adaptive"},
+                 {"frozen", 1e-4, "adaptive"}};
+    for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
+        anet_sim *ref = auto_sheet(cases[c].sw, "adaptive", 1e-11);
+        anet_sim *a = auto_sheet(cases[c].sw, "auto", cases[c].tol);
+        assert_string_equal(a->stepper->type->name, cases[c].want);
+        assert_true(strlen(a->auto_reason) > 40);
+        int64_t steps = anet_sim_time_to_step(a, 1.0);
+        anet_sim_advance(ref, steps);
+        double err = rms_from(a, 1.0, ref->x, ref->y);
+        print_message("auto, %-10s tolerance %g: %s, error at t = 1 %.3g\n", cases[c].sw,
+                      cases[c].tol, cases[c].want, err);
+        assert_true(err <= cases[c].tol);
+        free_sim(ref);
+    }
+    /* telegraph: the study's heun within its limit; rkc when the bare law's
+     * folding bonds put heun's limit below dt */
+    anet_sim *t = auto_sheet("telegraph", "auto", 1e-6);
+    assert_string_equal(t->stepper->type->name, "heun");
+    assert_non_null(strstr(t->auto_reason, "first order in dt"));
+    free_sim(t);
+    const char *bare[] = {"network.rows=12",    "network.cols=12",      "activity.pattern=\"core\"",
+                          "activity.force=2.0", "activity.cutoff=1e-9", "dynamics.method=\"auto\""};
+    t = make_sim(bare, 6);
+    assert_string_equal(t->stepper->type->name, "rkc");
+    assert_non_null(strstr(t->auto_reason, "beyond 0.95 of heun's limit"));
+    free_sim(t);
+    /* a method named in the scene is never replaced */
+    t = auto_sheet("telegraph", "rk4", 1e-6);
+    assert_string_equal(t->stepper->type->name, "rk4");
+    assert_string_equal(t->auto_reason, "");
+    free_sim(t);
+}
+
 /* ---- uniform contraction ---- */
 
 static void uniform_contraction(void **state)
@@ -934,6 +1007,7 @@ int main(void)
         cmocka_unit_test(fused_evaluation_matches),
         cmocka_unit_test(dimer_relaxation),
         cmocka_unit_test(convergence_orders),
+        cmocka_unit_test(auto_meets_its_tolerance),
         cmocka_unit_test(rkc_stages_and_interval),
         cmocka_unit_test(rkc_stable_beyond_heun),
         cmocka_unit_test(events_convergence),

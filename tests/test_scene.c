@@ -417,6 +417,7 @@ static void test_error_enum(void **state)
                  "activity.switching:", "did you mean 'mean-field'?", NULL);
     expect_error("dynamics = { method = \"huen\"; };\n", "dynamics.method: unknown method \"huen\"",
                  "\"heun\"", "did you mean 'heun'?", NULL);
+    expect_error("dynamics = { method = \"atuo\"; };\n", "\"auto\"", "did you mean 'auto'?", NULL);
 }
 
 static void test_error_protocol(void **state)

@@ -400,7 +400,9 @@ static const key schema[] = {
      .kind = K_METHOD,
      SC(dynamics.method),
      .sdef = "heun",
-     .meaning = "stepper; heun is the study's scheme (active force evaluated once per step)"},
+     .meaning = "stepper; heun is the study's scheme (active force evaluated once per step); "
+                "auto picks the cheapest method the measured charts say meets "
+                "dynamics.tolerance for the scene (`anet info` says which and why)"},
     {.path = "dynamics.dt",
      .kind = K_FLOAT,
      SC(dynamics.dt),
@@ -419,7 +421,7 @@ static const key schema[] = {
      .hi = 1,
      .unit = "b",
      .meaning = "local error tolerance of dynamics.method = \"adaptive\" (absolute and "
-                "relative, per coordinate)"},
+                "relative, per coordinate); for \"auto\", the RMS node error to meet"},
     {.path = "dynamics.check_every",
      .kind = K_FLOAT,
      SC(dynamics.check_every),
@@ -975,8 +977,9 @@ static int method_names(const char **names, int n)
 {
     const anet_stepper_type *const *t = anet_stepper_types();
     int k = 0;
-    for (int i = 0; t != NULL && t[i] != NULL && k < n - 1; i++)
+    for (int i = 0; t != NULL && t[i] != NULL && k < n - 2; i++)
         names[k++] = t[i]->name;
+    names[k++] = "auto"; /* resolved by the simulation (sim.c) */
     names[k] = NULL;
     return k;
 }
@@ -1551,7 +1554,8 @@ static int read_string(ctx *c, const config_setting_t *s, const char *kpath, con
                 continue;
             if (k->kind == K_ENUM)
                 *(int *)field(base_of(c, k), k) = i;
-            else if (n < k->size && (k->kind == K_CHOICE || anet_stepper_lookup(v) != NULL))
+            else if (n < k->size && (k->kind == K_CHOICE || anet_stepper_lookup(v) != NULL ||
+                                     strcmp(v, "auto") == 0))
                 memcpy(field(base_of(c, k), k), v, n + 1);
             else
                 break;

@@ -70,11 +70,117 @@ static int build_segments(anet_sim *sim, anet_error *err)
     return ANET_OK;
 }
 
+/* Where fixed-step methods meet a tolerance with events switching: every
+ * one of them applies a switch up to dt late, an RMS error of about
+ * AUTO_SWITCH_ERROR * dt at the charts' T = 1 (docs/methods.md,
+ * work-precision with events: 3.5e-4 for rk4 and 5.2e-4 for euler at
+ * dt = 0.0078, 12 x 12 sheet). */
+#define AUTO_SWITCH_ERROR 0.05
+
+/* lambda_max of a sheet folded by ON links of force f with soft length ls,
+ * once its bonds reach ls (f > K b - ls): about 6 K + AUTO_FOLD f / ls, the
+ * fit to the 50 x 50 sheets' largest lambda_max over 3000 time units
+ * (docs/methods.md, "Choosing the default": 160-166 at f = 6, ls = 0.4;
+ * 55 at f = 2). */
+#define AUTO_FOLD 10.7
+
+static double fmax_d(double a, double b)
+{
+    return a > b ? a : b;
+}
+
+/* dynamics.method = "auto" (docs/methods.md, "Make it the default"): the
+ * cheapest method the measured charts say meets dynamics.tolerance for this
+ * kind of scene, with the reason in sim->auto_reason. dt stays the scene's
+ * (it is the telegraph law's grid and the outputs' clock). */
+static const anet_stepper_type *auto_pick(anet_sim *sim, anet_error *err)
+{
+    const anet_scene *sc = sim->scene;
+    const double dt = sim->dt, tol = sc->dynamics.tolerance;
+    double lam = 0.0, fmax = 0.0;
+    if (anet_sim_lambda_worst(sim, 1e-3, &lam, &fmax, err) != ANET_OK)
+        return NULL;
+    const anet_stepper_type *heun = anet_stepper_lookup("heun");
+    const double ls = sc->activity.cutoff;
+    const int folds = fmax - 1.0 > -ls; /* ON bonds reach the soft length */
+    double lam_fold = 0.0;
+    if (folds)
+        lam_fold = ls > 0.0 ? 6.0 + AUTO_FOLD * fmax / ls : INFINITY;
+    const double limit = lam > 0.0 ? heun->stability / fmax_d(lam, lam_fold) : INFINITY;
+    const int heun_ok = dt <= 0.95 * limit;
+    const anet_stepper_type *t = NULL;
+    char *why = sim->auto_reason;
+    const size_t n = sizeof sim->auto_reason;
+    int k;
+    switch (sc->activity.switching) {
+    case ANET_SWITCH_TELEGRAPH:
+        t = anet_stepper_lookup(heun_ok ? "heun" : "rkc");
+        k = snprintf(why, n,
+                     "switching \"telegraph\" switches the links on the dt grid, which makes "
+                     "every method first order in dt: a higher order buys nothing, so the "
+                     "cheapest stable step at dt = %g: ",
+                     dt);
+        break;
+    case ANET_SWITCH_EVENTS:
+        if (tol >= AUTO_SWITCH_ERROR * dt) {
+            t = anet_stepper_lookup(heun_ok ? "heun" : "rkc");
+            k = snprintf(why, n,
+                         "switching \"events\": fixed-step methods apply a switch up to dt "
+                         "late, an error of about %g dt = %.3g b, within the tolerance %g: the "
+                         "cheapest stable step at dt = %g: ",
+                         AUTO_SWITCH_ERROR, AUTO_SWITCH_ERROR * dt, tol, dt);
+        } else {
+            t = anet_stepper_lookup("adaptive");
+            k = snprintf(why, n,
+                         "switching \"events\" at tolerance %g, below the %.3g b that applying "
+                         "switches at step boundaries costs at dt = %g: adaptive, stepping onto "
+                         "every switching time, is five to six orders more accurate at equal "
+                         "cost (docs/methods.md)",
+                         tol, AUTO_SWITCH_ERROR * dt, dt);
+            return t;
+        }
+        break;
+    default: /* mean-field, frozen: no switching in time */
+        t = anet_stepper_lookup("adaptive");
+        k = snprintf(why, n,
+                     "no switching in time (\"%s\"): adaptive meets the tolerance %g by error "
+                     "control and needed the fewest force evaluations for every accuracy on "
+                     "the frozen-state chart (docs/methods.md)",
+                     sc->activity.switching == ANET_SWITCH_MEAN_FIELD ? "mean-field" : "frozen",
+                     tol);
+        return t;
+    }
+    if (k >= 0 && (size_t)k < n) {
+        char basis[200];
+        if (folds)
+            snprintf(basis, sizeof basis,
+                     "lambda_max %.4g at the start and about %.4g once bonds fold to the soft "
+                     "length %g, every active link ON at f = %g",
+                     lam, lam_fold, ls, fmax);
+        else
+            snprintf(basis, sizeof basis,
+                     "lambda_max %.4g at the start, every active link ON at f = %g", lam, fmax);
+        if (heun_ok)
+            snprintf(why + k, n - (size_t)k,
+                     "heun, the study's scheme (two spring evaluations a step), within 0.95 of "
+                     "its limit %.4g (%s)",
+                     limit, basis);
+        else
+            snprintf(why + k, n - (size_t)k,
+                     "rkc, as dt is beyond 0.95 of heun's limit %.4g (%s) and rkc sizes its "
+                     "stages to any dt",
+                     limit, basis);
+    }
+    return t;
+}
+
 anet_sim *anet_sim_alloc(const anet_scene *scene, anet_error *err)
 {
     const anet_scene_network *nw = &scene->network;
     const anet_scene_activity *ac = &scene->activity;
-    const anet_stepper_type *stype = anet_stepper_lookup(scene->dynamics.method);
+    const int is_auto = strcmp(scene->dynamics.method, "auto") == 0;
+    const anet_stepper_type *stype =
+        is_auto ? anet_stepper_lookup("heun") : anet_stepper_lookup(scene->dynamics.method);
     if (stype == NULL) {
         anet_error_set(err, ANET_EINPUT, "%s: dynamics.method: unknown method '%s'", scene->source,
                        scene->dynamics.method);
@@ -145,6 +251,12 @@ anet_sim *anet_sim_alloc(const anet_scene *scene, anet_error *err)
 
     anet_switching_desc sd = {ac->switching, sim->n_links, ac->p_on, ac->tau, sim->dt, ac->seed};
     sim->sw = anet_switching_alloc(&sd);
+    if (sim->sw == NULL)
+        goto nomem;
+    if (build_segments(sim, err) != ANET_OK)
+        goto fail;
+    if (is_auto && (stype = auto_pick(sim, err)) == NULL)
+        goto fail;
     sim->stepper = anet_stepper_alloc(stype, lat, ac->cutoff);
     if (sim->stepper != NULL)
         sim->stepper->tol = scene->dynamics.tolerance;
@@ -155,10 +267,8 @@ anet_sim *anet_sim_alloc(const anet_scene *scene, anet_error *err)
         if (sim->ev_time == NULL || sim->ev_link == NULL)
             goto nomem;
     }
-    if (sim->sw == NULL || sim->stepper == NULL)
+    if (sim->stepper == NULL)
         goto nomem;
-    if (build_segments(sim, err) != ANET_OK)
-        goto fail;
     anet_sim_set_force(sim, sim->n_segments > 0 ? sim->segments[0].force : ac->force);
     return sim;
 nomem:

@@ -101,6 +101,7 @@ struct anet_sim {
     int *ev_link, ev_cap;
     double *stress[4]; /* sxx, syy, sxy, sigma_mean, allocated on first need */
     double *fa_probe;  /* the instability check's copy of fa, allocated on first need */
+    char auto_reason[640]; /* dynamics.method = "auto": why the stepper was picked ("" otherwise) */
 };
 
 /* Builds the network of a scene, ready at step 0 (scene must outlive sim).
