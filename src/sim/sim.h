@@ -99,8 +99,8 @@ struct anet_sim {
     int *changed;    /* scratch for switching */
     double *ev_time; /* events with a stepper that stops on switches: the step's switches */
     int *ev_link, ev_cap;
-    double *stress[4]; /* sxx, syy, sxy, sigma_mean, allocated on first need */
-    double *fa_probe;  /* the instability check's copy of fa, allocated on first need */
+    double *stress[4];     /* sxx, syy, sxy, sigma_mean, allocated on first need */
+    double *fa_probe;      /* the instability check's copy of fa, allocated on first need */
     char auto_reason[640]; /* dynamics.method = "auto": why the stepper was picked ("" otherwise) */
 };
 
