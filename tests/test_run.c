@@ -711,6 +711,13 @@ static void test_numerical_failure(void **state)
     assert_int_equal(count_tmp_files(dir), 0);
 }
 
+/* An 8 x 8 active core at f = 2 > K b, every active link ON for good, 20
+ * time units: its core bonds collapse. */
+#define COLLAPSING_CORE                                                                            \
+    "network.rows=8", "network.cols=8", "activity.pattern=\"core\"", "activity.phi=0.25",          \
+        "activity.force=2.0", "activity.switching=\"frozen\"", "activity.p_on=1.0",                \
+        "protocol=( { time = 20.0; } )"
+
 /* A run that becomes unstable stops: an 8 x 8 active core at f = 2, all ON,
  * with the bare law (soft length 1e-9) passes the check at the start (its
  * limit there is 0.157) but its collapsing bonds take the limit below
@@ -720,15 +727,7 @@ static void test_numerical_failure(void **state)
 static void test_becomes_unstable(void **state)
 {
     (void)state;
-    const char *sets[] = {"network.rows=8",
-                          "network.cols=8",
-                          "activity.pattern=\"core\"",
-                          "activity.phi=0.25",
-                          "activity.force=2.0",
-                          "activity.switching=\"frozen\"",
-                          "activity.p_on=1.0",
-                          "protocol=( { time = 20.0; } )",
-                          "outputs={ observables = { every = 0.5; }; }",
+    const char *sets[] = {COLLAPSING_CORE, "outputs={ observables = { every = 0.5; }; }",
                           "activity.cutoff=1e-9"};
     anet_sim *sim = make_sim(sets, NSETS(sets));
     const char *dir = dir_of("unstable");
@@ -778,17 +777,9 @@ static void test_becomes_unstable(void **state)
  * smallest dt_max of the run. */
 static double stability_columns(const char *law, const char *name)
 {
-    const char *sets[] = {"network.rows=8",
-                          "network.cols=8",
-                          "activity.pattern=\"core\"",
-                          "activity.phi=0.25",
-                          "activity.force=2.0",
-                          "activity.switching=\"frozen\"",
-                          "activity.p_on=1.0",
-                          "protocol=( { time = 20.0; } )",
+    const char *sets[] = {COLLAPSING_CORE,
                           "outputs={ observables = { every = 5.0; stability = true; }; }",
-                          "dynamics.allow_unstable=true",
-                          law};
+                          "dynamics.allow_unstable=true", law};
     anet_sim *sim = make_sim(sets, NSETS(sets) - (law == NULL));
     double lam0 = 0.0;
     assert_int_equal(anet_hessian_lambda_max(sim->lat, sim->x, sim->y, sim->fa,
