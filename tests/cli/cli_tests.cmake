@@ -68,3 +68,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/scene_files.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli/scene_files.cmake)
 endif()
+# The speed-up validation script, in miniature (docs/methods.md).
+add_test(NAME cli_speedup_sweep_quick
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/speedup_check.sh $<TARGET_FILE:anet>
+          ${CMAKE_CURRENT_BINARY_DIR}/cli_speedup)
