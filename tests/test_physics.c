@@ -393,8 +393,9 @@ static anet_sim *auto_sheet(const char *sw, const char *m, double tol)
                           s1,
                           s2,
                           s3,
-                          s4};
-    return make_sim(sets, 10);
+                          s4,
+                          "protocol=( { time = 20.0; } )"};
+    return make_sim(sets, 11);
 }
 
 /* auto picks by the kind of scene (sim.c, docs/methods.md) and what it
@@ -430,11 +431,25 @@ static void auto_meets_its_tolerance(void **state)
     assert_string_equal(t->stepper->type->name, "heun");
     assert_non_null(strstr(t->auto_reason, "first order in dt"));
     free_sim(t);
-    const char *bare[] = {"network.rows=12",    "network.cols=12",      "activity.pattern=\"core\"",
-                          "activity.force=2.0", "activity.cutoff=1e-9", "dynamics.method=\"auto\""};
-    t = make_sim(bare, 6);
+    const char *bare[] = {"network.rows=12",
+                          "network.cols=12",
+                          "activity.pattern=\"core\"",
+                          "activity.force=2.0",
+                          "activity.cutoff=1e-9",
+                          "dynamics.method=\"auto\"",
+                          "protocol=( { time = 20.0; } )"};
+    t = make_sim(bare, 7);
     assert_string_equal(t->stepper->type->name, "rkc");
     assert_non_null(strstr(t->auto_reason, "beyond 0.95 of heun's limit"));
+    free_sim(t);
+    /* a steady-state protocol with telegraph switching: rkc at dt = 0.2 */
+    const char *steady[] = {"network.rows=12", "network.cols=12", "dynamics.method=\"auto\"",
+                            "protocol=( { force = [0.5, 1.0]; time = 1000.0; average_from = "
+                            "900.0; } )"};
+    t = make_sim(steady, 4);
+    assert_string_equal(t->stepper->type->name, "rkc");
+    assert_true(t->dt == 0.2);
+    assert_non_null(strstr(t->auto_reason, "steady-state protocol"));
     free_sim(t);
     /* a method named in the scene is never replaced */
     t = auto_sheet("telegraph", "rk4", 1e-6);

@@ -89,7 +89,8 @@ int anet_cmd_info(int argc, char **argv)
     printf("switching: %s\n", switching_name(scene->activity.switching));
     printf("method: %s\n", sim->stepper->type->name);
     if (sim->auto_reason[0] != '\0')
-        printf("method_auto: picked %s because %s\n", sim->stepper->type->name, sim->auto_reason);
+        printf("method_auto: picked %s at dt = %g because %s\n", sim->stepper->type->name, sim->dt,
+               sim->auto_reason);
     printf("dt: %.6g\n", sim->dt);
     printf("lambda_max: %.10g\n", lam);
     printf("lambda_max_springs: %.10g\n", lam_s);

@@ -141,8 +141,8 @@ int anet_cmd_run(int argc, char **argv)
     if (!o.quiet && anet_images_movie_note(scene, note, sizeof note))
         fprintf(stderr, "anet: note: %s\n", note);
     if (!o.quiet && sim->auto_reason[0] != '\0')
-        fprintf(stderr, "anet: note: dynamics.method = \"auto\" picked %s: %s\n",
-                sim->stepper->type->name, sim->auto_reason);
+        fprintf(stderr, "anet: note: dynamics.method = \"auto\" picked %s at dt = %g: %s\n",
+                sim->stepper->type->name, sim->dt, sim->auto_reason);
     double t0 = anet_cli_now();
     int rc = anet_run_scene(scene, sim, &desc, &err);
     double wall = anet_cli_now() - t0;

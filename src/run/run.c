@@ -302,13 +302,17 @@ static int write_resolved(const anet_scene *scene, const anet_sim *sim, const an
             "activity.pattern_seed = %llu\n"
             "# built: %d nodes, %d bonds, %d active links (phi = %.6g), %d active nodes; "
             "force kernel %s\n"
-            "# reproduce: anet run resolved.scene -o DIR\n\n",
+            "# reproduce: anet run resolved.scene -o DIR\n",
             ANET_VERSION, scene->source, desc->command_line ? desc->command_line : "",
             (unsigned long long)scene->network.seed, (unsigned long long)scene->network.jitter_seed,
             (unsigned long long)scene->activity.seed,
             (unsigned long long)scene->activity.pattern_seed, sim->lat->n_nodes, sim->lat->n_bonds,
             sim->n_links, sim->lat->n_bonds > 0 ? (double)sim->n_links / sim->lat->n_bonds : 0.0,
             sim->n_active_nodes, anet_forces_kernel(sim->stepper->forces));
+    if (sim->auto_reason[0] != '\0')
+        fprintf(a.f, "# dynamics.method = \"auto\" picked %s at dt = %g: %s\n",
+                sim->stepper->type->name, sim->dt, sim->auto_reason);
+    fputc('\n', a.f);
     if (anet_scene_write(scene, a.f) != ANET_OK) {
         anet_atomic_abort(&a);
         return anet_error_set(err, ANET_EIO, "%s: cannot write", path);

@@ -84,6 +84,25 @@ static int build_segments(anet_sim *sim, anet_error *err)
  * 55 at f = 2). */
 #define AUTO_FOLD 10.7
 
+/* The steady-state rule of auto: a protocol whose every stage averages over
+ * a window after a long run (at least AUTO_STEADY_TIME) with telegraph
+ * switching is a steady-state sweep; there rkc at AUTO_STEADY_DT gave the
+ * study's steady-state Rg within its 95 % interval over seeds at every
+ * force, 2.5 times faster (docs/methods.md, "Speed-up for the study's
+ * sweeps", scripts/speedup_sweep.sh); dt = 0.5 did not. */
+#define AUTO_STEADY_TIME 1000.0
+#define AUTO_STEADY_DT   0.2
+
+static int steady_protocol(const anet_scene *sc)
+{
+    if (sc->activity.switching != ANET_SWITCH_TELEGRAPH || sc->n_stages < 1)
+        return 0;
+    for (int i = 0; i < sc->n_stages; i++)
+        if (sc->stages[i].time < AUTO_STEADY_TIME || !(sc->stages[i].average_from > 0.0))
+            return 0;
+    return 1;
+}
+
 static double fmax_d(double a, double b)
 {
     return a > b ? a : b;
@@ -200,6 +219,17 @@ anet_sim *anet_sim_alloc(const anet_scene *scene, anet_error *err)
         goto nomem;
     sim->scene = scene;
     sim->dt = scene->dynamics.dt;
+    if (is_auto && steady_protocol(scene) && sim->dt < AUTO_STEADY_DT) {
+        stype = anet_stepper_lookup("rkc");
+        sim->dt = AUTO_STEADY_DT;
+        snprintf(sim->auto_reason, sizeof sim->auto_reason,
+                 "a steady-state protocol (every stage runs %g time units or more and averages "
+                 "from a later time) with telegraph switching: rkc at dt = %g (instead of the "
+                 "scene's %g) gave the study's steady-state Rg within its 95 %% interval over "
+                 "seeds at f = 0.5 to 6, 2.5 times faster than heun at dt = 0.01 "
+                 "(docs/methods.md, scripts/speedup_sweep.sh)",
+                 AUTO_STEADY_TIME, AUTO_STEADY_DT, scene->dynamics.dt);
+    }
     sim->lat = anet_lattice_alloc(nw->rows, nw->cols, err);
     if (sim->lat == NULL)
         goto fail;
@@ -255,7 +285,7 @@ anet_sim *anet_sim_alloc(const anet_scene *scene, anet_error *err)
         goto nomem;
     if (build_segments(sim, err) != ANET_OK)
         goto fail;
-    if (is_auto && (stype = auto_pick(sim, err)) == NULL)
+    if (is_auto && sim->auto_reason[0] == '\0' && (stype = auto_pick(sim, err)) == NULL)
         goto fail;
     sim->stepper = anet_stepper_alloc(stype, lat, ac->cutoff);
     if (sim->stepper != NULL)

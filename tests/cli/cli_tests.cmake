@@ -26,10 +26,10 @@ anet_cli_test(relax_needs_mean_field 2
   "dynamics.method: \"relax\" descends to the minimum of a fixed energy: it needs activity.switching = \"mean-field\" or \"frozen\""
   info tiny.scene "--set=dynamics.method=\"relax\"")
 anet_cli_test(auto_says_why 0
-  "method: heun method_auto: picked heun because switching \"telegraph\" switches the links on the dt grid.*within 0.95 of its limit"
+  "method: heun method_auto: picked heun at dt = 0.01 because switching \"telegraph\" switches the links on the dt grid.*within 0.95 of its limit"
   info tiny.scene "--set=dynamics.method=\"auto\"")
 anet_cli_test(auto_bare_law_rkc 0
-  "note: dynamics.method = \"auto\" picked rkc: .*beyond 0.95 of heun's limit"
+  "note: dynamics.method = \"auto\" picked rkc at dt = 0.01: .*beyond 0.95 of heun's limit"
   run tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_auto "--set=dynamics.method=\"auto\""
   --set activity.cutoff=1e-9 "--set=protocol.[0].average_from=1.0" "--set=protocol.[0].time=2.0")
 anet_cli_test(rkc_large_dt 0 ""
