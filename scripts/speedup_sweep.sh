@@ -1,5 +1,5 @@
 #!/bin/sh
-# speedup_sweep.sh [-o DIR] [-s SEEDS] [-j JOBS] [-x KEY=VALUE]... [ANET]
+# speedup_sweep.sh [-o DIR] [-s SEEDS] [-j JOBS] [-x KEY=VALUE]... [-a] [ANET]
 #
 # The long, opt-in validation behind docs/methods.md "Speed-up for the
 # study's sweeps": the steady-state sweep of the 50 x 50 active core
@@ -15,15 +15,19 @@
 # for 3 seeds on this project's 2-core machine (JOBS runs at once, default
 # 1). -x adds a --set to every run, after the set-up's own (the test
 # tests/cli/speedup_check.sh runs it on a 12 x 12 sheet for a few time
-# units). Needs the built anet (default ./build/anet) and gnuplot.
+# units). -a only analyses the runs already in DIR (NAME.sSEED/summary.csv
+# and NAME.sSEED.cpu, the CPU seconds). Needs the built anet (default
+# ./build/anet) and gnuplot.
 set -eu
 
 out=speedup
 seeds=3
 jobs=1
 extra=
+analyse_only=0
 while [ $# -gt 0 ]; do
     case $1 in
+    -a) analyse_only=1; shift ;;
     -o) out=$2; shift 2 ;;
     -x) extra="$extra $2"; shift 2 ;;
     -s) seeds=$2; shift 2 ;;
@@ -69,7 +73,7 @@ run_one() {
 }
 
 n_running=0
-echo "$cases" | while IFS='|' read -r name title sets; do
+[ $analyse_only = 1 ] || echo "$cases" | while IFS='|' read -r name title sets; do
     k=1
     n=$seeds
     case $name in meanfield | relax) n=1 ;; esac # deterministic: one run
@@ -144,7 +148,7 @@ mv "$out/speedup.csv.tmp" "$out/speedup.csv"
         i=$((i + 1))
         printf '%s"%s" using ($3*(1+0.02*%d)):(strcol(1) eq "%s" ? $5 : NaN):6 every ::1 with yerrorlines title "%s (%s)"' \
             "$sep" "$out/speedup.csv" "$i" "$name" "$title" \
-            "$(awk -F, -v n="$name" '$1 == n {printf "%.2gx", $10; exit}' "$out/speedup.csv")"
+            "$(awk -F, -v n="$name" '$1 == n {printf "%.3gx", $10; exit}' "$out/speedup.csv")"
         sep=', '
     done < "$out/cases.txt"
     echo
