@@ -51,6 +51,7 @@ add_library(anet_core STATIC
   src/core/status.c
   src/core/error.c
   src/core/rng.c
+  src/core/stats.c
   src/scene/scene.c
   src/scene/overlay.c
   src/sim/lattice.c

@@ -33,6 +33,11 @@ typedef struct {
 int anet_cli_parse_scene_opts(int argc, char **argv, int run, anet_cli_scene_opts *o,
                               anet_error *err);
 
+/* The value of option name at argv[*i]: "--name=V", or "--name V" (then *i
+ * moves past V); NULL if argv[*i] is not that option. *missing is set when
+ * the name matches without a value. */
+const char *anet_cli_option_value(int argc, char **argv, int *i, const char *name, int *missing);
+
 /* If argv[*i] is a tolerance option (--threshold T, --max-diff-pixels N,
  * --max-diff-fraction F, --min-psnr DB, --no-aa; "--opt=V" too), applies it
  * to t, moves *i past its value and returns 1; returns 0 if it is not one,

@@ -7,9 +7,7 @@
 #include "cli/cli.h"
 #include "render/glctx.h"
 
-/* The value of option a: "--name=V" or "--name V"; NULL if argv[*i] is not
- * option name. *missing is set when the name matches without a value. */
-static const char *option_value(int argc, char **argv, int *i, const char *name, int *missing)
+const char *anet_cli_option_value(int argc, char **argv, int *i, const char *name, int *missing)
 {
     const char *a = argv[*i];
     size_t n = strlen(name);
@@ -48,7 +46,7 @@ int anet_cli_tolerance_option(int argc, char **argv, int *i, anet_tolerance *t, 
     }
     for (int k = 0; k < 4; k++) {
         int missing;
-        const char *v = option_value(argc, argv, i, names[k], &missing);
+        const char *v = anet_cli_option_value(argc, argv, i, names[k], &missing);
         if (missing) {
             anet_error_set(err, ANET_EUSAGE, "%s needs a value", names[k]);
             return -1;
@@ -127,7 +125,7 @@ int anet_cli_parse_scene_opts(int argc, char **argv, int run, anet_cli_scene_opt
             o->outdir = a + 6;
         } else if (run && (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0)) {
             o->quiet = 1;
-        } else if (run && (val = option_value(argc, argv, &i, "--gl", &missing)) != NULL) {
+        } else if (run && (val = anet_cli_option_value(argc, argv, &i, "--gl", &missing)) != NULL) {
             if (anet_gl_backend_lookup(val) == NULL) {
                 char names[128] = "";
                 const anet_gl_backend *b;
@@ -141,7 +139,8 @@ int anet_cli_parse_scene_opts(int argc, char **argv, int run, anet_cli_scene_opt
             o->gl = val;
         } else if (missing) {
             return anet_error_set(err, ANET_EUSAGE, "%s needs a value", a);
-        } else if (run && (val = option_value(argc, argv, &i, "--compare-to", &missing)) != NULL) {
+        } else if (run && (val = anet_cli_option_value(argc, argv, &i, "--compare-to", &missing)) !=
+                              NULL) {
             if (val[0] == '\0')
                 return anet_error_set(err, ANET_EUSAGE, "--compare-to needs a directory");
             o->compare_to = val;

@@ -377,7 +377,7 @@ static int observe_due(anet_sim *sim, anet_observer *obs, int n_obs, const anet_
     return rc;
 }
 
-static int check_finite(const anet_sim *sim, anet_error *err)
+int anet_sim_check_finite(const anet_sim *sim, anet_error *err)
 {
     const anet_lattice *lat = sim->lat;
     double bound = 10.0 * (lat->rows + lat->cols) + 100.0;
@@ -565,7 +565,7 @@ int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn 
                 next = min64(next, obs[i].next_step(obs[i].ctx, seg, sim->step + 1));
             anet_sim_advance(sim, next);
             if (sim->step >= next_check || sim->step == seg->step_end) {
-                rc = check_finite(sim, err);
+                rc = anet_sim_check_finite(sim, err);
                 next_check = sim->step + check;
                 probe = rc == ANET_OK;
                 if (rc != ANET_OK)

@@ -129,6 +129,12 @@ void anet_sim_set_force(anet_sim *sim, double f);
 int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn progress,
                  void *progress_ctx, anet_error *err);
 
+/* ANET_OK if every node is finite and within 10 (rows + cols) + 100 b of
+ * its undeformed place; otherwise ANET_ENUMERIC with the time, step, node
+ * and method in err (the check anet_sim_run makes every
+ * dynamics.check_every). */
+int anet_sim_check_finite(const anet_sim *sim, anet_error *err);
+
 /* Steps from the current step up to step `to` (no observers, no checks),
  * switching between steps. */
 void anet_sim_advance(anet_sim *sim, int64_t to);
