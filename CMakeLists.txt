@@ -94,6 +94,7 @@ add_executable(anet
   src/cli/cmd_bench.c
   src/cli/cmd_compare.c
   src/cli/cmd_accuracy.c
+  src/cli/accuracy_steady.c
   src/cli/common.c
   src/cli/progress.c
 )

@@ -54,6 +54,38 @@ anet_cli_test(accuracy_stiff_reference 3
   "the reference \\(adaptive, tolerance 1e-11\\) did not reach T = 1 within 20000 force evaluations"
   accuracy tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_accuracy_stiff --time 1 --budget 20000
   --set activity.cutoff=1e-9)
+# anet accuracy --steady: the steady-state error of every method, and the
+# mean-field and quasi-static answers against the stochastic one
+add_test(NAME cli_accuracy_steady
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/steady_check.sh $<TARGET_FILE:anet>
+          ${CMAKE_CURRENT_BINARY_DIR}/cli_accuracy_steady)
+anet_cli_test(help_accuracy 0 "usage: anet accuracy .*--steady.*--seeds N.*--average-from T0.*--forces"
+  help accuracy)
+anet_cli_test(accuracy_steady_one_seed 2
+  "--seeds '1': a whole number of seeds, 2 to 31 .*a confidence interval needs N >= 2"
+  accuracy tiny.scene --steady --seeds 1)
+anet_cli_test(accuracy_steady_seeds_not_whole 2 "--seeds '2.5': a whole number of seeds"
+  accuracy tiny.scene --steady --seeds 2.5)
+anet_cli_test(accuracy_steady_too_many_seeds 2 "--seeds '32': a whole number of seeds, 2 to 31"
+  accuracy tiny.scene --steady --seeds=32)
+anet_cli_test(accuracy_steady_bad_forces 2
+  "--forces '0.5,,2': a comma-separated list of at most 32 forces"
+  accuracy tiny.scene --steady --forces 0.5,,2)
+anet_cli_test(accuracy_steady_forces_not_numbers 2 "--forces '1,two': a comma-separated list"
+  accuracy tiny.scene --steady --forces 1,two)
+anet_cli_test(accuracy_steady_forces_missing 2 "--forces needs a value"
+  accuracy tiny.scene --steady --forces)
+anet_cli_test(accuracy_steady_empty_window 2
+  "--average-from 20: the averaging window \\[T0, T\\] is empty: T0 must be below the end T = 20 \\(--time"
+  accuracy tiny.scene --steady --time 20 --average-from 20)
+anet_cli_test(accuracy_steady_window_after_end 2 "--average-from 30: the averaging window"
+  accuracy tiny.scene --steady --time 20 --average-from 30)
+anet_cli_test(accuracy_steady_negative_window 2 "--average-from '-1': must be a time >= 0"
+  accuracy tiny.scene --steady --average-from -1)
+anet_cli_test(accuracy_seeds_need_steady 2 "--seeds needs --steady"
+  accuracy tiny.scene --seeds 3)
+anet_cli_test(accuracy_steady_not_frozen 2 "--frozen and --steady exclude each other"
+  accuracy tiny.scene --steady --frozen)
 anet_cli_test(gl_needs_value 2 "--gl needs a value" run tiny.scene --gl)
 anet_cli_test(compare_to_needs_value 2 "--compare-to needs a value" run tiny.scene --compare-to)
 add_test(NAME cli_reproducible
