@@ -95,6 +95,7 @@ add_executable(anet
   src/cli/cmd_compare.c
   src/cli/cmd_accuracy.c
   src/cli/accuracy_steady.c
+  src/cli/cmd_limits.c
   src/cli/common.c
   src/cli/progress.c
 )

@@ -245,6 +245,9 @@ static const char general_help[] =
     "                      work-precision of every method on the scene's sheet: CSV, charts\n"
     "  accuracy [SCENE] --steady [--seeds N] [--forces F1,F2,...]\n"
     "                      the same for the steady-state Rg, with confidence intervals\n"
+    "  limits [SCENE] [-o DIR] [--forces F,..] [--times T,..] [--steps N]\n"
+    "                      measured against predicted stability limits of the explicit\n"
+    "                      methods, against force and folding: CSV, charts\n"
     "  help [COMMAND]      help on a command; `anet help scene` prints the scene keys\n"
     "\n"
     "  --version, --help\n"
@@ -353,6 +356,34 @@ static const char accuracy_help[] =
     "agreement.csv, agreement_runs.csv, the chart agreement.png/.svg (Rg against f)\n"
     "and agreement.gp.\n";
 
+static const char limits_help[] =
+    "usage: anet limits [SCENE] [-o DIR] [--set KEY=VALUE]... [--forces F1,F2,...]\n"
+    "                   [--times T1,T2,...] [--steps N]\n"
+    "\n"
+    "Where euler, heun, heun-full and rk4 fail, measured against where they should. For\n"
+    "each force f (default 0,0.5,1,2,4,6) the scene's sheet runs with its own method and\n"
+    "dt and telegraph switching at f to each state time T (default 0,20,200); that state,\n"
+    "its ON links frozen, is a case. Per case and method: lambda_max of the frozen-state\n"
+    "Hessian (Lanczos to 1e-10), the predicted limit c / lambda_max (c = 2, rk4 2.785),\n"
+    "and the measured limit, a 30-step bisection in log dt of \"fails within N steps\"\n"
+    "(default 300): positions not finite, the frozen-state energy E rising in a step, or\n"
+    "the run at dt ending, after the same time, more than 1e-3 b (RMS) from the run at\n"
+    "dt/2 with that distance over 2^(p+2) times the next halving's (p the method's order,\n"
+    "a convergent method's shrinks 2^p times): a spurious oscillation that the finer runs\n"
+    "do not have. Also: the verdict at 0.95 and 1.05 times the prediction (the criterion\n"
+    "that fired first), and the largest lambda_max along the probe's own trajectory.\n"
+    "Prints a table and writes to DIR (default ./limits) limits.csv, the charts\n"
+    "limits.png/.svg (measured against predicted, log-log, the band 0.95 .. 1.05) and\n"
+    "limits_force.png/.svg (the limits against f, a panel per method, a curve per T),\n"
+    "drawn by gnuplot, and limits.gp, the script that drew them. docs/methods.md.\n"
+    "\n"
+    "  --forces F1,F2,...  forces (K b), any order, no repeats, at most 32\n"
+    "  --times T1,T2,...   state times >= 0 (gamma/K), at most 32\n"
+    "  --steps N           steps each probe runs, 1 .. 1000000\n"
+    "\n"
+    "exit: 0 done, 2 bad command line or scene, 3 the scene's own run blew up before a\n"
+    "state time, 4 an output could not be written.\n";
+
 static const char bench_help[] =
     "usage: anet bench [--steps N] [--rows R] [--cols C] [--method NAME]\n"
     "       anet bench --movie\n"
@@ -379,6 +410,8 @@ int anet_cli_help(const char *command, FILE *out)
         fputs(compare_help, out);
     else if (strcmp(command, "accuracy") == 0)
         fputs(accuracy_help, out);
+    else if (strcmp(command, "limits") == 0)
+        fputs(limits_help, out);
     else if (strcmp(command, "scene") == 0)
         anet_scene_reference(out);
     else if (strcmp(command, "help") == 0)

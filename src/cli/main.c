@@ -25,7 +25,8 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "help") == 0) {
         if (anet_cli_help(argc > 2 ? argv[2] : NULL, stdout) != 0) {
             fprintf(stderr,
-                    "anet: no help on '%s' (commands: run, info, bench, compare, accuracy, help; "
+                    "anet: no help on '%s' (commands: run, info, bench, compare, accuracy, limits, "
+                    "help; "
                     "topics: scene)\n",
                     argv[2]);
             return 2;
@@ -45,8 +46,11 @@ int main(int argc, char **argv)
         return anet_cmd_compare(argc, argv);
     if (strcmp(cmd, "accuracy") == 0)
         return anet_cmd_accuracy(argc, argv);
+    if (strcmp(cmd, "limits") == 0)
+        return anet_cmd_limits(argc, argv);
     fprintf(stderr,
-            "anet: unknown command '%s' (commands: run, info, bench, compare, accuracy, help)\n",
+            "anet: unknown command '%s' (commands: run, info, bench, compare, accuracy, limits, "
+            "help)\n",
             cmd);
     return 2;
 }

@@ -24,6 +24,13 @@ double anet_frozen_energy(const anet_lattice *lat, const double *x, const double
 int anet_stability_run(const anet_sim *sim, const char *method, double dt, int steps,
                        anet_stability_probe *probe, anet_error *err)
 {
+    return anet_stability_trace(sim, NULL, NULL, method, dt, steps, 0, probe, NULL, NULL, err);
+}
+
+int anet_stability_trace(const anet_sim *sim, const double *x0, const double *y0,
+                         const char *method, double dt, int steps, int stop_at_rise,
+                         anet_stability_probe *probe, double *x_end, double *y_end, anet_error *err)
+{
     memset(probe, 0, sizeof *probe);
     const anet_stepper_type *t = anet_stepper_lookup(method);
     if (t == NULL)
@@ -38,8 +45,8 @@ int anet_stability_run(const anet_sim *sim, const char *method, double dt, int s
         free(y);
         return anet_error_set(err, ANET_ENOMEM, "stability: out of memory");
     }
-    memcpy(x, sim->x, n * sizeof *x);
-    memcpy(y, sim->y, n * sizeof *y);
+    memcpy(x, x0 != NULL ? x0 : sim->x, n * sizeof *x);
+    memcpy(y, y0 != NULL ? y0 : sim->y, n * sizeof *y);
     const double *fa = sim->n_links > 0 ? sim->fa : NULL;
     double e = anet_frozen_energy(lat, x, y, fa, sim->scene->activity.cutoff);
     probe->e0 = e;
@@ -64,8 +71,14 @@ int anet_stability_run(const anet_sim *sim, const char *method, double dt, int s
             probe->first_step = k;
         }
         e = e1;
+        if (stop_at_rise && probe->rose)
+            break;
     }
     probe->e_end = e;
+    if (x_end != NULL)
+        memcpy(x_end, x, n * sizeof *x);
+    if (y_end != NULL)
+        memcpy(y_end, y, n * sizeof *y);
     anet_stepper_free(st);
     free(x);
     free(y);

@@ -35,4 +35,14 @@ typedef struct {
 int anet_stability_run(const anet_sim *sim, const char *method, double dt, int steps,
                        anet_stability_probe *probe, anet_error *err);
 
+/* As anet_stability_run from positions (x0, y0) (n_nodes each; NULL: sim's)
+ * instead of sim's, stopping after the first rise when stop_at_rise is
+ * nonzero, and writing the positions after the last step taken into
+ * (x_end, y_end) (n_nodes each, caller-owned; NULL: not wanted). Same
+ * returns. */
+int anet_stability_trace(const anet_sim *sim, const double *x0, const double *y0,
+                         const char *method, double dt, int steps, int stop_at_rise,
+                         anet_stability_probe *probe, double *x_end, double *y_end,
+                         anet_error *err);
+
 #endif

@@ -86,6 +86,34 @@ anet_cli_test(accuracy_seeds_need_steady 2 "--seeds needs --steady"
   accuracy tiny.scene --seeds 3)
 anet_cli_test(accuracy_steady_not_frozen 2 "--frozen and --steady exclude each other"
   accuracy tiny.scene --steady --frozen)
+# anet limits: measured against predicted stability limits (limits_check.sh),
+# and its usage errors, each naming the option
+add_test(NAME cli_limits
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/limits_check.sh $<TARGET_FILE:anet>
+          ${CMAKE_CURRENT_BINARY_DIR}/cli_limits)
+anet_cli_test(help_limits 0 "usage: anet limits .*--forces F1,F2" help limits)
+anet_cli_test(limits_bad_forces 2 "--forces '1,x': not a comma-separated list of numbers"
+  limits tiny.scene --forces 1,x)
+anet_cli_test(limits_empty_force 2 "--forces '1,,2': not a comma-separated list of numbers"
+  limits tiny.scene --forces 1,,2)
+anet_cli_test(limits_forces_needs_value 2 "--forces needs a comma-separated list of numbers"
+  limits tiny.scene --forces)
+anet_cli_test(limits_repeated_force 2 "--forces '1,2,1': 1 appears twice"
+  limits tiny.scene --forces=1,2,1)
+anet_cli_test(limits_negative_time 2 "--times '0,-5': -5 is below 0"
+  limits tiny.scene --times 0,-5)
+anet_cli_test(limits_zero_steps 2 "--steps '0': must be a whole number of steps from 1 to 1000000"
+  limits tiny.scene --steps 0)
+anet_cli_test(limits_negative_steps 2 "--steps '-3': must be a whole number of steps"
+  limits tiny.scene --steps -3)
+anet_cli_test(limits_fractional_steps 2 "--steps '2.5': must be a whole number of steps"
+  limits tiny.scene --steps=2.5)
+# the scene's own run at dt = 1 blows up on the way to T = 500: exit 3
+anet_cli_test(limits_scene_unstable 3
+  "the scene's own run \\(heun at dt = 1, f = 0\\) blew up before T = 500"
+  limits tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_limits_unstable --forces 0 --times 0,500
+  --steps 20 --set dynamics.dt=1.0)
+anet_cli_test(limits_unknown_option 2 "unknown option '--frob'" limits tiny.scene --frob)
 anet_cli_test(gl_needs_value 2 "--gl needs a value" run tiny.scene --gl)
 anet_cli_test(compare_to_needs_value 2 "--compare-to needs a value" run tiny.scene --compare-to)
 add_test(NAME cli_reproducible
