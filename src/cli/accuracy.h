@@ -54,6 +54,10 @@ int anet_acc_run_one(const anet_cli_scene_opts *o, const anet_acc_run *r, double
 /* CPU seconds of the process. */
 double anet_acc_cpu_now(void);
 
+/* RMS distance of the nodes (x, y) from (rx, ry), n nodes; infinite when a
+ * coordinate is not finite. */
+double anet_acc_rms(const double *x, const double *y, const double *rx, const double *ry, int n);
+
 /* The force of the runs: activity.force if the user set it with --set,
  * otherwise the protocol's first value (of sim, built from o). */
 double anet_acc_force(const anet_cli_scene_opts *o, const anet_sim *sim);

@@ -208,7 +208,7 @@ double anet_acc_force(const anet_cli_scene_opts *o, const anet_sim *sim)
     return sim->n_segments > 0 ? sim->segments[0].force : sim->scene->activity.force;
 }
 
-static double rms(const double *x, const double *y, const double *rx, const double *ry, int n)
+double anet_acc_rms(const double *x, const double *y, const double *rx, const double *ry, int n)
 {
     double s = 0.0;
     for (int i = 0; i < n; i++) {
@@ -536,7 +536,7 @@ int anet_cmd_accuracy(int argc, char **argv)
                 break;
             cu->evals[k] = res.evals;
             cu->seconds[k] = res.seconds;
-            cu->err[k] = rms(x, y, rx, ry, n);
+            cu->err[k] = anet_acc_rms(x, y, rx, ry, n);
             char tol[32] = "-";
             if (cu->adaptive)
                 snprintf(tol, sizeof tol, "%.0e", cu->h[k]);

@@ -75,14 +75,12 @@ typedef struct {
     double *x0, *y0, *xa, *ya, *xb, *yb;
 } probe;
 
-static double rms_between(const double *x, const double *y, const double *u, const double *v, int n)
+/* Swaps two position buffers. */
+static void swap_buffers(double **a, double **b)
 {
-    double s = 0.0;
-    for (int i = 0; i < n; i++) {
-        double dx = x[i] - u[i], dy = y[i] - v[i];
-        s += isfinite(dx) && isfinite(dy) ? dx * dx + dy * dy : INFINITY;
-    }
-    return sqrt(s / n);
+    double *t = *a;
+    *a = *b;
+    *b = t;
 }
 
 /* Does method fail at dt from the probe's start? Fills o. The half-step
@@ -121,7 +119,7 @@ static int criterion(probe *p, const char *method, double dt, outcome *o, anet_e
             return rc;
         if (!a.finite || a.rose)
             break;
-        double d = rms_between(cx, cy, nx, ny, p->n);
+        double d = anet_acc_rms(cx, cy, nx, ny, p->n);
         if (k == 1)
             o->half = d;
         else if (k == 2)
@@ -133,12 +131,8 @@ static int criterion(probe *p, const char *method, double dt, outcome *o, anet_e
             break;
         }
         d_prev = d;
-        double *t = cx;
-        cx = nx;
-        nx = t;
-        t = cy;
-        cy = ny;
-        ny = t;
+        swap_buffers(&cx, &nx);
+        swap_buffers(&cy, &ny);
     }
     if (!pass) {
         o->verdict = V_HALF;
@@ -186,12 +180,8 @@ static int lambda_along(probe *p, const char *method, double dt, double lam0, do
         if (anet_hessian_lambda_max(sim->lat, nx, ny, fa, ls, 3000, 1e-8, &lam) != ANET_OK)
             return anet_error_set(err, ANET_ENOMEM, "out of memory for Lanczos");
         *lam_max = fmax(*lam_max, lam);
-        double *t = cx;
-        cx = nx;
-        nx = t;
-        t = cy;
-        cy = ny;
-        ny = t;
+        swap_buffers(&cx, &nx);
+        swap_buffers(&cy, &ny);
     }
     return ANET_OK;
 }
