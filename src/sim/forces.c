@@ -15,6 +15,7 @@ struct anet_forces {
     const anet_lattice *lat;
     int simd;       /* 1: the AVX-512 kernel */
     double ls, ils; /* soft length (bond.h) and its inverse (0 for ls = 0) */
+    double ls2;     /* the row kernel's test: max(ls^2, ANET_BOND_TINY2) */
     int max_len;
     double *tx, *ty, *ux, *uy; /* per-run scratch rows */
     double *node[2];           /* portable eval: F when the caller does not keep it */
@@ -96,6 +97,7 @@ anet_forces *anet_forces_alloc(const anet_lattice *lat, double cutoff)
     fw->lat = lat;
     fw->ls = cutoff;
     fw->ils = cutoff > 0.0 ? 1.0 / cutoff : 0.0;
+    fw->ls2 = cutoff * cutoff > ANET_BOND_TINY2 ? cutoff * cutoff : ANET_BOND_TINY2;
 #ifdef ANET_HAVE_AVX512
     const char *env = getenv("ANET_KERNEL");
     fw->simd = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
@@ -235,12 +237,18 @@ __attribute__((target("bmi2"))) static inline __mmask8 lanes_bzhi(int left)
                                                                                                    \
     /* Slot forces for unit stiffness; lanes outside m (not a kept bond) give                      \
      * zero, so m is the kept-bond mask and no stiffness is loaded. 1/L by                         \
-     * vrsqrt14pd and a cubic correction; the active law is bond.h's. */                           \
+     * vrsqrt14pd and a cubic correction; the active law is bond.h's. With                         \
+     * soft_path 0 (the hot path) q = 1/L, and the lanes below                                     \
+     * ls2 = max(ls^2, ANET_BOND_TINY2), whose result is then wrong, go to                         \
+     * *soft; the caller recomputes those slots with soft_path 1: q =                              \
+     * x (3 - 2 x) / ls below ls (x = L / ls), 1/L = 0 where the bond has no                       \
+     * direction. Most chunks of most sheets have no bond that short. */                           \
     __attribute__((target("avx512f,avx512vl,fma"),                                                 \
                    always_inline)) static inline slots##SUF unit##SUF(__mmask8 m, V xa, V ya,      \
                                                                       V xb, V yb,                  \
-                                                                      const double *fa, V ls,      \
-                                                                      V ils)                       \
+                                                                      const double *fa, V ls2,     \
+                                                                      V ils, __mmask8 *soft,       \
+                                                                      const int soft_path)         \
     {                                                                                              \
         const V one = P##_set1_pd(1.0), half = P##_set1_pd(0.5);                                   \
         const V c2 = P##_set1_pd(3.0 / 8.0), c3 = P##_set1_pd(5.0 / 16.0);                         \
@@ -249,17 +257,21 @@ __attribute__((target("bmi2"))) static inline __mmask8 lanes_bzhi(int left)
         V g0 = P##_rsqrt14_pd(r2);                                                                 \
         V e = P##_fnmadd_pd(r2, P##_mul_pd(g0, g0), one);                                          \
         V p = P##_fmadd_pd(e, P##_fmadd_pd(e, P##_fmadd_pd(e, c3, c2), half), one);                \
-        __mmask8 far = P##_mask_cmp_pd_mask(m, r2, P##_set1_pd(ANET_BOND_TINY2), _CMP_GT_OQ);      \
-        V g = P##_maskz_mul_pd(far, g0, p);                                                        \
-        V cs = P##_maskz_sub_pd(m, one, g); /* K (1 - 1/L), K = 1 */                               \
         slots##SUF s;                                                                              \
         if (fa != NULL) {                                                                          \
             V w = P##_maskz_loadu_pd(m, fa);                                                       \
-            V x = P##_mul_pd(P##_mul_pd(r2, g), ils); /* L / ls */                                 \
-            V qs = P##_mul_pd(P##_mul_pd(x, P##_fnmadd_pd(P##_set1_pd(2.0), x, P##_set1_pd(3.0))), \
-                              ils);                                                                \
-            __mmask8 soft = P##_mask_cmp_pd_mask(m, P##_mul_pd(r2, g), ls, _CMP_LT_OQ);            \
-            V q = P##_mask_blend_pd(soft, g, qs);                                                  \
+            V g = P##_maskz_mul_pd(m, g0, p), q = g;                                               \
+            if (soft_path) {                                                                       \
+                g = P##_maskz_mov_pd(                                                              \
+                    P##_mask_cmp_pd_mask(m, r2, P##_set1_pd(ANET_BOND_TINY2), _CMP_GT_OQ), g);     \
+                V x = P##_mul_pd(P##_mul_pd(r2, g), ils);                                          \
+                V qs = P##_mul_pd(                                                                 \
+                    P##_mul_pd(x, P##_fnmadd_pd(P##_set1_pd(2.0), x, P##_set1_pd(3.0))), ils);     \
+                q = P##_mask_blend_pd(P##_mask_cmp_pd_mask(m, r2, ls2, _CMP_LT_OQ), g, qs);        \
+            } else {                                                                               \
+                *soft = P##_mask_cmp_pd_mask(m, r2, ls2, _CMP_LT_OQ);                              \
+            }                                                                                      \
+            V cs = P##_maskz_sub_pd(m, one, g); /* K (1 - 1/L), K = 1 */                           \
             V c = P##_fmadd_pd(w, q, cs);                                                          \
             V h = P##_fmadd_pd(w, q, P##_mul_pd(half, cs));                                        \
             s.tx = P##_mul_pd(c, dx);                                                              \
@@ -267,6 +279,9 @@ __attribute__((target("bmi2"))) static inline __mmask8 lanes_bzhi(int left)
             s.ux = P##_mul_pd(h, dx);                                                              \
             s.uy = P##_mul_pd(h, dy);                                                              \
         } else {                                                                                   \
+            __mmask8 far = P##_mask_cmp_pd_mask(m, r2, P##_set1_pd(ANET_BOND_TINY2), _CMP_GT_OQ);  \
+            V g = P##_maskz_mul_pd(far, g0, p);                                                    \
+            V cs = P##_maskz_sub_pd(m, one, g); /* K (1 - 1/L), K = 1 */                           \
             s.tx = P##_mul_pd(cs, dx);                                                             \
             s.ty = P##_mul_pd(cs, dy);                                                             \
             s.ux = s.uy = P##_setzero_pd(); /* unused: split needs fa */                           \
@@ -291,13 +306,34 @@ __attribute__((target("bmi2"))) static inline __mmask8 lanes_bzhi(int left)
         const anet_forces_out *out, int node, __mmask8 m, __mmask8 mh, const unsigned char *mk,    \
         const double *pin, double *pout, const double *xr, const double *yr, const double *xu,     \
         const double *yu, const double *fah, const double *fav, const double *fad, carry##SUF *k,  \
-        V ls, V ils, const int split, const int want_f, const int want_h, const int want_o,        \
+        V ls2, V ils, const int split, const int want_f, const int want_h, const int want_o,       \
         const int want_g, const int even, const int up)                                            \
     {                                                                                              \
         V xa = P##_maskz_loadu_pd(m, xr), ya = P##_maskz_loadu_pd(m, yr);                          \
         V xn = P##_maskz_loadu_pd(mh, xr + 1), yn = P##_maskz_loadu_pd(mh, yr + 1);                \
-        /* horizontal: (i) -> (i+1), i <= cols-2 */                                                \
-        slots##SUF sh = unit##SUF(mk[0], xa, ya, xn, yn, fah, ls, ils);                            \
+        /* the slots: horizontal (i) -> (i+1), i <= cols-2; vertical and                           \
+         * diagonal to row j+1; those with a bond below the soft length again */                   \
+        __mmask8 s0 = 0, s1 = 0, s2 = 0;                                                           \
+        slots##SUF sh = unit##SUF(mk[0], xa, ya, xn, yn, fah, ls2, ils, &s0, 0), sv = sh, sd = sh; \
+        V xv = xa, yv = ya, xd0 = xa, yd0 = ya, xd1 = xa, yd1 = ya;                                \
+        if (up) {                                                                                  \
+            xv = P##_maskz_loadu_pd(m, xu);                                                        \
+            yv = P##_maskz_loadu_pd(m, yu);                                                        \
+            xd0 = even ? xn : xa;                                                                  \
+            yd0 = even ? yn : ya;                                                                  \
+            xd1 = P##_maskz_loadu_pd(mh, even ? xu : xu + 1);                                      \
+            yd1 = P##_maskz_loadu_pd(mh, even ? yu : yu + 1);                                      \
+            sv = unit##SUF(mk[1], xa, ya, xv, yv, fav, ls2, ils, &s1, 0);                          \
+            sd = unit##SUF(mk[2], xd0, yd0, xd1, yd1, fad, ls2, ils, &s2, 0);                      \
+        }                                                                                          \
+        if (__builtin_expect((s0 | s1 | s2) != 0, 0)) {                                            \
+            if (s0)                                                                                \
+                sh = unit##SUF(mk[0], xa, ya, xn, yn, fah, ls2, ils, NULL, 1);                     \
+            if (s1)                                                                                \
+                sv = unit##SUF(mk[1], xa, ya, xv, yv, fav, ls2, ils, NULL, 1);                     \
+            if (s2)                                                                                \
+                sd = unit##SUF(mk[2], xd0, yd0, xd1, yd1, fad, ls2, ils, NULL, 1);                 \
+        }                                                                                          \
         V fx =                                                                                     \
             P##_sub_pd(P##_sub_pd(sh.tx, shift##SUF(sh.tx, k->hx)), P##_maskz_loadu_pd(m, pin));   \
         V fy = P##_sub_pd(P##_sub_pd(sh.ty, shift##SUF(sh.ty, k->hy)),                             \
@@ -314,15 +350,6 @@ __attribute__((target("bmi2"))) static inline __mmask8 lanes_bzhi(int left)
             k->huy = sh.uy;                                                                        \
         }                                                                                          \
         if (up) {                                                                                  \
-            slots##SUF sv = unit##SUF(mk[1], xa, ya, P##_maskz_loadu_pd(m, xu),                    \
-                                      P##_maskz_loadu_pd(m, yu), fav, ls, ils);                    \
-            slots##SUF sd;                                                                         \
-            if (even)                                                                              \
-                sd = unit##SUF(mk[2], xn, yn, P##_maskz_loadu_pd(mh, xu),                          \
-                               P##_maskz_loadu_pd(mh, yu), fad, ls, ils);                          \
-            else                                                                                   \
-                sd = unit##SUF(mk[2], xa, ya, P##_maskz_loadu_pd(mh, xu + 1),                      \
-                               P##_maskz_loadu_pd(mh, yu + 1), fad, ls, ils);                      \
             /* the diagonal's share of row j (shifted for even rows) and of                        \
              * row j+1 (shifted for odd rows) */                                                   \
             V djx = even ? shift##SUF(sd.tx, k->dx) : sd.tx;                                       \
@@ -404,14 +431,14 @@ row_pass(anet_forces *fw, const double *x, const double *y, const double *fa,
     for (; cols - i > 4; i += 8, mk += 3, pin += 32, pout += 32)
         chunk512(out, base + i, lanes_bzhi(cols - i), lanes_bzhi(cols - 1 - i), mk, pin, pout,
                  xr + i, yr + i, xu + i, yu + i, fah ? fah + i : NULL, fav ? fav + i : NULL,
-                 fad ? fad + i : NULL, &k, _mm512_set1_pd(fw->ls), _mm512_set1_pd(fw->ils), split,
+                 fad ? fad + i : NULL, &k, _mm512_set1_pd(fw->ls2), _mm512_set1_pd(fw->ils), split,
                  want_f, want_h, want_o, want_g, even, up);
     if (i < cols) {
         carry256 q = {upper(k.hx), upper(k.hy), upper(k.hux), upper(k.huy),
                       upper(k.dx), upper(k.dy), upper(k.dux), upper(k.duy)};
         chunk256(out, base + i, lanes_bzhi(cols - i), lanes_bzhi(cols - 1 - i), mk, pin, pout,
                  xr + i, yr + i, xu + i, yu + i, fah ? fah + i : NULL, fav ? fav + i : NULL,
-                 fad ? fad + i : NULL, &q, _mm256_set1_pd(fw->ls), _mm256_set1_pd(fw->ils), split,
+                 fad ? fad + i : NULL, &q, _mm256_set1_pd(fw->ls2), _mm256_set1_pd(fw->ils), split,
                  want_f, want_h, want_o, want_g, even, up);
     }
 }
