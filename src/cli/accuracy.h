@@ -32,6 +32,7 @@ typedef struct {
     int status;     /* ANET_ACC_* */
     long evals;     /* force evaluations, a Hessian-vector product counted as one */
     double seconds; /* CPU time */
+    double wall;    /* wall-clock time */
     /* time average of Rg over the window (trapezoid rule on the run's own
      * steps) and over its first and second halves; relax: the Rg it settled
      * at, in all three; NAN unless done */

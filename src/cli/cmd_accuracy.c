@@ -43,6 +43,7 @@ typedef struct {
     double err[MAX_POINTS];     /* RMS error at T */
     long evals[MAX_POINTS];     /* force evaluations */
     double seconds[MAX_POINTS]; /* CPU time */
+    double wall[MAX_POINTS];    /* wall-clock time */
     double order;               /* fitted slope of log err against log dt; NAN if none */
 } curve;
 
@@ -168,14 +169,15 @@ int anet_acc_run_one(const anet_cli_scene_opts *o, const anet_acc_run *r, double
     int rc = build(o, r, &scene, &sim, err);
     if (rc != ANET_OK)
         return rc;
-    *res = (anet_acc_result){ANET_ACC_DONE, 0, 0.0, NAN, NAN, NAN};
-    double c0 = anet_acc_cpu_now();
+    *res = (anet_acc_result){ANET_ACC_DONE, 0, 0.0, 0.0, NAN, NAN, NAN};
+    double c0 = anet_acc_cpu_now(), w0 = anet_cli_now();
     sim->stepper->eval_budget = anet_acc_budget;
     if (strcmp(r->method, "relax") == 0)
         rc = relax(sim, res, err);
     else
         integrate(sim, r, res);
     res->seconds = anet_acc_cpu_now() - c0;
+    res->wall = anet_cli_now() - w0;
     res->evals = sim->stepper->force_evals;
     if (res->status != ANET_ACC_DONE)
         res->rg = res->rg_first = res->rg_second = NAN;
@@ -514,11 +516,11 @@ int anet_cmd_accuracy(int argc, char **argv)
     snprintf(path, sizeof path, "%s/accuracy.csv", o.outdir);
     if ((rc = anet_mkdirs(o.outdir, &err)) != ANET_OK)
         return anet_cli_fail(&err);
-    anet_csv *csv = anet_csv_open(path, "method,dt,tolerance,error,force_evals,cpu_s", &err);
+    anet_csv *csv = anet_csv_open(path, "method,dt,tolerance,error,force_evals,cpu_s,wall_s", &err);
     if (csv == NULL)
         return anet_cli_fail(&err);
-    printf("%-15s %11s %11s %12s %12s %9s\n", "method", "dt", "tolerance", "error", "force_evals",
-           "cpu_s");
+    printf("%-15s %11s %11s %12s %12s %9s %9s\n", "method", "dt", "tolerance", "error",
+           "force_evals", "cpu_s", "wall_s");
     for (int c = 0; c < n_curves && rc == ANET_OK; c++) {
         curve *cu = &cv[c];
         for (int k = 0; k < cu->n && rc == ANET_OK; k++) {
@@ -536,20 +538,22 @@ int anet_cmd_accuracy(int argc, char **argv)
                 break;
             cu->evals[k] = res.evals;
             cu->seconds[k] = res.seconds;
+            cu->wall[k] = res.wall;
             cu->err[k] = anet_acc_rms(x, y, rx, ry, n);
             char tol[32] = "-";
             if (cu->adaptive)
                 snprintf(tol, sizeof tol, "%.0e", cu->h[k]);
-            printf("%-15s %11.4g %11s %12.4g %12ld %9.3g%s\n", cu->method,
+            printf("%-15s %11.4g %11s %12.4g %12ld %9.3g %9.3g%s\n", cu->method,
                    cu->adaptive ? dt : cu->h[k], tol, cu->err[k], cu->evals[k], cu->seconds[k],
+                   cu->wall[k],
                    isfinite(cu->err[k]) ? "" : "  (gave up: over the budget, or unstable)");
             fflush(stdout);
             if (cu->adaptive)
-                rc = anet_csv_row(csv, &err, "%s,%.10g,%.10g,%.10g,%ld,%.6g", cu->method, dt,
-                                  cu->h[k], cu->err[k], cu->evals[k], cu->seconds[k]);
+                rc = anet_csv_row(csv, &err, "%s,%.10g,%.10g,%.10g,%ld,%.6g,%.6g", cu->method, dt,
+                                  cu->h[k], cu->err[k], cu->evals[k], cu->seconds[k], cu->wall[k]);
             else
-                rc = anet_csv_row(csv, &err, "%s,%.10g,,%.10g,%ld,%.6g", cu->method, cu->h[k],
-                                  cu->err[k], cu->evals[k], cu->seconds[k]);
+                rc = anet_csv_row(csv, &err, "%s,%.10g,,%.10g,%ld,%.6g,%.6g", cu->method, cu->h[k],
+                                  cu->err[k], cu->evals[k], cu->seconds[k], cu->wall[k]);
         }
         cu->order = cu->adaptive ? NAN : fit_order(cu);
     }

@@ -31,4 +31,7 @@ done
 rows=$(($(wc -l < "$work/accuracy.csv") - 1))
 [ "$rows" = 42 ] || fail "accuracy.csv has $rows rows, expected 42 (7 methods x 6)"
 grep -q '^rk4,' "$work/accuracy.csv" || fail "no rk4 rows"
+[ "$(head -n 1 "$work/accuracy.csv")" = "method,dt,tolerance,error,force_evals,cpu_s,wall_s" ] \
+    || fail "unexpected header: $(head -n 1 "$work/accuracy.csv")"
+awk -F, 'NR > 1 && !($7 > 0) { exit 1 }' "$work/accuracy.csv" || fail "a row without its wall time"
 echo "accuracy_check.sh: ok"
