@@ -227,7 +227,8 @@ anet_sim *anet_sim_alloc(const anet_scene *scene, anet_error *err)
                  "from a later time) with telegraph switching: rkc at dt = %g (instead of the "
                  "scene's %g) gave the study's steady-state Rg within its 95 %% interval over "
                  "seeds at f = 0.5 to 6, 2.5 times faster than heun at dt = 0.01 "
-                 "(docs/methods.md, scripts/speedup_sweep.sh)",
+                 "(docs/methods.md, scripts/speedup_sweep.sh); output times fall on its steps, the "
+                 "nearest where they are not multiples of dt",
                  AUTO_STEADY_TIME, AUTO_STEADY_DT, scene->dynamics.dt);
     }
     sim->lat = anet_lattice_alloc(nw->rows, nw->cols, err);
