@@ -425,6 +425,35 @@ static void auto_meets_its_tolerance(void **state)
         assert_true(err <= cases[c].tol);
         free_sim(ref);
     }
+    /* the study's 50 x 50 core at f = 2 with events switching (the 50 x 50
+     * chart's sheet): auto's estimate 0.12 f dt = 2.4e-3 at dt = 0.01 */
+    const double tols50[] = {3e-3, 1e-3};
+    const char *want50[] = {"heun", "adaptive"};
+    for (int c = 0; c < 2; c++) {
+        char tl[64];
+        const char *big[] = {"network.rows=50",
+                             "network.cols=50",
+                             "activity.pattern=\"core\"",
+                             "activity.phi=0.202",
+                             "activity.switching=\"events\"",
+                             "protocol=( { force = 2.0; time = 20.0; } )",
+                             "dynamics.method=\"adaptive\"",
+                             "dynamics.tolerance=1e-11",
+                             NULL,
+                             NULL};
+        anet_sim *ref = make_sim(big, 8);
+        snprintf(tl, sizeof tl, "dynamics.tolerance=%g", tols50[c]);
+        big[6] = "dynamics.method=\"auto\"";
+        big[7] = tl;
+        anet_sim *a = make_sim(big, 8);
+        assert_string_equal(a->stepper->type->name, want50[c]);
+        anet_sim_advance(ref, anet_sim_time_to_step(a, 1.0));
+        double err = rms_from(a, 1.0, ref->x, ref->y);
+        print_message("auto, 50 x 50 events f = 2, tolerance %g: %s, error at t = 1 %.3g\n",
+                      tols50[c], want50[c], err);
+        assert_true(err <= tols50[c]);
+        free_sim(ref);
+    }
     /* telegraph: the study's heun within its limit; rkc when the bare law's
      * folding bonds put heun's limit below dt */
     anet_sim *t = auto_sheet("telegraph", "auto", 1e-6);

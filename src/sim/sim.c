@@ -71,11 +71,13 @@ static int build_segments(anet_sim *sim, anet_error *err)
 }
 
 /* Where fixed-step methods meet a tolerance with events switching: every
- * one of them applies a switch up to dt late, an RMS error of about
- * AUTO_SWITCH_ERROR * dt at the charts' T = 1 (docs/methods.md,
- * work-precision with events: 3.5e-4 for rk4 and 5.2e-4 for euler at
- * dt = 0.0078, 12 x 12 sheet). */
-#define AUTO_SWITCH_ERROR 0.05
+ * one of them applies a switch up to dt late, an RMS error at the charts'
+ * T = 1 of about AUTO_SWITCH_ERROR f dt, f the largest force (docs/methods.md,
+ * work-precision with events: 12 x 12 core at f = 0.8, rk4 3.5e-4 and euler
+ * 5.2e-4 at dt = 0.0078, 0.056 to 0.083 f dt; 50 x 50 core at f = 2, heun
+ * 8.2e-4 at dt = 0.0036 and 3.0e-3 at 0.014, 0.11 f dt: the bound takes the
+ * larger, rounded up). */
+#define AUTO_SWITCH_ERROR 0.12
 
 /* lambda_max of a sheet folded by ON links of force f with soft length ls,
  * once its bonds reach ls (f > K b - ls): about 6 K + AUTO_FOLD f / ls, the
@@ -141,13 +143,13 @@ static const anet_stepper_type *auto_pick(anet_sim *sim, anet_error *err)
                      dt);
         break;
     case ANET_SWITCH_EVENTS:
-        if (tol >= AUTO_SWITCH_ERROR * dt) {
+        if (tol >= AUTO_SWITCH_ERROR * fmax * dt) {
             t = anet_stepper_lookup(heun_ok ? "heun" : "rkc");
             k = snprintf(why, n,
                          "switching \"events\": fixed-step methods apply a switch up to dt "
-                         "late, an error of about %g dt = %.3g b, within the tolerance %g: the "
-                         "cheapest stable step at dt = %g: ",
-                         AUTO_SWITCH_ERROR, AUTO_SWITCH_ERROR * dt, tol, dt);
+                         "late, an error of about %g f dt = %.3g b (f = %g), within the "
+                         "tolerance %g: the cheapest stable step at dt = %g: ",
+                         AUTO_SWITCH_ERROR, AUTO_SWITCH_ERROR * fmax * dt, fmax, tol, dt);
         } else {
             t = anet_stepper_lookup("adaptive");
             k = snprintf(why, n,
@@ -155,7 +157,7 @@ static const anet_stepper_type *auto_pick(anet_sim *sim, anet_error *err)
                          "switches at step boundaries costs at dt = %g: adaptive, stepping onto "
                          "every switching time, is five to six orders more accurate at equal "
                          "cost (docs/methods.md)",
-                         tol, AUTO_SWITCH_ERROR * dt, dt);
+                         tol, AUTO_SWITCH_ERROR * fmax * dt, dt);
             return t;
         }
         break;
