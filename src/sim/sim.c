@@ -105,29 +105,25 @@ static int steady_protocol(const anet_scene *sc)
     return 1;
 }
 
-static double fmax_d(double a, double b)
-{
-    return a > b ? a : b;
-}
-
 /* dynamics.method = "auto" (docs/methods.md, "Make it the default"): the
  * cheapest method the measured charts say meets dynamics.tolerance for this
  * kind of scene, with the reason in sim->auto_reason. dt stays the scene's
- * (it is the telegraph law's grid and the outputs' clock). */
+ * here (it is the telegraph law's grid and the outputs' clock); only the
+ * steady-state rule (anet_sim_alloc) changes it. */
 static const anet_stepper_type *auto_pick(anet_sim *sim, anet_error *err)
 {
     const anet_scene *sc = sim->scene;
     const double dt = sim->dt, tol = sc->dynamics.tolerance;
-    double lam = 0.0, fmax = 0.0;
-    if (anet_sim_lambda_worst(sim, 1e-3, &lam, &fmax, err) != ANET_OK)
+    double lam = 0.0, f_max = 0.0;
+    if (anet_sim_lambda_worst(sim, 1e-3, &lam, &f_max, err) != ANET_OK)
         return NULL;
     const anet_stepper_type *heun = anet_stepper_lookup("heun");
     const double ls = sc->activity.cutoff;
-    const int folds = fmax - 1.0 > -ls; /* ON bonds reach the soft length */
+    const int folds = f_max > 1.0 - ls; /* ON bonds reach the soft length */
     double lam_fold = 0.0;
     if (folds)
-        lam_fold = ls > 0.0 ? 6.0 + AUTO_FOLD * fmax / ls : INFINITY;
-    const double limit = lam > 0.0 ? heun->stability / fmax_d(lam, lam_fold) : INFINITY;
+        lam_fold = ls > 0.0 ? 6.0 + AUTO_FOLD * f_max / ls : INFINITY;
+    const double limit = lam > 0.0 ? heun->stability / fmax(lam, lam_fold) : INFINITY;
     const int heun_ok = dt <= 0.95 * limit;
     const anet_stepper_type *t = NULL;
     char *why = sim->auto_reason;
@@ -143,13 +139,13 @@ static const anet_stepper_type *auto_pick(anet_sim *sim, anet_error *err)
                      dt);
         break;
     case ANET_SWITCH_EVENTS:
-        if (tol >= AUTO_SWITCH_ERROR * fmax * dt) {
+        if (tol >= AUTO_SWITCH_ERROR * f_max * dt) {
             t = anet_stepper_lookup(heun_ok ? "heun" : "rkc");
             k = snprintf(why, n,
                          "switching \"events\": fixed-step methods apply a switch up to dt "
                          "late, an error of about %g f dt = %.3g b (f = %g), within the "
                          "tolerance %g: the cheapest stable step at dt = %g: ",
-                         AUTO_SWITCH_ERROR, AUTO_SWITCH_ERROR * fmax * dt, fmax, tol, dt);
+                         AUTO_SWITCH_ERROR, AUTO_SWITCH_ERROR * f_max * dt, f_max, tol, dt);
         } else {
             t = anet_stepper_lookup("adaptive");
             k = snprintf(why, n,
@@ -157,7 +153,7 @@ static const anet_stepper_type *auto_pick(anet_sim *sim, anet_error *err)
                          "switches at step boundaries costs at dt = %g: adaptive, stepping onto "
                          "every switching time, is five to six orders more accurate at equal "
                          "cost (docs/methods.md)",
-                         tol, AUTO_SWITCH_ERROR * fmax * dt, dt);
+                         tol, AUTO_SWITCH_ERROR * f_max * dt, dt);
             return t;
         }
         break;
@@ -177,10 +173,10 @@ static const anet_stepper_type *auto_pick(anet_sim *sim, anet_error *err)
             snprintf(basis, sizeof basis,
                      "lambda_max %.4g at the start and about %.4g once bonds fold to the soft "
                      "length %g, every active link ON at f = %g",
-                     lam, lam_fold, ls, fmax);
+                     lam, lam_fold, ls, f_max);
         else
             snprintf(basis, sizeof basis,
-                     "lambda_max %.4g at the start, every active link ON at f = %g", lam, fmax);
+                     "lambda_max %.4g at the start, every active link ON at f = %g", lam, f_max);
         if (heun_ok)
             snprintf(why + k, n - (size_t)k,
                      "heun, the study's scheme (two spring evaluations a step), within 0.95 of "
