@@ -161,8 +161,9 @@ static const anet_stepper_type *auto_pick(anet_sim *sim, anet_error *err)
         t = anet_stepper_lookup("adaptive");
         k = snprintf(why, n,
                      "no switching in time (\"%s\"): adaptive meets the tolerance %g by error "
-                     "control and needed the fewest force evaluations for every accuracy on "
-                     "the frozen-state chart (docs/methods.md)",
+                     "control, as cheap at equal accuracy as rk4, the cheapest fixed-step "
+                     "method, on the frozen-state charts, with no step to choose "
+                     "(docs/methods.md)",
                      sc->activity.switching == ANET_SWITCH_MEAN_FIELD ? "mean-field" : "frozen",
                      tol);
         return t;
