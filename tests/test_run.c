@@ -275,8 +275,9 @@ static void test_segment_timing(void **state)
         "outputs={ summary = { every = 0.01; }; }"};
     run_ok(sets, NSETS(sets), "timing");
     csv_table t = read_csv(file_in(dir_of("timing"), "summary.csv"));
-    assert_header(&t,
-                  "stage,force,t_start,t_end,rg_mean,rg_sem,rg_a_mean,rg_p_mean,energy_mean,d_pl");
+    assert_header(
+        &t,
+        "stage,force,t_start,t_end,rg_mean,rg_sem,rg_a_mean,rg_p_mean,energy_mean,d_pl,partial");
     /* by hand: each value runs its stage's time, one after the other */
     const int stage[] = {0, 1, 1, 2, 2, 2};
     const double force[] = {0.5, 1.0, 1.5, 0.0, 0.2, 0.4};
@@ -718,52 +719,113 @@ static void test_numerical_failure(void **state)
         "activity.force=2.0", "activity.switching=\"frozen\"", "activity.p_on=1.0",                \
         "protocol=( { time = 20.0; } )"
 
-/* A run that becomes unstable stops: an 8 x 8 active core at f = 2, all ON,
- * with the bare law (soft length 1e-9) passes the check at the start (its
- * limit there is 0.157) but its collapsing bonds take the limit below
- * dt = 0.01 within 10 time units; the run stops with the time, the step
- * and the limit at that state, keeping whole rows. With the default soft
- * length the same scene runs to its end. */
-static void test_becomes_unstable(void **state)
+/* Chatter is not blow-up: an 8 x 8 active core at f = 2, all ON, with the
+ * bare law (soft length 1e-9) passes the check at the start (its limit
+ * there is 0.157) but its collapsing bonds take the limit below dt = 0.01
+ * within 10 time units and chatter about zero length. The study's recipe
+ * runs through: the energy rises at checks while the spring network stays
+ * within its limit, so the run goes on, counting the chattering links; the
+ * count in observables.csv is the ON links shorter than f dt (heun's
+ * 2 f / L dt > 2 for the bare law), counted here independently from the
+ * positions in state.csv. */
+static void test_chatter_is_not_blowup(void **state)
 {
     (void)state;
-    const char *sets[] = {COLLAPSING_CORE, "outputs={ observables = { every = 0.5; }; }",
+    const char *sets[] = {COLLAPSING_CORE,
+                          "outputs={ observables = { every = 0.5; chatter = true; }; "
+                          "state = { at = ( \"end\" ); }; }",
                           "activity.cutoff=1e-9"};
     anet_sim *sim = make_sim(sets, NSETS(sets));
-    const char *dir = dir_of("unstable");
+    const char *dir = dir_of("chatter");
     anet_error err;
     int rc = run_into(sim, dir, &err);
-    free_sim(sim);
-    assert_int_equal(rc, ANET_ENUMERIC);
-    const char *p = strstr(err.text, "numerical instability at t =");
-    if (p == NULL)
-        fail_msg("unexpected message: %s", err.text);
-    double t_fail = strtod(p + strlen("numerical instability at t ="), NULL);
-    assert_true(t_fail > 0.0 && t_fail < 20.0);
-    assert_non_null(strstr(err.text, "(step "));
-    assert_true(strstr(err.text, "beyond the stability limit of 'heun' at this state") != NULL ||
-                strstr(err.text, "near the stability limit of 'heun' at this state") != NULL);
-    /* the limit it names is near or below the step: the stiffness of the
-     * collapsing bonds changes within a step, so the state's own limit may
-     * sit a little above dt (the portable kernel's rounding stops this run
-     * at t = 3, where it is 0.0107) */
-    p = strstr(err.text, "2 / lambda_max = ");
-    assert_non_null(p);
-    double limit = strtod(p + strlen("2 / lambda_max = "), NULL);
-    assert_true(limit < 2.0 * 0.01);
+    if (rc != ANET_OK)
+        fail_msg("the bare law's chatter stopped the run: %s", err.text);
+    assert_int_equal(sim->step, sim->total_steps);
+    print_message("bare law: chatter from t = %g, up to %d links, energy rose at %d checks "
+                  "(springs' limit %g)\n",
+                  sim->chatter_t, sim->chatter_max, sim->chatter_rises, sim->chatter_springs_dt);
+    assert_true(sim->chatter_t > 0.0 && sim->chatter_t < 20.0);
+    assert_true(sim->chatter_max >= 1);
+    assert_true(sim->chatter_rises >= 1);
+    assert_true(sim->chatter_springs_dt > 0.01);
+    /* the last row's count against the ON links shorter than f dt */
     csv_table t = read_csv(file_in(dir, "observables.csv"));
-    assert_true(t.n_rows >= 2);
+    assert_int_equal(t.n_rows, 41);
+    int max_col = 0;
     for (int r = 0; r < t.n_rows; r++)
-        assert_close(num(&t, r, "t"), 0.5 * r, 1e-12);
-    assert_true(num(&t, t.n_rows - 1, "t") <= t_fail);
-    print_message("bare law: unstable at t = %g (limit %g), %d whole rows kept\n", t_fail, limit,
-                  t.n_rows);
+        max_col = (int)fmax(max_col, num(&t, r, "n_chatter"));
+    assert_int_equal(max_col <= sim->chatter_max, 1);
+    int n_last = (int)num(&t, t.n_rows - 1, "n_chatter");
     free_csv(&t);
+    csv_table nodes = read_csv(file_in(dir, "state.csv"));
+    csv_table links = read_csv(file_in(dir, "state_links.csv"));
+    int expect = 0;
+    for (int r = 0; r < links.n_rows; r++) {
+        if (num(&links, r, "on") != 1.0)
+            continue;
+        int a = (int)num(&links, r, "a"), b = (int)num(&links, r, "b");
+        double dx = num(&nodes, b, "x") - num(&nodes, a, "x");
+        double dy = num(&nodes, b, "y") - num(&nodes, a, "y");
+        expect += sqrt(dx * dx + dy * dy) < 2.0 * 0.01;
+    }
+    free_csv(&nodes);
+    free_csv(&links);
+    print_message("at the end: %d chattering links, %d ON links shorter than f dt\n", n_last,
+                  expect);
+    assert_int_equal(n_last, expect);
+    free_sim(sim);
     assert_int_equal(count_tmp_files(dir), 0);
 
-    sim = make_sim(sets, NSETS(sets) - 1); /* the default soft length */
-    assert_int_equal(run_into(sim, dir_of("stable"), &err), ANET_OK);
+    /* with a soft length whose stiffness heun follows (1.5 f / ls dt < 1)
+     * nothing chatters */
+    const char *soft[] = {COLLAPSING_CORE, "outputs={ observables = { every = 0.5; }; }",
+                          "activity.cutoff=0.4"};
+    sim = make_sim(soft, NSETS(soft));
+    assert_int_equal(run_into(sim, dir_of("soft"), &err), ANET_OK);
+    assert_true(sim->chatter_t < 0.0 && sim->chatter_max == 0 && sim->chatter_rises == 0);
     free_sim(sim);
+}
+
+/* A genuine blow-up still stops: extensile links at f = -6 on the 12 x 12
+ * core at heun's dt = 0.3 (within the start's limit, 0.339 for the springs,
+ * as f_max = 0) stretch the sheet until it runs away; the run stops with
+ * ANET_ENUMERIC, the time and the step, and summary.csv keeps the force
+ * value it stopped in, marked partial and ending at the stop. */
+static void test_blowup_stops(void **state)
+{
+    (void)state;
+    const char *sets[] = {"network.rows=12",
+                          "network.cols=12",
+                          "network.jitter=0.01",
+                          "activity.pattern=\"core\"",
+                          "activity.phi=0.2",
+                          "activity.force=-6.0",
+                          "dynamics.dt=0.3",
+                          "protocol=( { time = 300.0; average_from = 5.0; } )",
+                          "outputs={ summary = { every = 0.3; }; }"};
+    anet_sim *sim = make_sim(sets, NSETS(sets));
+    const char *dir = dir_of("blowup");
+    anet_error err;
+    int rc = run_into(sim, dir, &err);
+    int64_t stop = sim->step;
+    double dt = sim->dt;
+    free_sim(sim);
+    assert_int_equal(rc, ANET_ENUMERIC);
+    const char *p = strstr(err.text, " at t = ");
+    if (p == NULL || strstr(err.text, "(step ") == NULL)
+        fail_msg("the message names no time and step: %s", err.text);
+    double t_fail = strtod(p + strlen(" at t = "), NULL);
+    assert_true(t_fail > 5.0 && t_fail < 300.0);
+    csv_table t = read_csv(file_in(dir, "summary.csv"));
+    assert_int_equal(t.n_rows, 1);
+    assert_int_equal((int)num(&t, 0, "partial"), 1);
+    assert_close(num(&t, 0, "t_end"), stop * dt, 1e-9);
+    assert_true(isfinite(num(&t, 0, "rg_mean")));
+    print_message("blow-up: stopped at t = %g, partial row ends at %g, rg_mean %g\n", t_fail,
+                  num(&t, 0, "t_end"), num(&t, 0, "rg_mean"));
+    free_csv(&t);
+    assert_int_equal(count_tmp_files(dir), 0);
 }
 
 /* ---- 10. the stability limit as it moves ---- */
@@ -812,7 +874,7 @@ static void test_stability_columns(void **state)
 {
     (void)state;
     assert_true(stability_columns("activity.cutoff=1e-9", "stability_bare") < 0.01);
-    assert_true(stability_columns(NULL, "stability") > 0.01);
+    assert_true(stability_columns("activity.cutoff=0.4", "stability") > 0.01);
 }
 
 int main(void)
@@ -827,7 +889,8 @@ int main(void)
         cmocka_unit_test(test_resolved_scene),
         cmocka_unit_test(test_outputs_atomic_and_io_failure),
         cmocka_unit_test(test_numerical_failure),
-        cmocka_unit_test(test_becomes_unstable),
+        cmocka_unit_test(test_chatter_is_not_blowup),
+        cmocka_unit_test(test_blowup_stops),
         cmocka_unit_test(test_stability_columns),
     };
     return cmocka_run_group_tests(tests, setup_root, teardown_root);

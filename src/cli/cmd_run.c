@@ -120,6 +120,35 @@ static int compare_golden(const anet_scene *scene, const anet_cli_scene_opts *o,
     return rc;
 }
 
+/* The warning for bounded chatter seen during the run (sim.h, chatter_*). */
+static void chatter_warning(const anet_sim *sim)
+{
+    if (sim->chatter_t < 0.0 && sim->chatter_rises == 0)
+        return;
+    double f = 0.0;
+    for (int k = 0; k < sim->n_segments; k++)
+        f = fmax(f, fabs(sim->segments[k].force));
+    const anet_stepper_type *t = sim->stepper->type;
+    fprintf(stderr, "anet: warning: bounded chatter:");
+    if (sim->chatter_t >= 0.0)
+        fprintf(stderr,
+                " from t = %g (step %lld), up to %d ON active links at once were stiffer than "
+                "'%s' can follow at dt = %g (2 f max(s(L)/L, s'(L)) dt > %g; with the bare law "
+                "the ON bonds shorter than about f dt); each flips direction every step with an "
+                "amplitude of about f dt = %.3g b.",
+                sim->chatter_t, (long long)sim->chatter_step, sim->chatter_max, t->name, sim->dt,
+                t->stability, f * sim->dt);
+    if (sim->chatter_rises > 0)
+        fprintf(stderr,
+                " The frozen-state energy rose at %d checks while the spring network stayed "
+                "within its limit (c / lambda >= %.4g > dt), so the run went on.",
+                sim->chatter_rises, sim->chatter_springs_dt);
+    fprintf(stderr, " This is the study's own recipe at high force (docs/methods.md, \"Chatter "
+                    "is not blow-up\"); for a smooth trajectory use dynamics.method = \"rkc\" "
+                    "or \"backward-euler\" (outputs.observables.chatter counts the links per "
+                    "row)\n");
+}
+
 int anet_cmd_run(int argc, char **argv)
 {
     anet_error err;
@@ -146,6 +175,7 @@ int anet_cmd_run(int argc, char **argv)
     double t0 = anet_cli_now();
     int rc = anet_run_scene(scene, sim, &desc, &err);
     double wall = anet_cli_now() - t0;
+    chatter_warning(sim);
     if (rc == ANET_OK && !o.quiet)
         fprintf(stderr, "anet: %lld steps (t = %g) in %.2f s, %.3g us/step; outputs in %s\n",
                 (long long)sim->total_steps, sim->total_steps * sim->dt, wall,

@@ -56,6 +56,7 @@ typedef struct {
     double every;
     int64_t last;  /* last step observed */
     int stability; /* observables: the dt limit columns too */
+    int chatter;   /* observables: the n_chatter column too */
     double *work;  /* n_nodes doubles for the Gershgorin bound */
 } series_obs;
 
@@ -85,20 +86,26 @@ static int observables_observe(void *ctx, const anet_frame *fr, anet_error *err)
 {
     series_obs *o = ctx;
     o->last = fr->step;
-    if (!o->stability)
-        return anet_csv_row(o->csv, err, "%.10g,%.10g,%.12g,%.12g,%.12g,%.12g,%d", fr->t,
-                            fr->segment->force, fr->rg, fr->rg_a, fr->rg_p, fr->energy, fr->n_on);
-    /* the limit at these positions with the links ON now */
     const anet_sim *sim = o->sim;
-    const double *fa = sim->n_links > 0 ? sim->fa : NULL;
-    double cut = sim->scene->activity.cutoff, lam = 0.0;
-    if (anet_hessian_lambda_max(sim->lat, fr->x, fr->y, fa, cut, 200, 1e-6, &lam) != ANET_OK)
-        return anet_error_set(err, ANET_ENOMEM, "out of memory for the stability columns");
-    double bound = anet_hessian_gershgorin(sim->lat, fr->x, fr->y, fa, cut, o->work);
-    double c = sim->stepper->type->stability;
-    return anet_csv_row(o->csv, err, "%.10g,%.10g,%.12g,%.12g,%.12g,%.12g,%d,%.10g,%.10g,%.10g",
-                        fr->t, fr->segment->force, fr->rg, fr->rg_a, fr->rg_p, fr->energy, fr->n_on,
-                        lam, bound, c > 0.0 && lam > 0.0 ? c / lam : INFINITY);
+    char extra[128] = "";
+    if (o->stability) {
+        /* the limit at these positions with the links ON now */
+        const double *fa = sim->n_links > 0 ? sim->fa : NULL;
+        double cut = sim->scene->activity.cutoff, lam = 0.0;
+        if (anet_hessian_lambda_max(sim->lat, fr->x, fr->y, fa, cut, 200, 1e-6, &lam) != ANET_OK)
+            return anet_error_set(err, ANET_ENOMEM, "out of memory for the stability columns");
+        double bound = anet_hessian_gershgorin(sim->lat, fr->x, fr->y, fa, cut, o->work);
+        double c = sim->stepper->type->stability;
+        snprintf(extra, sizeof extra, ",%.10g,%.10g,%.10g", lam, bound,
+                 c > 0.0 && lam > 0.0 ? c / lam : INFINITY);
+    }
+    if (o->chatter) {
+        size_t k = strlen(extra);
+        snprintf(extra + k, sizeof extra - k, ",%d", anet_sim_chatter_count(sim));
+    }
+    return anet_csv_row(o->csv, err, "%.10g,%.10g,%.12g,%.12g,%.12g,%.12g,%d%s", fr->t,
+                        fr->segment->force, fr->rg, fr->rg_a, fr->rg_p, fr->energy, fr->n_on,
+                        extra);
 }
 
 /* ---- summary.csv: one row per force value ---- */
@@ -177,10 +184,13 @@ static int summary_end(void *ctx, const anet_frame *fr, anet_error *err)
     summary_obs *o = ctx;
     const anet_segment *seg = fr->segment;
     double dt = o->sim->dt;
-    return anet_csv_row(o->csv, err, "%d,%.10g,%.10g,%.10g,%.12g,%.6g,%.12g,%.12g,%.12g,%.12g",
-                        seg->stage, seg->force, seg->step_begin * dt, seg->step_end * dt,
-                        mean_of(o->rg, o->n), anet_block_sem(o->rg, o->n), mean_of(o->rg_a, o->n),
-                        mean_of(o->rg_p, o->n), mean_of(o->energy, o->n), fr->d_pl);
+    /* a force value the run stopped in ends at the stop, its averages over
+     * the samples taken (nan when none were) */
+    return anet_csv_row(o->csv, err, "%d,%.10g,%.10g,%.10g,%.12g,%.6g,%.12g,%.12g,%.12g,%.12g,%d",
+                        seg->stage, seg->force, seg->step_begin * dt,
+                        (fr->partial ? fr->step : seg->step_end) * dt, mean_of(o->rg, o->n),
+                        anet_block_sem(o->rg, o->n), mean_of(o->rg_a, o->n), mean_of(o->rg_p, o->n),
+                        mean_of(o->energy, o->n), fr->d_pl, fr->partial);
 }
 
 /* ---- state.csv and <stem>_links.csv at the `at` times ---- */
@@ -324,7 +334,7 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
                    anet_error *err)
 {
     const anet_scene_outputs *out = &scene->outputs;
-    series_obs obs_o = {NULL, sim, out->observables.every, -1, 0, NULL};
+    series_obs obs_o = {NULL, sim, out->observables.every, -1, 0, 0, NULL};
     summary_obs sum_o = {0};
     state_obs st_o = {0};
     anet_observer obs[5];
@@ -349,15 +359,16 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
     if (rc == ANET_OK && out->observables.enabled) {
         out_path(path, sizeof path, desc->outdir, out->observables.file);
         obs_o.stability = scene->outputs.stability;
+        obs_o.chatter = scene->outputs.chatter;
         if (obs_o.stability &&
             (obs_o.work = malloc((size_t)sim->lat->n_nodes * sizeof *obs_o.work)) == NULL)
             rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
+        char header[160];
+        snprintf(header, sizeof header, "t,force,rg,rg_a,rg_p,energy,n_on%s%s",
+                 obs_o.stability ? ",lambda_max,lambda_bound,dt_max" : "",
+                 obs_o.chatter ? ",n_chatter" : "");
         if (rc == ANET_OK)
-            obs_o.csv = anet_csv_open(path,
-                                      obs_o.stability ? "t,force,rg,rg_a,rg_p,energy,n_on,"
-                                                        "lambda_max,lambda_bound,dt_max"
-                                                      : "t,force,rg,rg_a,rg_p,energy,n_on",
-                                      err);
+            obs_o.csv = anet_csv_open(path, header, err);
         if (obs_o.csv == NULL)
             rc = err->status;
         else
@@ -374,7 +385,8 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
         sum_o.every = out->summary.every;
         out_path(path, sizeof path, desc->outdir, out->summary.file);
         sum_o.csv = anet_csv_open(
-            path, "stage,force,t_start,t_end,rg_mean,rg_sem,rg_a_mean,rg_p_mean,energy_mean,d_pl",
+            path,
+            "stage,force,t_start,t_end,rg_mean,rg_sem,rg_a_mean,rg_p_mean,energy_mean,d_pl,partial",
             err);
         if (sum_o.csv == NULL)
             rc = err->status;

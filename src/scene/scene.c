@@ -437,9 +437,11 @@ static const key schema[] = {
      .def = 0,
      .meaning = "run even when dt exceeds the method's predicted stability limit c / lambda_max "
                 "(lambda_max at the start, every active link ON at the protocol's largest "
-                "force), and on when the run becomes unstable; false refuses such a scene, "
-                "naming the limit, and stops a run whose energy rises over checked steps "
-                "(exit 3, time, step and the limit then)"},
+                "force), and without the run-time energy check; false refuses such a scene, "
+                "naming the limit, and stops a run that blows up (its energy rises over checked "
+                "steps with dt beyond the spring network's own limit: exit 3, time, step and "
+                "that limit); bounded chatter of collapsed active bonds is a warning either "
+                "way"},
 
     {.path = "protocol",
      .kind = K_LIST,
@@ -529,6 +531,15 @@ static const key schema[] = {
                 "the row's positions and ON links, by Lanczos), lambda_bound (its Gershgorin "
                 "bound) and dt_max (the method's limit c / lambda_max, inf for methods without "
                 "one): the limit as it moves with the sheet (a few ms a row on 50 x 50)"},
+    {.path = "outputs.observables.chatter",
+     .kind = K_BOOL,
+     SC(outputs.chatter),
+     .def = 0,
+     .meaning = "add the column n_chatter: the ON active links whose active stiffness the "
+                "method cannot follow at dt (2 |f| max(s(L)/L, s'(L)) dt > c, c its stability "
+                "constant; with the bare law the ON bonds shorter than about |f| dt), which flip "
+                "direction every step with an amplitude of about |f| dt: bounded chatter, "
+                "0 for methods without a limit (docs/methods.md)"},
     {.path = "outputs.summary",
      .kind = K_OUTPUT,
      SC(outputs.summary.enabled),

@@ -149,6 +149,7 @@ typedef struct {
 typedef struct {
     anet_scene_series observables; /* outputs.observables {file, every} */
     int stability;                 /* outputs.observables.stability: the dt limit columns */
+    int chatter;                   /* outputs.observables.chatter: the n_chatter column */
     anet_scene_series summary;     /* outputs.summary {file, every}: every = sampling interval */
     anet_scene_state state;        /* outputs.state {file, at} */
     anet_scene_movie movie;        /* outputs.movie */

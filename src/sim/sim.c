@@ -7,6 +7,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "core/rng.h"
+#include "sim/bond.h"
 #include "sim/hessian.h"
 #include "sim/observables.h"
 #include "sim/stability.h"
@@ -29,6 +30,7 @@ void anet_sim_free(anet_sim *sim)
     free(sim->ev_time);
     free(sim->ev_link);
     free(sim->fa_probe);
+    free(sim->probe_work);
     for (int i = 0; i < 4; i++)
         free(sim->stress[i]);
     free(sim);
@@ -218,6 +220,8 @@ anet_sim *anet_sim_alloc(const anet_scene *scene, anet_error *err)
         goto nomem;
     sim->scene = scene;
     sim->dt = scene->dynamics.dt;
+    sim->chatter_t = -1.0;
+    sim->chatter_springs_dt = INFINITY;
     if (is_auto && steady_protocol(scene) && sim->dt < AUTO_STEADY_DT) {
         stype = anet_stepper_lookup("rkc");
         sim->dt = AUTO_STEADY_DT;
@@ -396,14 +400,60 @@ int anet_sim_check_finite(const anet_sim *sim, anet_error *err)
     return ANET_OK;
 }
 
+int anet_sim_chatter_count(const anet_sim *sim)
+{
+    const double c = sim->stepper->type->stability;
+    if (!(c > 0.0) || sim->n_links == 0)
+        return 0;
+    const anet_lattice *lat = sim->lat;
+    const double ls = sim->scene->activity.cutoff, k_max = c / (2.0 * sim->dt);
+    int n = 0;
+    for (int l = 0; l < sim->n_links; l++) {
+        int s = sim->link_slot[l];
+        double fa = sim->fa[s]; /* extensile links (fa < 0) add no positive stiffness */
+        if (!(fa > 0.0))
+            continue;
+        int a = lat->slot_a[s], b = lat->slot_b[s];
+        double dx = sim->x[b] - sim->x[a], dy = sim->y[b] - sim->y[a];
+        double r2 = dx * dx + dy * dy, len = sqrt(r2);
+        double k = fmax(anet_active_q(len, anet_bond_il(r2, len), ls), anet_active_ds(len, ls));
+        /* at L = 0 exactly the bare law's 1/L is taken as 0: such a bond
+         * is as stiff as a bond can be */
+        if (fa * k > k_max || (r2 <= ANET_BOND_TINY2 && ls == 0.0))
+            n++;
+    }
+    return n;
+}
+
 /* The instability check: a first step, PROBE_MORE more when E rose in it,
- * PROBE_RISES rises in all to fail, and the relative rise of E that counts
- * (rounding in the sum of E is far below it). A blow-up raises E in every
- * step; the bounded chatter of collapsed bonds beyond the limit raises it
- * by percents in every other step or so. */
+ * PROBE_RISES rises in all to look further, and the relative rise of E that
+ * counts (rounding in the sum of E is far below it). A blow-up raises E in
+ * every step; the bounded chatter of collapsed bonds beyond the limit
+ * raises it by percents in every other step or so. */
 #define PROBE_MORE  4
 #define PROBE_RISES 2
 #define PROBE_RISE  1e-12
+
+/* The springs' limit c / lambda at the current positions: c / (Gershgorin
+ * bound of the spring Hessian's positive part) when dt is within that (the
+ * common case, one pass over the bonds), else by Lanczos. */
+static int springs_limit(anet_sim *sim, double c, double *limit, anet_error *err)
+{
+    const anet_lattice *lat = sim->lat;
+    if (sim->probe_work == NULL &&
+        (sim->probe_work = malloc((size_t)lat->n_nodes * sizeof *sim->probe_work)) == NULL)
+        return anet_error_set(err, ANET_ENOMEM, "out of memory for the instability check");
+    const double ls = sim->scene->activity.cutoff;
+    double bound = anet_hessian_gershgorin(lat, sim->x, sim->y, NULL, ls, sim->probe_work);
+    *limit = bound > 0.0 ? c / bound : INFINITY;
+    if (sim->dt <= *limit)
+        return ANET_OK;
+    double lam = NAN;
+    if (anet_hessian_lambda_max(lat, sim->x, sim->y, NULL, ls, 2000, 1e-6, &lam) != ANET_OK)
+        return anet_error_set(err, ANET_ENOMEM, "out of memory for the instability check");
+    *limit = lam > 0.0 ? c / lam : INFINITY;
+    return ANET_OK;
+}
 
 /* The run-time instability check (sim.h). The steps are the run's own, so
  * the trajectory is unchanged; they go no further than step `last`
@@ -444,23 +494,40 @@ static int check_stable(anet_sim *sim, int64_t last, anet_error *err)
     }
     if (rises < PROBE_RISES)
         return ANET_OK;
-    double lam = NAN;
-    const double *fa = sim->n_links > 0 ? sim->fa : NULL;
-    if (anet_hessian_lambda_max(lat, sim->x, sim->y, fa, ls, 2000, 1e-6, &lam) != ANET_OK)
-        return anet_error_set(err, ANET_ENOMEM, "out of memory for the instability check");
-    double limit = t->stability / lam;
+    double limit = INFINITY;
+    int rc = springs_limit(sim, t->stability, &limit, err);
+    if (rc != ANET_OK)
+        return rc;
+    if (sim->dt <= limit) {
+        /* the springs are stable: the rise is the bounded chatter of active
+         * bonds the method cannot follow */
+        sim->chatter_rises++;
+        sim->chatter_springs_dt = fmin(sim->chatter_springs_dt, limit);
+        return ANET_OK;
+    }
     return anet_error_set(
         err, ANET_ENUMERIC,
-        "numerical instability at t = %.10g (step %lld): the frozen-state energy E rose in %d "
-        "of %d steps (by up to %.3g relative), which the exact dynamics never does; "
-        "dynamics.dt = %g is %s the stability limit of '%s' at this state, %g / lambda_max = "
-        "%.6g (lambda_max = %.6g)%s; use a smaller dt, dynamics.method = \"rkc\" or "
-        "\"backward-euler\", a larger activity.cutoff (%g now), or dynamics.allow_unstable = "
-        "true to run on",
-        step0 * sim->dt, (long long)step0, rises, 1 + PROBE_MORE, worst, sim->dt,
-        limit < sim->dt ? "beyond" : "near", t->name, t->stability, limit, lam,
-        limit < sim->dt ? "" : ", and the stiffness changes within a step (bonds near zero length)",
-        ls);
+        "numerical blow-up at t = %.10g (step %lld): the frozen-state energy E rose in %d of %d "
+        "steps (by up to %.3g relative), which the exact dynamics never does, and dynamics.dt = "
+        "%g is beyond the limit of '%s' for the spring network alone at this state, %g / "
+        "lambda = %.6g; use a smaller dt, dynamics.method = \"rkc\" or \"backward-euler\", or "
+        "dynamics.allow_unstable = true to run on",
+        step0 * sim->dt, (long long)step0, rises, 1 + PROBE_MORE, worst, sim->dt, t->name,
+        t->stability, limit);
+}
+
+/* Counts the chattering links at a check (sim.h, chatter_*). */
+static void note_chatter(anet_sim *sim)
+{
+    int n = anet_sim_chatter_count(sim);
+    if (n == 0)
+        return;
+    if (sim->chatter_t < 0.0) {
+        sim->chatter_t = sim->step * sim->dt;
+        sim->chatter_step = sim->step;
+    }
+    if (n > sim->chatter_max)
+        sim->chatter_max = n;
 }
 
 /* Orders the step's switches by time (insertion sort on the few of a step). */
@@ -541,6 +608,28 @@ static int64_t min64(int64_t a, int64_t b)
     return a < b ? a : b;
 }
 
+/* Calls the observers' segment_end with their end_needs computed now. */
+static int segment_end(anet_sim *sim, anet_observer *obs, int n_obs, const anet_segment *seg,
+                       int partial, anet_error *err)
+{
+    unsigned end_needs = 0;
+    int any_end = 0;
+    for (int i = 0; i < n_obs; i++)
+        if (obs[i].segment_end) {
+            end_needs |= obs[i].end_needs;
+            any_end = 1;
+        }
+    if (!any_end)
+        return ANET_OK;
+    anet_frame fr;
+    int rc = compute(sim, end_needs, &fr, seg, err);
+    fr.partial = partial;
+    for (int i = 0; i < n_obs && rc == ANET_OK; i++)
+        if (obs[i].segment_end)
+            rc = obs[i].segment_end(obs[i].ctx, &fr, err);
+    return rc;
+}
+
 int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn progress,
                  void *progress_ctx, anet_error *err)
 {
@@ -570,6 +659,7 @@ int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn 
                 probe = rc == ANET_OK;
                 if (rc != ANET_OK)
                     break;
+                note_chatter(sim);
             }
             rc = observe_due(sim, obs, n_obs, seg, err);
             if (rc == ANET_OK && probe) {
@@ -587,21 +677,17 @@ int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn 
                     return ANET_OK;
             }
         }
+        if (rc == ANET_ENUMERIC) {
+            /* the force value the run stopped in: what it averaged so far,
+             * marked partial (the stop's message stays in err) */
+            anet_error end_err;
+            anet_error_reset(&end_err);
+            segment_end(sim, obs, n_obs, seg, 1, &end_err);
+            break;
+        }
         if (rc != ANET_OK)
             break;
-        unsigned end_needs = 0;
-        for (int i = 0; i < n_obs; i++)
-            if (obs[i].segment_end)
-                end_needs |= obs[i].end_needs;
-        anet_frame fr;
-        int any_end = 0;
-        for (int i = 0; i < n_obs; i++)
-            any_end |= obs[i].segment_end != NULL;
-        if (any_end)
-            rc = compute(sim, end_needs, &fr, seg, err);
-        for (int i = 0; i < n_obs && rc == ANET_OK; i++)
-            if (obs[i].segment_end)
-                rc = obs[i].segment_end(obs[i].ctx, &fr, err);
+        rc = segment_end(sim, obs, n_obs, seg, 0, err);
     }
     if (rc == ANET_OK && progress)
         progress(progress_ctx, sim, sim->step, sim->total_steps);

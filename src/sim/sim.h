@@ -54,6 +54,7 @@ typedef struct {
     const double *x, *y;
     int n_on;
     unsigned computed; /* ANET_NEED_* flags of the fields below that are valid */
+    int partial;       /* segment_end of a force value the run stopped in, at the stop */
     double rg, rg_a, rg_p, energy, d_pl;
     const double *sxx, *syy, *sxy, *sigma_mean;
 } anet_frame;
@@ -99,8 +100,16 @@ struct anet_sim {
     int *changed;    /* scratch for switching */
     double *ev_time; /* events with a stepper that stops on switches: the step's switches */
     int *ev_link, ev_cap;
-    double *stress[4];     /* sxx, syy, sxy, sigma_mean, allocated on first need */
-    double *fa_probe;      /* the instability check's copy of fa, allocated on first need */
+    double *stress[4];  /* sxx, syy, sxy, sigma_mean, allocated on first need */
+    double *fa_probe;   /* the instability check's copy of fa, allocated on first need */
+    double *probe_work; /* its n_nodes scratch for the springs' bound, likewise */
+    /* Bounded chatter (anet_sim_run): ON links whose active stiffness is
+     * beyond the method's step (anet_sim_chatter_count), seen at checks. */
+    double chatter_t;          /* time of the first check that found one; < 0: none yet */
+    int64_t chatter_step;      /* its step */
+    int chatter_max;           /* most found at one check */
+    int chatter_rises;         /* checks whose energy rise was told to be chatter */
+    double chatter_springs_dt; /* the smallest springs' limit c / lambda at those checks */
     char auto_reason[640]; /* dynamics.method = "auto": why the stepper was picked ("" otherwise) */
 };
 
@@ -120,12 +129,20 @@ void anet_sim_set_force(anet_sim *sim, double f);
 /* Runs the whole protocol, calling the observers. Returns ANET_OK, an
  * observer's failure, or ANET_ENUMERIC (with time and step in err) when the
  * positions stop being finite or blow up, or, for a method with a stability
- * limit and unless dynamics.allow_unstable, when the run becomes unstable:
- * at every check (dynamics.check_every) one step is taken with the
- * frozen-state energy E measured before and after it (the step's own ON
- * links); E never rises along the exact flow, so a rise is confirmed on two
- * more steps, and three rises in a row stop the run with the limit at that
- * state (docs/methods.md, "Stability limits"). */
+ * limit and unless dynamics.allow_unstable, when the run blows up: at every
+ * check (dynamics.check_every) one step is taken with the frozen-state
+ * energy E measured before and after it (the step's own ON links); E never
+ * rises along the exact flow, so a rise is measured on four more steps, and
+ * two rises tell that the method is beyond its limit somewhere. Then the
+ * springs decide: if dt is within the limit of the spring network alone
+ * (c / lambda of the Hessian without active terms), the rise is bounded
+ * chatter of active bonds (their force has the bounded magnitude |f|, so a
+ * stable spring network keeps them bounded) and the run goes on, counting
+ * it in chatter_*; otherwise the run stops with the springs' limit at that
+ * state (docs/methods.md, "Chatter is not blow-up"). At every check the ON
+ * links beyond the method's step are counted into chatter_t, chatter_max.
+ * When the run stops with ANET_ENUMERIC, observers with segment_end get
+ * the unfinished force value with frame->partial set. */
 int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn progress,
                  void *progress_ctx, anet_error *err);
 
@@ -146,6 +163,14 @@ void anet_sim_advance(anet_sim *sim, int64_t to);
  * ANET_ENOMEM with err set. */
 int anet_sim_lambda_worst(const anet_sim *sim, double rel_tol, double *lambda, double *f_max,
                           anet_error *err);
+
+/* The ON active links whose active stiffness the method cannot follow at
+ * dt: 2 fa max(s(L)/L, s'(L)) dt > c (bond.h; c the stepper's stability
+ * constant, the factor 2 as the bond's two ends both move). Such a bond
+ * flips direction every step with an amplitude of about |f| dt: with the
+ * bare law every ON bond shorter than |f| dt (2 / c). 0 for methods
+ * without a stability limit. */
+int anet_sim_chatter_count(const anet_sim *sim);
 
 /* Current Rg (for progress lines). */
 double anet_sim_rg(const anet_sim *sim);

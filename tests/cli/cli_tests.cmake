@@ -22,6 +22,16 @@ anet_cli_test(unstable_refused 2
 anet_cli_test(unstable_run 3 "numerical failure at t = .*dt_max|numerical failure at t = .*stability"
   run tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_unstable --quiet --set dynamics.dt=1.0
   --set dynamics.allow_unstable=true)
+# the study's recipe on a collapsing core with the bare law: bounded chatter
+# is a warning, the run ends with exit 0; extensile links at dt = 0.3 blow
+# the sheet up: exit 3 with the time and step
+anet_cli_test(chatter_warns 0
+  "warning: bounded chatter: from t = [0-9.]+ \\(step [0-9]+\\), up to [0-9]+ ON active links.*amplitude of about f dt = 0.03 b.*the run went on"
+  run tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_chatter --quiet --set activity.cutoff=0
+  --set activity.force=3.0 "--set=protocol.[0].time=30.0")
+anet_cli_test(blowup_stops 3 "numerical (failure|blow-up) at t = [0-9.]+ \\(step [0-9]+\\)"
+  run tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_blowup --quiet --set activity.force=-6.0
+  --set dynamics.dt=0.3 "--set=protocol.[0].time=300.0")
 anet_cli_test(relax_needs_mean_field 2
   "dynamics.method: \"relax\" descends to the minimum of a fixed energy: it needs activity.switching = \"mean-field\" or \"frozen\""
   info tiny.scene "--set=dynamics.method=\"relax\"")
