@@ -319,15 +319,16 @@ static double rms_after(const char *method, double dt, double f, const char *law
 
 /* Orders of convergence at t = 1 against a fine RK4 run. With the study's
  * bare law (activity.cutoff = 0: the force is smooth away from L = 0) every
- * method shows its order. With the default soft length 0.4 the bonds of
- * this sheet (lengths near 1 - f = 0.4 for f = 0.6) cross it: the law is
- * C1 there (its second derivative jumps), which leaves methods of order <= 2
- * alone and costs rk4 about one order (docs/methods.md). */
+ * method shows its order. With a soft length of 0.4 the bonds of this
+ * sheet (lengths near 1 - f = 0.4 for f = 0.6) cross it: the law is C1
+ * there (its second derivative jumps), which leaves methods of order <= 2
+ * alone and costs rk4 about one order (docs/methods.md). The default soft
+ * length (0.01) is far below these bonds. */
 static void convergence_orders(void **state)
 {
     (void)state;
     const double t = 1.0;
-    const char *bare = "activity.cutoff=0.0";
+    const char *bare = "activity.cutoff=0.0", *soft = "activity.cutoff=0.4";
     struct {
         const char *method;
         double f, dt, expect;
@@ -344,11 +345,11 @@ static void convergence_orders(void **state)
         {"rkc", 0.6, 0.04, 2.0, bare},
         {"rkc", 0.0, 0.04, 2.0, bare},
         {"backward-euler", 0.6, 0.01, 1.0, bare},
-        {"euler", 0.6, 0.01, 1.0, NULL},
-        {"heun", 0.6, 0.01, 1.0, NULL},
-        {"heun-full", 0.6, 0.01, 2.0, NULL},
-        {"rkc", 0.6, 0.04, 2.0, NULL},
-        {"rk4", 0.6, 0.04, 3.0, NULL},
+        {"euler", 0.6, 0.01, 1.0, soft},
+        {"heun", 0.6, 0.01, 1.0, soft},
+        {"heun-full", 0.6, 0.01, 2.0, soft},
+        {"rkc", 0.6, 0.04, 2.0, soft},
+        {"rk4", 0.6, 0.04, 3.0, soft},
     };
     for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
         double f = cases[c].f;
@@ -364,7 +365,7 @@ static void convergence_orders(void **state)
         double e3 = rms_after(cases[c].method, h / 4, f, law, t, ref->x, ref->y);
         double p = log2(e2 / e3);
         print_message("%-9s f=%.1f %-5s err %.3e %.3e %.3e  order %.3f (%.3f)\n", cases[c].method,
-                      f, law ? "bare" : "soft", e1, e2, e3, p, log2(e1 / e2));
+                      f, law == bare ? "bare" : "soft", e1, e2, e3, p, log2(e1 / e2));
         assert_true(fabs(p - cases[c].expect) < 0.25);
         free_sim(ref);
     }
@@ -426,9 +427,11 @@ static void auto_meets_its_tolerance(void **state)
         free_sim(ref);
     }
     /* the study's 50 x 50 core at f = 2 with events switching (the 50 x 50
-     * chart's sheet): auto's estimate 0.12 f dt = 2.4e-3 at dt = 0.01 */
+     * chart's sheet): auto's estimate 0.12 f dt = 2.4e-3 at dt = 0.01; at
+     * 3e-3 a fixed step, rkc rather than heun, as f = 2 folds the core
+     * below the default soft length, beyond heun's limit once folded */
     const double tols50[] = {3e-3, 1e-3};
-    const char *want50[] = {"heun", "adaptive"};
+    const char *want50[] = {"rkc", "adaptive"};
     for (int c = 0; c < 2; c++) {
         char tl[64];
         const char *big[] = {"network.rows=50",
@@ -471,14 +474,21 @@ static void auto_meets_its_tolerance(void **state)
     assert_string_equal(t->stepper->type->name, "rkc");
     assert_non_null(strstr(t->auto_reason, "beyond 0.95 of heun's limit"));
     free_sim(t);
-    /* a steady-state protocol with telegraph switching: rkc at dt = 0.2 */
+    /* a steady-state protocol with telegraph switching and a soft length
+     * of 0.4: rkc at dt = 0.2; with the default soft length the rule does
+     * not apply (rkc at 0.2 is dearer than heun there) */
     const char *steady[] = {"network.rows=12", "network.cols=12", "dynamics.method=\"auto\"",
                             "protocol=( { force = [0.5, 1.0]; time = 1000.0; average_from = "
-                            "900.0; } )"};
-    t = make_sim(steady, 4);
+                            "900.0; } )",
+                            "activity.cutoff=0.4"};
+    t = make_sim(steady, 5);
     assert_string_equal(t->stepper->type->name, "rkc");
     assert_true(t->dt == 0.2);
     assert_non_null(strstr(t->auto_reason, "steady-state protocol"));
+    free_sim(t);
+    t = make_sim(steady, 4);
+    assert_true(t->dt == 0.01);
+    assert_null(strstr(t->auto_reason, "steady-state protocol"));
     free_sim(t);
     /* a method named in the scene is never replaced */
     t = auto_sheet("telegraph", "rk4", 1e-6);
@@ -594,9 +604,9 @@ static void dimer_stretch(anet_sim *sim)
 /* Both ends on one point: the force is defined (zero) and the bond stays, for
  * the bare law and the soft one. With the bare law (cutoff 0) f = 2 K b
  * pulls the bond through zero length and it chatters: its direction flips
- * in half the steps, bounded by one step's travel. With the default soft
- * length, f = 6 (the study's largest) brings it monotonically, without a
- * single reversal, to the length L* where f s(L*) = K (1 - L*), found here
+ * in half the steps, bounded by one step's travel. With a soft length of
+ * 0.4 (whose stiffness heun at dt = 0.01 follows), f = 6 (the study's largest) brings it
+ * monotonically, without a single reversal, to the length L* where f s(L*) = K (1 - L*), found here
  * by bisection on the law written in this file; the stiffness there keeps
  * heun stable at dt = 0.01: 2 (K + f s'(L*)) dt < 2. */
 static void zero_length_active_bond(void **state)
@@ -627,7 +637,7 @@ static void zero_length_active_bond(void **state)
     assert_true(lb <= 2.0 * bare->dt * (2.0 + 1.0) + 1e-12);
     free_sim(bare);
 
-    anet_sim *soft = active_dimer(6.0, NULL);
+    anet_sim *soft = active_dimer(6.0, "activity.cutoff=0.4");
     const double ls = soft->scene->activity.cutoff, f = 6.0;
     double lo = 0.0, hi = ls; /* f s(L) - (1 - L) rises from -1 at 0 to f - 1 + ls at ls */
     for (int k = 0; k < 200; k++) {
@@ -648,6 +658,15 @@ static void zero_length_active_bond(void **state)
     assert_int_equal(rises, 0);
     assert_true(fabs(l - lstar) < 1e-9);
     assert_true(stiff * soft->dt < 2.0);
+    assert_true(fabs(anet_bond_equilibrium(f, ls) - lstar) < 1e-12);
+    assert_true(anet_bond_equilibrium(2.0, 0.0) == 0.0);              /* the bare law collapses */
+    assert_true(fabs(anet_bond_equilibrium(0.5, 0.0) - 0.5) < 1e-12); /* K (1 - L) = f */
+    /* the fold's stiffness: none below K b - ls, none bounded for the bare
+     * law, the fit 6 + 10 f^1.08 / ls^0.74 otherwise */
+    assert_true(anet_sim_fold_lambda(0.9, 0.05) == 0.0);
+    assert_true(isinf(anet_sim_fold_lambda(2.0, 0.0)));
+    assert_true(fabs(anet_sim_fold_lambda(3.0, 0.01) -
+                     (6.0 + 10.0 * pow(3.0, 1.08) / pow(0.01, 0.74))) < 1e-9);
     free_sim(soft);
 }
 

@@ -483,7 +483,7 @@ static void test_state_output(void **state)
     (void)state;
     const int rows = 6, cols = 6, n = rows * cols;
     const int intact = rows * (cols - 1) + (rows - 1) * (2 * cols - 1); /* 85 */
-    const double f = 3.0, ls = 0.4; /* the default soft length */
+    const double f = 3.0, ls = 0.01; /* the default soft length (test_scene checks it) */
     const char *sets[] = {SMALL, "network.keep=0.9", "activity.force=3.0",
                           "protocol=( { time = 1.0; } )",
                           "outputs={ state = { at = ( 0.5, \"end\" ); }; }"};

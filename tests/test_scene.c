@@ -169,7 +169,7 @@ static void check_defaults(const anet_scene *s)
     assert_int_equal(s->activity.switching, ANET_SWITCH_TELEGRAPH);
     assert_true(s->activity.seed == 1);
     assert_true(s->activity.pattern_seed == 1);
-    assert_true(s->activity.cutoff == 0.4);
+    assert_true(s->activity.cutoff == 0.01);
     assert_string_equal(s->dynamics.method, "heun");
     assert_true(s->dynamics.dt == 0.01);
     assert_true(s->dynamics.check_every == 1.0);

@@ -360,7 +360,7 @@ static int sweep(const mode *m, double force, const char *title, anet_error *err
         }
         print_case(c, k == 0 ? NULL : &res[0]);
         char tol[32];
-        rc = anet_csv_row(csv, err, "%s,%s,%.10g,%s,%d,%.12g,%.6g,%.6g,%.6g,%ld,%.6g,%s",
+        rc = anet_csv_row(csv, err, "%s,%s,%.10g,%s,%d,%.12g,%.6g,%.12g,%.6g,%ld,%.6g,%s",
                           kind_name[c->def->kind], c->def->method, c->def->dt,
                           tol_text(c->def, tol, sizeof tol), c->n, c->mean, c->ci, c->diff,
                           c->diff_ci, c->evals, c->seconds, status_name[c->status]);

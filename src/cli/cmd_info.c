@@ -43,6 +43,54 @@ static double rkc_bound(const anet_sim *sim, double fmax)
     return rho;
 }
 
+/* What folding does to each method, before the run (sim.h,
+ * anet_sim_fold_lambda): printed when the protocol's largest force pulls ON
+ * bonds to the soft length (f > K b - cutoff). */
+static void fold_prediction(const anet_sim *sim, double fmax, double lam, double lam_s)
+{
+    const double ls = sim->scene->activity.cutoff, dt = sim->dt;
+    const double lf = anet_sim_fold_lambda(fmax, ls);
+    if (!(lf > 0.0))
+        return;
+    if (ls > 0.0)
+        printf("collapse: f_max = %g > K b - cutoff = %g: ON active links are pulled below the "
+               "soft length %g (an isolated ON bond rests at L* = %.3g b), the sheet folds and "
+               "its stiffness rises from lambda_max %.4g to about %.4g\n",
+               fmax, 1.0 - ls, ls, anet_bond_equilibrium(fmax, ls), lam, lf);
+    else
+        printf("collapse: f_max = %g >= K b with the bare law (cutoff = 0): ON active links are "
+               "pulled through zero length, the sheet folds and a collapsed bond's stiffness "
+               "f / L has no limit\n",
+               fmax);
+    if (isinf(lf))
+        printf("lambda_max_folded: unbounded\n");
+    else
+        printf("lambda_max_folded: %.4g (fit to the study's sheets, within -31 %% .. +35 %%)\n",
+               lf);
+    const char *names[] = {"euler", "heun", "heun-full", "rk4"};
+    for (int i = 0; i < 4; i++) {
+        const anet_stepper_type *t = anet_stepper_lookup(names[i]);
+        double lim = t->stability / lf;
+        printf("dt_max_%s_folded: %.4g%s\n", t->name, lim,
+               dt > lim ? " (dt beyond: collapsed bonds chatter once folded)" : "");
+    }
+    const anet_stepper_type *mt = sim->stepper->type;
+    if (mt->stability > 0.0 && dt > mt->stability / lf)
+        printf("folded: %s at dt = %g chatters once the sheet folds: collapsed ON bonds flip "
+               "direction every step with an amplitude of about f dt = %.3g b; the spring "
+               "network's own limit %.4g is above dt, so this is bounded chatter (`anet run` "
+               "warns, it does not stop); rkc follows the folded sheet without chatter, at the "
+               "cost of its stages (rkc_stages_folded; docs/methods.md, \"Chatter is not "
+               "blow-up\")\n",
+               mt->name, dt, fmax * dt, mt->stability / lam_s);
+    /* rkc's stages follow its Gershgorin bound, about twice lambda_max on
+     * folded sheets */
+    if (isfinite(lf))
+        printf("rkc_stages_folded: about %d at dt = %g\n", anet_rkc_stages(dt * 2.0 * lf), dt);
+    else
+        printf("rkc_stages_folded: growing as 1 / sqrt(L) of the shortest ON bond (bare law)\n");
+}
+
 int anet_cmd_info(int argc, char **argv)
 {
     anet_error err;
@@ -97,6 +145,7 @@ int anet_cmd_info(int argc, char **argv)
     printf("dt_max_euler: %.6g\n", ANET_STABILITY_EULER / lam);
     printf("dt_max_heun: %.6g\n", ANET_STABILITY_HEUN / lam);
     printf("dt_max_rk4: %.6g\n", ANET_STABILITY_RK4 / lam);
+    fold_prediction(sim, fmax, lam, lam_s);
     printf("force_values: %d\n", sim->n_segments);
     printf("steps: %lld\n", (long long)sim->total_steps);
     printf("t_end: %.10g\n", sim->total_steps * sim->dt);

@@ -140,13 +140,13 @@ static void chatter_warning(const anet_sim *sim)
                 t->stability, f * sim->dt);
     if (sim->chatter_rises > 0)
         fprintf(stderr,
-                " The frozen-state energy rose at %d checks while the spring network stayed "
+                " %s frozen-state energy rose at %d checks while the spring network stayed "
                 "within its limit (c / lambda >= %.4g > dt), so the run went on.",
-                sim->chatter_rises, sim->chatter_springs_dt);
+                sim->chatter_t >= 0.0 ? "The" : "the", sim->chatter_rises, sim->chatter_springs_dt);
     fprintf(stderr, " This is the study's own recipe at high force (docs/methods.md, \"Chatter "
                     "is not blow-up\"); for a smooth trajectory use dynamics.method = \"rkc\" "
-                    "or \"backward-euler\" (outputs.observables.chatter counts the links per "
-                    "row)\n");
+                    "(`anet info` gives its stages once folded; outputs.observables.chatter "
+                    "counts the links per row)\n");
 }
 
 int anet_cmd_run(int argc, char **argv)

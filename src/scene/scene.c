@@ -383,14 +383,18 @@ static const key schema[] = {
     {.path = "activity.cutoff",
      .kind = K_FLOAT,
      SC(activity.cutoff),
-     .def = 0.4,
+     .def = 0.01,
      .range = R_LO,
      .lo = 0,
      .unit = "b",
      .meaning = "soft length: below it the active force falls smoothly to zero at zero length "
-                "(f (3 x^2 - 2 x^3), x = L / cutoff), so its stiffness stays below 1.5 f / cutoff; "
-                "0.4 keeps the study's runs (f up to 6, heun, dt = 0.01) stable; 0 is the bare "
-                "constant-magnitude dipole (docs/methods.md)"},
+                "(f (3 x^2 - 2 x^3), x = L / cutoff), so its stiffness stays below 1.5 f / cutoff "
+                "and the force is defined at L = 0; 0 is the study's bare constant-magnitude "
+                "dipole. The default 0.01 gives the bare law's steady-state Rg, Rg_a and Rg_p "
+                "within their 95 % interval over seeds on the study's sheets (four patterns, f = "
+                "0.5 to 6); a larger one leaves folded sheets larger (measured biases in Rg: 0.02 "
+                "up to +1.6 %, 0.05 up to +3.5 %, 0.4 +1 to +41 %) and cheaper to integrate "
+                "(docs/methods.md, \"Choosing the soft length\")"},
 
     {.path = "dynamics",
      .kind = K_GROUP,
@@ -2553,7 +2557,6 @@ static const char default_text[] =
     "    switching = \"telegraph\";\n"
     "    seed = 1;            # switching seed\n"
     "    pattern_seed = 1;    # used by the uniform pattern only\n"
-    "    cutoff = 0.4;        # soft length of the active force (b), docs/methods.md\n"
     "};\n"
     "\n"
     "dynamics = {\n"

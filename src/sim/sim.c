@@ -81,25 +81,57 @@ static int build_segments(anet_sim *sim, anet_error *err)
  * larger, rounded up). */
 #define AUTO_SWITCH_ERROR 0.12
 
-/* lambda_max of a sheet folded by ON links of force f with soft length ls,
- * once its bonds reach ls (f > K b - ls): about 6 K + AUTO_FOLD f / ls, the
- * fit to the 50 x 50 sheets' largest lambda_max over 3000 time units
- * (docs/methods.md, "Choosing the default": 160-166 at f = 6, ls = 0.4;
- * 55 at f = 2). */
-#define AUTO_FOLD 10.7
+/* The fit behind anet_sim_fold_lambda (sim.h). */
+#define FOLD_A     10.0
+#define FOLD_ALPHA 1.08
+#define FOLD_BETA  0.74
+
+double anet_sim_fold_lambda(double f, double ls)
+{
+    if (!(f > 1.0 - ls))
+        return 0.0;
+    if (!(ls > 0.0))
+        return INFINITY;
+    return 6.0 + FOLD_A * pow(f, FOLD_ALPHA) / pow(ls, FOLD_BETA);
+}
+
+double anet_bond_equilibrium(double f, double ls)
+{
+    if (!(f > 0.0))
+        return 1.0 - f; /* an extensile or passive bond: K (L - 1) = -f */
+    if (f >= 1.0 && !(ls > 0.0))
+        return 0.0;
+    /* the tension K (L - 1) + f s(L) rises with L from its value at 0, so
+     * its one root in [0, 1] is found by bisection */
+    double lo = 0.0, hi = 1.0;
+    for (int i = 0; i < 200 && hi - lo > 1e-15; i++) {
+        double mid = 0.5 * (lo + hi);
+        if ((mid - 1.0) + f * anet_active_s(mid, ls) > 0.0)
+            hi = mid;
+        else
+            lo = mid;
+    }
+    return 0.5 * (lo + hi);
+}
 
 /* The steady-state rule of auto: a protocol whose every stage averages over
  * a window after a long run (at least AUTO_STEADY_TIME) with telegraph
- * switching is a steady-state sweep; there rkc at AUTO_STEADY_DT gave the
- * study's steady-state Rg within its 95 % interval over seeds at every
- * force, 2.5 times faster (docs/methods.md, "Speed-up for the study's
- * sweeps", scripts/speedup_sweep.sh); dt = 0.5 did not. */
-#define AUTO_STEADY_TIME 1000.0
-#define AUTO_STEADY_DT   0.2
+ * switching is a steady-state sweep; there, with a soft length of at least
+ * AUTO_STEADY_MIN_LS, rkc at AUTO_STEADY_DT gave the study's steady-state
+ * Rg within its 95 % interval over seeds at every force, 2.5 times faster
+ * (docs/methods.md, "Speed-up for the study's sweeps",
+ * scripts/speedup_sweep.sh); dt = 0.5 did not. With a smaller soft length
+ * the folded sheet is stiffer and rkc at dt = 0.2 needs so many stages that
+ * it is slower than heun at dt = 0.01 (1.7 times at ls = 0.02, f = 6: "The
+ * cost of the default"), so the rule does not apply. */
+#define AUTO_STEADY_TIME   1000.0
+#define AUTO_STEADY_DT     0.2
+#define AUTO_STEADY_MIN_LS 0.4
 
 static int steady_protocol(const anet_scene *sc)
 {
-    if (sc->activity.switching != ANET_SWITCH_TELEGRAPH || sc->n_stages < 1)
+    if (sc->activity.switching != ANET_SWITCH_TELEGRAPH || sc->n_stages < 1 ||
+        sc->activity.cutoff < AUTO_STEADY_MIN_LS)
         return 0;
     for (int i = 0; i < sc->n_stages; i++)
         if (sc->stages[i].time < AUTO_STEADY_TIME || !(sc->stages[i].average_from > 0.0))
@@ -121,10 +153,8 @@ static const anet_stepper_type *auto_pick(anet_sim *sim, anet_error *err)
         return NULL;
     const anet_stepper_type *heun = anet_stepper_lookup("heun");
     const double ls = sc->activity.cutoff;
-    const int folds = f_max > 1.0 - ls; /* ON bonds reach the soft length */
-    double lam_fold = 0.0;
-    if (folds)
-        lam_fold = ls > 0.0 ? 6.0 + AUTO_FOLD * f_max / ls : INFINITY;
+    const double lam_fold = anet_sim_fold_lambda(f_max, ls);
+    const int folds = lam_fold > 0.0; /* ON bonds reach the soft length */
     const double limit = lam > 0.0 ? heun->stability / fmax(lam, lam_fold) : INFINITY;
     const int heun_ok = dt <= 0.95 * limit;
     const anet_stepper_type *t = NULL;
@@ -185,11 +215,16 @@ static const anet_stepper_type *auto_pick(anet_sim *sim, anet_error *err)
                      "heun, the study's scheme (two spring evaluations a step), within 0.95 of "
                      "its limit %.4g (%s)",
                      limit, basis);
-        else
+        else {
+            char stages[80] = "more as the bare law's bonds collapse";
+            if (isfinite(lam_fold))
+                snprintf(stages, sizeof stages, "about %d a step once folded",
+                         anet_rkc_stages(dt * 2.0 * fmax(lam, lam_fold)));
             snprintf(why + k, n - (size_t)k,
-                     "rkc, as dt is beyond 0.95 of heun's limit %.4g (%s) and rkc sizes its "
-                     "stages to any dt",
-                     limit, basis);
+                     "rkc, as dt is beyond 0.95 of heun's limit %.4g (%s), where heun's "
+                     "collapsed bonds would chatter, and rkc sizes its stages to any dt (%s)",
+                     limit, basis, stages);
+        }
     }
     return t;
 }
@@ -227,12 +262,13 @@ anet_sim *anet_sim_alloc(const anet_scene *scene, anet_error *err)
         sim->dt = AUTO_STEADY_DT;
         snprintf(sim->auto_reason, sizeof sim->auto_reason,
                  "a steady-state protocol (every stage runs %g time units or more and averages "
-                 "from a later time) with telegraph switching: rkc at dt = %g (instead of the "
-                 "scene's %g) gave the study's steady-state Rg within its 95 %% interval over "
-                 "seeds at f = 0.5 to 6, 2.5 times faster than heun at dt = 0.01 "
-                 "(docs/methods.md, scripts/speedup_sweep.sh); output times fall on its steps, the "
-                 "nearest where they are not multiples of dt",
-                 AUTO_STEADY_TIME, AUTO_STEADY_DT, scene->dynamics.dt);
+                 "from a later time) with telegraph switching and a soft length of %g (at least "
+                 "%g): rkc at dt = %g (instead of the scene's %g) gave the study's steady-state "
+                 "Rg within its 95 %% interval over seeds at f = 0.5 to 6, 2.5 times faster than "
+                 "heun at dt = 0.01 (docs/methods.md, scripts/speedup_sweep.sh); output times "
+                 "fall on its steps, the nearest where they are not multiples of dt",
+                 AUTO_STEADY_TIME, ac->cutoff, AUTO_STEADY_MIN_LS, AUTO_STEADY_DT,
+                 scene->dynamics.dt);
     }
     sim->lat = anet_lattice_alloc(nw->rows, nw->cols, err);
     if (sim->lat == NULL)

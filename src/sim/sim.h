@@ -110,7 +110,8 @@ struct anet_sim {
     int chatter_max;           /* most found at one check */
     int chatter_rises;         /* checks whose energy rise was told to be chatter */
     double chatter_springs_dt; /* the smallest springs' limit c / lambda at those checks */
-    char auto_reason[640]; /* dynamics.method = "auto": why the stepper was picked ("" otherwise) */
+    char
+        auto_reason[1024]; /* dynamics.method = "auto": why the stepper was picked ("" otherwise) */
 };
 
 /* Builds the network of a scene, ready at step 0 (scene must outlive sim).
@@ -171,6 +172,22 @@ int anet_sim_lambda_worst(const anet_sim *sim, double rel_tol, double *lambda, d
  * bare law every ON bond shorter than |f| dt (2 / c). 0 for methods
  * without a stability limit. */
 int anet_sim_chatter_count(const anet_sim *sim);
+
+/* The largest eigenvalue of the frozen-state Hessian once a sheet has
+ * folded under ON links of force f with soft length ls (activity.cutoff):
+ * 0 when f <= K b - ls (no ON bond reaches ls), INFINITY for the bare law
+ * (ls = 0: the stiffness f / L grows without limit), else the fit
+ *   6 K + 10 f^1.08 / ls^0.74
+ * to the largest lambda_max over 1000 time units of the study's four
+ * 50 x 50 sheets at phi ~ 0.2, f = 1.2, 3 and 6, ls = 0.01, 0.02, 0.05,
+ * 0.1 (and 0.4 at f = 2, 6) (docs/methods.md, "The limit once folded"):
+ * within -31 % and +35 % of every measured value. */
+double anet_sim_fold_lambda(double f, double ls);
+
+/* The length at which an isolated bond with active force f (ON) and soft
+ * length ls is at rest: K (L - 1) + f s(L) = 0 (bond.h); 0 for the bare
+ * law at f >= K b (the bond collapses), 1 - f for f <= 0. */
+double anet_bond_equilibrium(double f, double ls);
 
 /* Current Rg (for progress lines). */
 double anet_sim_rg(const anet_sim *sim);

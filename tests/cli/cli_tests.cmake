@@ -32,11 +32,23 @@ anet_cli_test(chatter_warns 0
 anet_cli_test(blowup_stops 3 "numerical (failure|blow-up) at t = [0-9.]+ \\(step [0-9]+\\)"
   run tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_blowup --quiet --set activity.force=-6.0
   --set dynamics.dt=0.3 "--set=protocol.[0].time=300.0")
+# anet info predicts the fold: 6 + 10 f^1.08 / ls^0.74 = 641.6 at f = 6,
+# ls = 0.05, heun's limit 2 / 641.6 = 0.003117 below dt = 0.01
+anet_cli_test(info_collapse 0
+  "collapse: f_max = 6 > K b - cutoff = 0.95: .* L\\* = 0.0129 b.*lambda_max_folded: 641.6 .*dt_max_heun_folded: 0.003117 \\(dt beyond.*folded: heun at dt = 0.01 chatters.*amplitude of about f dt = 0.06 b.*rkc_stages_folded: about [0-9]+"
+  info tiny.scene --set activity.force=6.0 --set activity.cutoff=0.05)
+anet_cli_test(info_no_collapse 0 "dt_max_rk4: [0-9.]+ force_values"
+  info tiny.scene --set activity.force=0.5 --set activity.cutoff=0.05)
 anet_cli_test(relax_needs_mean_field 2
   "dynamics.method: \"relax\" descends to the minimum of a fixed energy: it needs activity.switching = \"mean-field\" or \"frozen\""
   info tiny.scene "--set=dynamics.method=\"relax\"")
+# auto: heun where the sheet does not fold (f = 0.8 < K b - cutoff), rkc
+# where it folds below the default soft length (f = 2) or with the bare law
 anet_cli_test(auto_says_why 0
   "method: heun method_auto: picked heun at dt = 0.01 because switching \"telegraph\" switches the links on the dt grid.*within 0.95 of its limit"
+  info tiny.scene "--set=dynamics.method=\"auto\"" --set activity.force=0.8)
+anet_cli_test(auto_fold_rkc 0
+  "method: rkc method_auto: picked rkc at dt = 0.01 because .*beyond 0.95 of heun's limit 0.0031.*once bonds fold to the soft length 0.01.*where heun's collapsed bonds would chatter.*about [0-9]+ a step once folded"
   info tiny.scene "--set=dynamics.method=\"auto\"")
 anet_cli_test(auto_bare_law_rkc 0
   "note: dynamics.method = \"auto\" picked rkc at dt = 0.01: .*beyond 0.95 of heun's limit"
