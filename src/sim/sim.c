@@ -491,6 +491,23 @@ static int springs_limit(anet_sim *sim, double c, double *limit, anet_error *err
     return ANET_OK;
 }
 
+/* An upper bound on the positive eigenvalues of the spring Hessian in every
+ * state: a bond's block has longitudinal stiffness K and transverse
+ * K (1 - 1/L) < K, so each node's Gershgorin row is at most 2 times the sum
+ * of its bonds' K. */
+static double springs_bound_ever(const anet_lattice *lat, double *row)
+{
+    memset(row, 0, (size_t)lat->n_nodes * sizeof *row);
+    for (int s = 0; s < lat->n_slots; s++) {
+        row[lat->slot_a[s]] += 2.0 * lat->km[s];
+        row[lat->slot_b[s]] += 2.0 * lat->km[s];
+    }
+    double b = 0.0;
+    for (int i = 0; i < lat->n_nodes; i++)
+        b = fmax(b, row[i]);
+    return b;
+}
+
 /* The run-time instability check (sim.h). The steps are the run's own, so
  * the trajectory is unchanged; they go no further than step `last`
  * (skipped when fewer than 1 + PROBE_MORE are left). */
@@ -502,6 +519,18 @@ static int check_stable(anet_sim *sim, int64_t last, anet_error *err)
     if (sim->step + 1 + PROBE_MORE > last)
         return ANET_OK;
     const anet_lattice *lat = sim->lat;
+    if (sim->probe_work == NULL &&
+        (sim->probe_work = malloc((size_t)lat->n_nodes * sizeof *sim->probe_work)) == NULL)
+        return anet_error_set(err, ANET_ENOMEM, "out of memory for the instability check");
+    if (!(sim->springs_ever > 0.0))
+        sim->springs_ever = springs_bound_ever(lat, sim->probe_work);
+    /* a spring network that is within the limit in every state (the
+     * study's dt and any dt below c / springs_ever) cannot blow up: a rise
+     * can only be chatter, and once one was seen there is nothing more to
+     * learn (the probe costs up to ten energy evaluations a check) */
+    const int springs_safe = sim->dt * sim->springs_ever <= t->stability;
+    if (springs_safe && sim->chatter_rises > 0)
+        return ANET_OK;
     if (sim->fa_probe == NULL) {
         sim->fa_probe = malloc((size_t)(lat->n_slots > 0 ? lat->n_slots : 1) * sizeof(double));
         if (sim->fa_probe == NULL)
@@ -524,6 +553,12 @@ static int check_stable(anet_sim *sim, int64_t last, anet_error *err)
         if (rise > PROBE_RISE) {
             rises++;
             worst = fmax(worst, rise);
+            if (springs_safe) {
+                sim->chatter_rises++;
+                sim->chatter_springs_dt =
+                    fmin(sim->chatter_springs_dt, t->stability / sim->springs_ever);
+                return ANET_OK;
+            }
         } else if (k == 0) {
             return ANET_OK;
         }

@@ -110,6 +110,7 @@ struct anet_sim {
     int chatter_max;           /* most found at one check */
     int chatter_rises;         /* checks whose energy rise was told to be chatter */
     double chatter_springs_dt; /* the smallest springs' limit c / lambda at those checks */
+    double springs_ever;       /* bound on the spring Hessian in every state (0: not yet) */
     char
         auto_reason[1024]; /* dynamics.method = "auto": why the stepper was picked ("" otherwise) */
 };
@@ -140,7 +141,11 @@ void anet_sim_set_force(anet_sim *sim, double f);
  * chatter of active bonds (their force has the bounded magnitude |f|, so a
  * stable spring network keeps them bounded) and the run goes on, counting
  * it in chatter_*; otherwise the run stops with the springs' limit at that
- * state (docs/methods.md, "Chatter is not blow-up"). At every check the ON
+ * state (docs/methods.md, "Chatter is not blow-up"). Where dt is within
+ * the limit of the spring network in every state (c over 2 max over nodes
+ * of the sum of their bonds' K: 0.167 for heun on the intact lattice) the
+ * springs cannot blow up, so one rise is chatter and the first one ends
+ * the probing for the run. At every check the ON
  * links beyond the method's step are counted into chatter_t, chatter_max.
  * When the run stops with ANET_ENUMERIC, observers with segment_end get
  * the unfinished force value with frame->partial set. */
