@@ -828,6 +828,37 @@ static void test_blowup_stops(void **state)
     assert_int_equal(count_tmp_files(dir), 0);
 }
 
+/* The energy check stops a genuine blow-up of the springs: a 12 x 12
+ * sheet of springs stretched four times has the spring stiffness of long
+ * bonds (K along and nearly K across each bond: lambda near 12 against 6
+ * at rest), so heun at dt = 0.3 (within the rest sheet's limit 0.33, but
+ * not the stretched one's) is beyond the spring network's own limit; the
+ * run (straight through anet_sim_run: the start's refusal would see the
+ * stretched sheet) stops with the springs' limit, below dt. */
+static void test_blowup_of_the_springs(void **state)
+{
+    (void)state;
+    const char *sets[] = {"network.rows=12", "network.cols=12", "activity.phi=0.0",
+                          "dynamics.dt=0.3", "protocol=( { time = 60.0; } )"};
+    anet_sim *sim = make_sim(sets, NSETS(sets));
+    for (int i = 0; i < sim->lat->n_nodes; i++) {
+        sim->x[i] = 4.0 * (sim->x[i] - 5.5);
+        sim->y[i] = 4.0 * (sim->y[i] - 4.8);
+    }
+    anet_error err;
+    anet_error_reset(&err);
+    int rc = anet_sim_run(sim, NULL, 0, NULL, NULL, &err);
+    free_sim(sim);
+    assert_int_equal(rc, ANET_ENUMERIC);
+    print_message("stretched springs at dt = 0.3: %s\n", err.text);
+    const char *p = strstr(err.text, "for the spring network alone at this state, 2 / lambda = ");
+    if (strstr(err.text, "numerical blow-up at t = ") == NULL || p == NULL)
+        fail_msg("not stopped by the springs' limit: %s", err.text);
+    double limit =
+        strtod(p + strlen("for the spring network alone at this state, 2 / lambda = "), NULL);
+    assert_true(limit < 0.3);
+}
+
 /* ---- 10. the stability limit as it moves ---- */
 
 /* outputs.observables.stability: lambda_max at the first row is the
@@ -891,6 +922,7 @@ int main(void)
         cmocka_unit_test(test_numerical_failure),
         cmocka_unit_test(test_chatter_is_not_blowup),
         cmocka_unit_test(test_blowup_stops),
+        cmocka_unit_test(test_blowup_of_the_springs),
         cmocka_unit_test(test_stability_columns),
     };
     return cmocka_run_group_tests(tests, setup_root, teardown_root);

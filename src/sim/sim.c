@@ -222,7 +222,10 @@ static const anet_stepper_type *auto_pick(anet_sim *sim, anet_error *err)
                          anet_rkc_stages(dt * 2.0 * fmax(lam, lam_fold)));
             snprintf(why + k, n - (size_t)k,
                      "rkc, as dt is beyond 0.95 of heun's limit %.4g (%s), where heun's "
-                     "collapsed bonds would chatter, and rkc sizes its stages to any dt (%s)",
+                     "collapsed bonds would chatter, and rkc sizes its stages to any dt (%s); "
+                     "it follows the model's dynamics, whose folded steady states differ from "
+                     "the study's heun at dt = 0.01 by -16 to +3 %% (docs/methods.md, \"What a "
+                     "stable method changes\"): name heun for the study's numbers",
                      limit, basis, stages);
         }
     }
@@ -475,10 +478,7 @@ int anet_sim_chatter_count(const anet_sim *sim)
  * common case, one pass over the bonds), else by Lanczos. */
 static int springs_limit(anet_sim *sim, double c, double *limit, anet_error *err)
 {
-    const anet_lattice *lat = sim->lat;
-    if (sim->probe_work == NULL &&
-        (sim->probe_work = malloc((size_t)lat->n_nodes * sizeof *sim->probe_work)) == NULL)
-        return anet_error_set(err, ANET_ENOMEM, "out of memory for the instability check");
+    const anet_lattice *lat = sim->lat; /* sim->probe_work: from check_stable */
     const double ls = sim->scene->activity.cutoff;
     double bound = anet_hessian_gershgorin(lat, sim->x, sim->y, NULL, ls, sim->probe_work);
     *limit = bound > 0.0 ? c / bound : INFINITY;
