@@ -830,8 +830,8 @@ static void test_blowup_stops(void **state)
 
 /* The energy check stops a genuine blow-up of the springs: a 12 x 12
  * sheet of springs stretched four times has the spring stiffness of long
- * bonds (K along and nearly K across each bond: lambda near 12 against 6
- * at rest), so heun at dt = 0.3 (within the rest sheet's limit 0.33, but
+ * bonds (K along and 0.75 K across each bond: lambda 8.0 against 5.9 at
+ * rest), so heun at dt = 0.3 (within the rest sheet's limit 0.34, but
  * not the stretched one's) is beyond the spring network's own limit; the
  * run (straight through anet_sim_run: the start's refusal would see the
  * stretched sheet) stops with the springs' limit, below dt. */
