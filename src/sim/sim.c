@@ -122,8 +122,9 @@ double anet_bond_equilibrium(double f, double ls)
  * (docs/methods.md, "Speed-up for the study's sweeps",
  * scripts/speedup_sweep.sh); dt = 0.5 did not. With a smaller soft length
  * the folded sheet is stiffer and rkc at dt = 0.2 needs so many stages that
- * it is slower than heun at dt = 0.01 (1.7 times at ls = 0.02, f = 6: "The
- * cost of the default"), so the rule does not apply. */
+ * it is slower than heun at dt = 0.01 (1.1 to 1.8 times at the default
+ * 0.01, f = 3 and 6: docs/methods.md, "The cost of the default"), so the
+ * rule does not apply. */
 #define AUTO_STEADY_TIME   1000.0
 #define AUTO_STEADY_DT     0.2
 #define AUTO_STEADY_MIN_LS 0.4
