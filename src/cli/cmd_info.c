@@ -67,9 +67,11 @@ static void fold_prediction(const anet_sim *sim, double fmax, double lam, double
     else
         printf("lambda_max_folded: %.4g (fit to the study's sheets, within -31 %% .. +35 %%)\n",
                lf);
-    const char *names[] = {"euler", "heun", "heun-full", "rk4"};
-    for (int i = 0; i < 4; i++) {
-        const anet_stepper_type *t = anet_stepper_lookup(names[i]);
+    /* every method with a stability limit, from the stepper table */
+    for (const anet_stepper_type *const *tp = anet_stepper_types(); *tp != NULL; tp++) {
+        const anet_stepper_type *t = *tp;
+        if (!(t->stability > 0.0))
+            continue;
         double lim = t->stability / lf;
         printf("dt_max_%s_folded: %.4g%s\n", t->name, lim,
                dt > lim ? " (dt beyond: collapsed bonds chatter once folded)" : "");
