@@ -234,7 +234,7 @@ static anet_csv *open_runs(const char *dir, const char *name, anet_error *err)
 /* ---- the methods at one force: steady.csv --------------------------------- */
 
 typedef struct {
-    const char *dir, *title;
+    const char *title;
     double ref_ci, ymin; /* the reference's half-width; the bottom of the axis */
     double xmin, xmax;   /* the cost axis */
     int seeds;
@@ -259,26 +259,26 @@ static void steady_chart(FILE *f, int chart, const void *ctx)
     fprintf(f, "plot ");
     for (size_t k = 0; k < sizeof chart_methods / sizeof *chart_methods; k++)
         fprintf(f,
-                "'%s/steady.csv' every ::1 using (strcol(12) eq 'ok' && strcol(1) eq "
+                "'steady.csv' every ::1 using (strcol(12) eq 'ok' && strcol(1) eq "
                 "'stochastic' && strcol(2) eq '%s' ? $10 : 1/0):(y($8)):(lo($8, $9)):(abs($8) + "
                 "$9) with yerrorlines lw 2 pt %d ps 1.3 title '%s', \\\n     ",
-                c->dir, chart_methods[k], (int)k + 5, chart_methods[k]);
+                chart_methods[k], (int)k + 5, chart_methods[k]);
     fprintf(
         f,
-        "'%s/steady.csv' every ::1 using (strcol(12) eq 'ok' && strcol(1) eq 'mean-field' ? "
+        "'steady.csv' every ::1 using (strcol(12) eq 'ok' && strcol(1) eq 'mean-field' ? "
         "$10 : 1/0):(y($8)):(lo($8, $9)):(abs($8) + $9) with yerrorbars lw 2 pt 13 ps 2 "
         "title 'mean-field (heun 0.01)', \\\n     "
-        "'%s/steady.csv' every ::1 using (strcol(12) eq 'ok' && strcol(1) eq 'quasi-static' ? "
+        "'steady.csv' every ::1 using (strcol(12) eq 'ok' && strcol(1) eq 'quasi-static' ? "
         "$10 : 1/0):(y($8)):(lo($8, $9)):(abs($8) + $9) with yerrorbars lw 2 pt 15 ps 2 "
         "title 'quasi-static (relax)', \\\n     "
-        "'%s/steady.csv' every ::1 using (strcol(12) eq 'ok' && strcol(1) eq 'stochastic' ? "
+        "'steady.csv' every ::1 using (strcol(12) eq 'ok' && strcol(1) eq 'stochastic' ? "
         "$10 : 1/0):(y($8)):(strcol(2) eq 'adaptive' ? sprintf('%%.0e', $4) : sprintf('%%g', "
         "$3)) with labels offset char 1.2,0.7 font ',8' notitle, \\\n     "
         "REF with lines dt 2 lw 2 lc rgb 'black' title \"reference's 95%% half-width (%d seeds)\", "
         "\\\n     "
-        "'%s/steady.csv' every ::1 using (strcol(1) eq 'reference' && strcol(12) eq 'ok' ? "
+        "'steady.csv' every ::1 using (strcol(1) eq 'reference' && strcol(12) eq 'ok' ? "
         "$10 : 1/0):(REF) with points pt 7 ps 2 lc rgb 'black' title 'reference (heun 0.01)'",
-        c->dir, c->dir, c->dir, c->seeds, c->dir);
+        c->seeds);
 }
 
 static void print_header(void)
@@ -392,8 +392,8 @@ static int sweep(const mode *m, double force, const char *title, anet_error *err
     }
     printf("%s\n", any ? "" : " none");
 
-    steady_chart_ctx cc = {
-        dir, title, ref->ci, INFINITY, (double)ref->evals, (double)ref->evals, m->seeds};
+    steady_chart_ctx cc = {title,   ref->ci, INFINITY, (double)ref->evals, (double)ref->evals,
+                           m->seeds};
     for (int k = 1; k < N_CASES; k++) {
         const case_result *c = &res[k];
         if (c->status != ANET_ACC_DONE || !isfinite(c->diff))
@@ -419,7 +419,7 @@ static int sweep(const mode *m, double force, const char *title, anet_error *err
 /* ---- mean field and quasi-static against the stochastic state: agreement.csv */
 
 typedef struct {
-    const char *dir, *title;
+    const char *title;
     int seeds;
 } agreement_chart_ctx;
 
@@ -432,12 +432,12 @@ static void agreement_chart(FILE *f, int chart, const void *ctx)
             "set ylabel 'Rg (b), time average'\n"
             "set key inside top right box opaque font ',10'\n"
             "set offsets graph 0.04, graph 0.04, graph 0.06, graph 0.06\n"
-            "plot '%s/agreement.csv' every ::1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 1.3 "
+            "plot 'agreement.csv' every ::1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 1.3 "
             "title 'stochastic: heun 0.01, events, %d seeds (95%%)', \\\n     "
             "'' every ::1 using 1:4 with linespoints lw 2 pt 5 title 'mean-field (heun 0.01)', "
             "\\\n     "
             "'' every ::1 using 1:5 with points lw 2 pt 6 ps 2.2 title 'quasi-static (relax)'",
-            c->title, c->dir, c->seeds);
+            c->title, c->seeds);
 }
 
 static const char *agrees(const case_result *c, const case_result *ref)
@@ -507,7 +507,7 @@ static int agreement(const mode *m, const anet_acc_steady_opts *s, const char *t
         rc = rc2;
     if (rc != ANET_OK)
         return rc;
-    agreement_chart_ctx cc = {dir, title, m->seeds};
+    agreement_chart_ctx cc = {title, m->seeds};
     static const char *const names[] = {"agreement"};
     return anet_acc_charts(dir, "agreement", names, 1, agreement_chart, &cc, err);
 }

@@ -17,10 +17,12 @@
  * --steady: the steady-state error instead (accuracy_steady.c).
  */
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -241,6 +243,44 @@ static double fit_order(const curve *c)
     return (m * sxy - sx * sy) / (m * sxx - sx * sx);
 }
 
+/* Runs `gnuplot BASE.gp` in dir, without a shell, its messages into
+ * dir/.gnuplot.log. */
+static int run_gnuplot(const char *dir, const char *base, anet_error *err)
+{
+    char script[300];
+    snprintf(script, sizeof script, "%s.gp", base);
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0)
+        return anet_error_set(err, ANET_EIO, "cannot start gnuplot: %s", strerror(errno));
+    if (pid == 0) {
+        int fd = chdir(dir) == 0 ? open(".gnuplot.log", O_WRONLY | O_CREAT | O_TRUNC, 0644) : -1;
+        if (fd >= 0)
+            dup2(fd, 2);
+        execlp("gnuplot", "gnuplot", script, (char *)NULL);
+        _exit(127);
+    }
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0)
+        if (errno != EINTR)
+            return anet_error_set(err, ANET_EIO, "gnuplot: %s", strerror(errno));
+    if (WIFEXITED(st) && WEXITSTATUS(st) == 0)
+        return ANET_OK;
+    if (WIFEXITED(st) && WEXITSTATUS(st) == 127)
+        return anet_error_set(err, ANET_EIO,
+                              "cannot run gnuplot to draw the charts of %s/%s.csv (is it "
+                              "installed? scripts/install-deps.sh installs it)",
+                              dir, base);
+    if (WIFEXITED(st))
+        return anet_error_set(err, ANET_EIO,
+                              "gnuplot failed (exit %d) drawing the charts of %s/%s.csv; see "
+                              "%s/.gnuplot.log",
+                              WEXITSTATUS(st), dir, base, dir);
+    return anet_error_set(err, ANET_EIO,
+                          "gnuplot was stopped by signal %d drawing the charts of %s/%s.csv",
+                          WIFSIGNALED(st) ? WTERMSIG(st) : 0, dir, base);
+}
+
 int anet_acc_charts(const char *dir, const char *base, const char *const *names, int n,
                     anet_acc_chart_fn body, const void *ctx, anet_error *err)
 {
@@ -251,16 +291,18 @@ int anet_acc_charts(const char *dir, const char *base, const char *const *names,
     if (rc != ANET_OK)
         return rc;
     FILE *f = a.f;
-    fprintf(f, "# anet accuracy: the charts of %s.csv (run: gnuplot %s.gp)\n", base, base);
+    /* paths in the script are relative: gnuplot runs in dir, so no path
+     * needs quoting for gnuplot, and none passes through a shell */
+    fprintf(f, "# anet: the charts of %s.csv (run in its folder: gnuplot %s.gp)\n", base, base);
     const char *term[2][2] = {{"pngcairo size 1000,640 font 'DejaVu Sans,11'", "png"},
                               {"svg size 1000,640 font 'DejaVu Sans,11'", "svg"}};
     for (int t = 0; t < 2; t++)
         for (int chart = 0; chart < n; chart++) {
             /* reset keeps the terminal and output, clears the previous chart's settings */
             fprintf(f,
-                    "set terminal %s\nset output '%s/.%s.tmp.%s'\nreset\n"
+                    "set terminal %s\nset output '.%s.tmp.%s'\nreset\n"
                     "set datafile separator ','\nset grid\nset key outside right\n",
-                    term[t][0], dir, names[chart], term[t][1]);
+                    term[t][0], names[chart], term[t][1]);
             body(f, chart, ctx);
             fprintf(f, "\nunset output\n");
         }
@@ -270,15 +312,8 @@ int anet_acc_charts(const char *dir, const char *base, const char *const *names,
     }
     if ((rc = anet_atomic_commit(&a, err)) != ANET_OK)
         return rc;
-    char cmd[1400];
-    snprintf(cmd, sizeof cmd, "gnuplot '%s' 2>'%s/.gnuplot.log'", gp, dir);
-    int st = system(cmd);
-    if (st != 0)
-        return anet_error_set(err, ANET_EIO,
-                              "gnuplot failed (exit %d) drawing the charts of %s/%s.csv; "
-                              "see %s/.gnuplot.log (is gnuplot installed? "
-                              "scripts/install-deps.sh installs it)",
-                              st, dir, base, dir);
+    if ((rc = run_gnuplot(dir, base, err)) != ANET_OK)
+        return rc;
     for (int c = 0; c < n; c++)
         for (int t = 0; t < 2; t++) {
             char from[1300], to[1300];
@@ -295,7 +330,7 @@ int anet_acc_charts(const char *dir, const char *base, const char *const *names,
 }
 
 typedef struct {
-    const char *dir, *title;
+    const char *title;
     const curve *cv;
     int n_curves;
 } trajectory_charts;
@@ -328,9 +363,9 @@ static void trajectory_chart(FILE *f, int chart, const void *ctx)
         else
             snprintf(label, sizeof label, "%s", cu->method);
         fprintf(f,
-                "%s'%s/accuracy.csv' every ::1 using %d:(strcol(1) eq '%s' && $4 > 0 "
+                "%s'accuracy.csv' every ::1 using %d:(strcol(1) eq '%s' && $4 > 0 "
                 "? $4 : 1/0) with linespoints lw 2 pt %d title '%s'",
-                first ? "" : ", \\\n     ", tc->dir, chart == 0 ? 5 : 2, cu->method, 5 + c, label);
+                first ? "" : ", \\\n     ", chart == 0 ? 5 : 2, cu->method, 5 + c, label);
         first = 0;
     }
 }
@@ -567,7 +602,7 @@ int anet_cmd_accuracy(int argc, char **argv)
         if (!cv[c].adaptive)
             printf(" %s %.2f%s", cv[c].method, cv[c].order, c + 2 < n_curves ? "," : "\n");
     static const char *const names[] = {"work_precision", "convergence"};
-    trajectory_charts tc = {o.outdir, title, cv, n_curves};
+    trajectory_charts tc = {title, cv, n_curves};
     if ((rc = anet_acc_charts(o.outdir, "accuracy", names, 2, trajectory_chart, &tc, &err)) !=
         ANET_OK)
         return anet_cli_fail(&err);

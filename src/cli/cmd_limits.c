@@ -308,7 +308,7 @@ static void log_tics(double lo, double hi, char *buf, size_t n)
 
 /* What the charts of limits.csv need to know. */
 typedef struct {
-    const char *dir, *title;
+    const char *title;
     const double *forces, *times;
     int n_forces, n_times;
     double lo, hi; /* the range of the limits (both axes of chart 0) */
@@ -334,9 +334,9 @@ static void limits_chart(FILE *f, int chart, const void *ctx)
     for (int m = 0; m < N_METHODS; m++)
         for (int t = 0; t < lc->n_times; t++)
             fprintf(f,
-                    "set table $m%dt%d\nplot '%s/limits.csv' every ::1 using 1:7:8:18 with "
+                    "set table $m%dt%d\nplot 'limits.csv' every ::1 using 1:7:8:18 with "
                     "table if (strcol(5) eq '%s' && abs($2 - %.17g) < 1e-9)\nunset table\n",
-                    m, t, lc->dir, methods[m], lc->times[t]);
+                    m, t, methods[m], lc->times[t]);
     fprintf(f, "set datafile separator whitespace\n");
     const int pt[N_METHODS] = {7, 5, 9, 13}; /* filled; the open shape is one less */
     const char *color[N_METHODS] = {"#0072b2", "#d55e00", "#009e73", "#cc79a7"};
@@ -624,8 +624,7 @@ int anet_cmd_limits(int argc, char **argv)
     if (rc != ANET_OK)
         goto fail;
     const char *names[2] = {"limits", "limits_force"};
-    const limits_charts lc = {o.outdir, title,   forces,       times,
-                              n_forces, n_times, lo_all / 1.5, hi_all * 1.5};
+    const limits_charts lc = {title, forces, times, n_forces, n_times, lo_all / 1.5, hi_all * 1.5};
     if ((rc = anet_acc_charts(o.outdir, "limits", names, 2, limits_chart, &lc, &err)) != ANET_OK)
         goto fail;
     printf("wrote %s/limits.csv, limits.png/.svg, limits_force.png/.svg, limits.gp\n", o.outdir);

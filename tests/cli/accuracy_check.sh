@@ -5,7 +5,8 @@
 # and it writes the CSV, both charts as PNG (decoded back) and SVG, and the
 # gnuplot script.
 set -u
-anet=$1; work=$2
+# the folder has a quote and a space: gnuplot runs there, with no shell
+anet=$1; work="$2/it's a dir"
 here=$(cd "$(dirname "$0")" && pwd)
 fail() { echo "accuracy_check.sh: $*" >&2; exit 1; }
 rm -rf "$work"

@@ -7,7 +7,8 @@
 # (issue 5's criterion); both charts are written as PNG (decoded back) and
 # SVG, with the gnuplot script.
 set -u
-anet=$1; work=$2
+# the folder has a quote and a space: gnuplot runs there, with no shell
+anet=$1; work="$2/it's a dir"
 here=$(cd "$(dirname "$0")" && pwd)
 fail() { echo "limits_check.sh: $*" >&2; exit 1; }
 rm -rf "$work"

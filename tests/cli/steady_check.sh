@@ -6,7 +6,8 @@
 # awk from steady_runs.csv (t = 4.303 for 2 degrees of freedom), the chart
 # as PNG (decoded back) and SVG; then --forces: agreement.csv and its chart.
 set -u
-anet=$1; work=$2
+# the folder has a quote and a space: gnuplot runs there, with no shell
+anet=$1; work="$2/it's a dir"
 here=$(cd "$(dirname "$0")" && pwd)
 fail() { echo "steady_check.sh: $*" >&2; exit 1; }
 rm -rf "$work"
