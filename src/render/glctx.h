@@ -3,9 +3,9 @@
  *
  * Each backend is a const type table (as GSL's gsl_odeiv2_step_type), picked
  * by name with anet_gl_backend_lookup. The table of known backends lives in
- * glctx.c; each backend lives in its own file (glctx_osmesa.c), so adding
- * one (EGL surfaceless, for Mesa builds without OSMesa) is a new file and one
- * line in that table. No GL or window-system header leaks through here: the
+ * glctx.c; each backend lives in its own file (glctx_osmesa.c,
+ * glctx_egl.c: EGL surfaceless, for Mesa builds without OSMesa), so adding
+ * one is a new file and one line in that table. No GL or window-system header leaks through here: the
  * context is opaque and functions come back as a generic pointer, which the
  * caller casts to the right type (render/gl.h does that).
  */

@@ -9,7 +9,7 @@
  * rectangle onto the image keeping the aspect ratio (the rectangle is
  * centred, the shorter side padded). Multisample anti-aliasing, white
  * background by default. GL context creation sits behind a backend table
- * (render/glctx.h: OSMesa now, EGL later).
+ * (render/glctx.h: OSMesa and EGL surfaceless).
  */
 #ifndef ANET_RENDER_H
 #define ANET_RENDER_H
