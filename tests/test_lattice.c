@@ -152,8 +152,9 @@ static void geometric_patterns(void **state)
         anet_sim *sim = make_sim(sets, 2);
         const anet_lattice *lat = sim->lat;
         double phi = (double)sim->n_links / lat->n_bonds;
-        assert_true(phi >= cases[c].lo && phi <= cases[c].hi);
-        assert_true(fabs(phi - cases[c].phi) < 0.01);
+        if (!(phi >= cases[c].lo && phi <= cases[c].hi && fabs(phi - cases[c].phi) < 0.01))
+            fail_msg("pattern %s at phi %g: realised %g, expected [%g, %g] and within 0.01",
+                     cases[c].pattern, cases[c].phi, phi, cases[c].lo, cases[c].hi);
         double xmax = 49.5, ymax = 49 * sqrt(3) / 2, cx = xmax / 2, cy = ymax / 2;
         double half = 0.5 * sim->pattern_param, w = sim->pattern_param;
         for (int s = 0; s < lat->n_slots; s++) {

@@ -366,7 +366,9 @@ static void convergence_orders(void **state)
         double p = log2(e2 / e3);
         print_message("%-9s f=%.1f %-5s err %.3e %.3e %.3e  order %.3f (%.3f)\n", cases[c].method,
                       f, law == bare ? "bare" : "soft", e1, e2, e3, p, log2(e1 / e2));
-        assert_true(fabs(p - cases[c].expect) < 0.25);
+        if (!(fabs(p - cases[c].expect) < 0.25))
+            fail_msg("%s at f = %g (%s): order %.3f, expected %g +- 0.25", cases[c].method, f,
+                     law == bare ? "bare" : "soft", p, cases[c].expect);
         free_sim(ref);
     }
 }
@@ -423,7 +425,9 @@ static void auto_meets_its_tolerance(void **state)
         double err = rms_from(a, 1.0, ref->x, ref->y);
         print_message("auto, %-10s tolerance %g: %s, error at t = 1 %.3g\n", cases[c].sw,
                       cases[c].tol, cases[c].want, err);
-        assert_true(err <= cases[c].tol);
+        if (!(err <= cases[c].tol))
+            fail_msg("auto with %s switching at tolerance %g (%s): error %.3g", cases[c].sw,
+                     cases[c].tol, cases[c].want, err);
         free_sim(ref);
     }
     /* the study's 50 x 50 core at f = 2 with events switching (the 50 x 50
