@@ -23,46 +23,18 @@
 
 /* ---- a scratch directory for the whole test program ---- */
 
-static char root[] = "/tmp/anet_test_run_XXXXXX";
-
-static void remove_tree(const char *path)
-{
-    struct stat st;
-    if (lstat(path, &st) != 0)
-        return;
-    if (S_ISDIR(st.st_mode)) {
-        DIR *d = opendir(path);
-        if (d != NULL) {
-            struct dirent *e;
-            while ((e = readdir(d)) != NULL) {
-                if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-                    continue;
-                char sub[2048];
-                snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
-                remove_tree(sub);
-            }
-            closedir(d);
-        }
-        rmdir(path);
-    } else {
-        unlink(path);
-    }
-}
+static char root[256];
 
 static int setup_root(void **state)
 {
     (void)state;
-    return mkdtemp(root) == NULL ? -1 : 0;
+    return scratch_make(root, "anet_test_run");
 }
 
 static int teardown_root(void **state)
 {
     (void)state;
-    if (getenv("ANET_TEST_KEEP") == NULL)
-        remove_tree(root);
-    else
-        printf("  outputs kept in %s\n", root);
-    return 0;
+    return scratch_remove(root);
 }
 
 /* root/name */

@@ -2,13 +2,16 @@
 #ifndef ANET_TESTUTIL_H
 #define ANET_TESTUTIL_H
 
+#include <dirent.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -55,12 +58,44 @@ static inline int scratch_make(char *dir, const char *prefix)
     return mkdtemp(dir) == NULL ? -1 : 0;
 }
 
-/* Removes a scratch directory and everything in it; 0 or -1. */
+/* Removes path and, for a directory, everything in it (no shell). */
+static inline void scratch_remove_tree(const char *path)
+{
+    struct stat st;
+    if (lstat(path, &st) != 0)
+        return;
+    if (S_ISDIR(st.st_mode)) {
+        DIR *d = opendir(path);
+        if (d != NULL) {
+            struct dirent *e;
+            while ((e = readdir(d)) != NULL) {
+                if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+                    continue;
+                size_t n = strlen(path) + strlen(e->d_name) + 2;
+                char *sub = malloc(n);
+                if (sub == NULL)
+                    continue;
+                snprintf(sub, n, "%s/%s", path, e->d_name);
+                scratch_remove_tree(sub);
+                free(sub);
+            }
+            closedir(d);
+        }
+        rmdir(path);
+    } else {
+        unlink(path);
+    }
+}
+
+/* Removes a scratch directory and everything in it, or with ANET_TEST_KEEP
+ * set keeps it and says where; 0, as cmocka's group teardown wants. */
 static inline int scratch_remove(const char *dir)
 {
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    return system(cmd) == 0 ? 0 : -1;
+    if (getenv("ANET_TEST_KEEP") != NULL)
+        printf("  outputs kept in %s\n", dir);
+    else
+        scratch_remove_tree(dir);
+    return 0;
 }
 
 /* dir/name in one of four rotating static buffers. */
