@@ -392,8 +392,9 @@ static const key schema[] = {
                 "and the force is defined at L = 0; 0 is the study's bare constant-magnitude "
                 "dipole. The default 0.01 gives the bare law's steady-state Rg, Rg_a and Rg_p "
                 "within their 95 % interval over seeds on the study's sheets (four patterns, f = "
-                "0.5 to 6); a larger one leaves folded sheets larger (measured biases in Rg: 0.02 "
-                "up to +1.6 %, 0.05 up to +3.5 %, 0.4 +1 to +41 %) and cheaper to integrate "
+                "0.5 to 6); a larger one leaves folded sheets larger (biases in Rg measured over "
+                "4000 time units: 0.02 up to +1.6 %, 0.05 up to +3.6 %, 0.4 +1 to +41 %) and "
+                "cheaper to integrate "
                 "(docs/methods.md, \"Choosing the soft length\")"},
 
     {.path = "dynamics",
@@ -540,9 +541,9 @@ static const key schema[] = {
      SC(outputs.chatter),
      .def = 0,
      .meaning = "add the column n_chatter: the ON active links whose active stiffness the "
-                "method cannot follow at dt (2 |f| max(s(L)/L, s'(L)) dt > c, c its stability "
-                "constant; with the bare law the ON bonds shorter than about |f| dt), which flip "
-                "direction every step with an amplitude of about |f| dt: bounded chatter, "
+                "method cannot follow at dt (2 f max(s(L)/L, s'(L)) dt > c, c its stability "
+                "constant; with the bare law the ON bonds shorter than about f dt), which flip "
+                "direction every step with an amplitude of about f dt: bounded chatter, "
                 "0 for methods without a limit (docs/methods.md)"},
     {.path = "outputs.summary",
      .kind = K_OUTPUT,
