@@ -1734,6 +1734,26 @@ static void test_forces_other_stages(void **state)
     anet_scene_free(s);
 }
 
+/* The name of each switching kind is the one the parser reads into it. */
+static void test_switching_names(void **state)
+{
+    (void)state;
+    const char *names[] = {"telegraph", "mean-field", "frozen", "events"};
+    for (int i = 0; i < 4; i++) {
+        char set[64];
+        snprintf(set, sizeof set, "activity.switching=\"%s\"", names[i]);
+        const char *sets[] = {set};
+        anet_error err;
+        anet_error_reset(&err);
+        anet_scene *sc = anet_scene_load(NULL, sets, 1, &err);
+        if (sc == NULL)
+            fail_msg("%s: %s", set, err.text);
+        assert_string_equal(anet_scene_switching_name(sc->activity.switching), names[i]);
+        anet_scene_free(sc);
+    }
+    assert_string_equal(anet_scene_switching_name((anet_switching_kind)99), "?");
+}
+
 /* ------------------------------------------------------------------------ */
 /* docs/scenes.md                                                            */
 
@@ -1832,35 +1852,21 @@ static void test_overlay_template(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_overlay_template),
-        cmocka_unit_test(test_default_scene),
-        cmocka_unit_test(test_empty_file_is_defaults),
-        cmocka_unit_test(test_parse_file),
-        cmocka_unit_test(test_large_seeds),
-        cmocka_unit_test(test_error_syntax),
-        cmocka_unit_test(test_error_missing_file),
-        cmocka_unit_test(test_error_unknown_key),
-        cmocka_unit_test(test_error_type),
-        cmocka_unit_test(test_error_range),
-        cmocka_unit_test(test_error_enum),
-        cmocka_unit_test(test_error_protocol),
-        cmocka_unit_test(test_snapshots),
-        cmocka_unit_test(test_error_snapshots),
-        cmocka_unit_test(test_movie),
-        cmocka_unit_test(test_error_movie),
-        cmocka_unit_test(test_heatmaps),
-        cmocka_unit_test(test_error_heatmaps),
-        cmocka_unit_test(test_set_heatmaps),
-        cmocka_unit_test(test_set_scalar),
-        cmocka_unit_test(test_set_protocol),
-        cmocka_unit_test(test_set_snapshots),
-        cmocka_unit_test(test_set_movie),
-        cmocka_unit_test(test_set_errors),
-        cmocka_unit_test(test_write_round_trip),
-        cmocka_unit_test(test_forces_sweep),
-        cmocka_unit_test(test_forces_hysteresis),
-        cmocka_unit_test(test_forces_other_stages),
-        cmocka_unit_test(test_docs_in_sync),
+        cmocka_unit_test(test_overlay_template),    cmocka_unit_test(test_default_scene),
+        cmocka_unit_test(test_switching_names),     cmocka_unit_test(test_empty_file_is_defaults),
+        cmocka_unit_test(test_parse_file),          cmocka_unit_test(test_large_seeds),
+        cmocka_unit_test(test_error_syntax),        cmocka_unit_test(test_error_missing_file),
+        cmocka_unit_test(test_error_unknown_key),   cmocka_unit_test(test_error_type),
+        cmocka_unit_test(test_error_range),         cmocka_unit_test(test_error_enum),
+        cmocka_unit_test(test_error_protocol),      cmocka_unit_test(test_snapshots),
+        cmocka_unit_test(test_error_snapshots),     cmocka_unit_test(test_movie),
+        cmocka_unit_test(test_error_movie),         cmocka_unit_test(test_heatmaps),
+        cmocka_unit_test(test_error_heatmaps),      cmocka_unit_test(test_set_heatmaps),
+        cmocka_unit_test(test_set_scalar),          cmocka_unit_test(test_set_protocol),
+        cmocka_unit_test(test_set_snapshots),       cmocka_unit_test(test_set_movie),
+        cmocka_unit_test(test_set_errors),          cmocka_unit_test(test_write_round_trip),
+        cmocka_unit_test(test_forces_sweep),        cmocka_unit_test(test_forces_hysteresis),
+        cmocka_unit_test(test_forces_other_stages), cmocka_unit_test(test_docs_in_sync),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -10,21 +10,6 @@
 #include "sim/sim.h"
 #include "sim/stepper.h"
 
-static const char *switching_name(anet_switching_kind k)
-{
-    switch (k) {
-    case ANET_SWITCH_TELEGRAPH:
-        return "telegraph";
-    case ANET_SWITCH_MEAN_FIELD:
-        return "mean-field";
-    case ANET_SWITCH_FROZEN:
-        return "frozen";
-    case ANET_SWITCH_EVENTS:
-        return "events";
-    }
-    return "?";
-}
-
 /* The bound rkc sizes its stages by, in the worst case (every active link
  * ON at fmax); -1 if out of memory. */
 static double rkc_bound(const anet_sim *sim, double fmax)
@@ -136,7 +121,7 @@ int anet_cmd_info(int argc, char **argv)
     printf("passive_nodes: %d\n", lat->n_nodes - sim->n_active_nodes);
     printf("force: %.6g\n", f);
     printf("force_max: %.6g\n", fmax);
-    printf("switching: %s\n", switching_name(scene->activity.switching));
+    printf("switching: %s\n", anet_scene_switching_name(scene->activity.switching));
     printf("method: %s\n", sim->stepper->type->name);
     if (sim->auto_reason[0] != '\0')
         printf("method_auto: picked %s at dt = %g because %s\n", sim->stepper->type->name, sim->dt,

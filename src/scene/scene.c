@@ -2585,6 +2585,12 @@ static const char default_text[] =
     "                { file = \"stress_network.png\"; at = \"end\"; layout = \"network\"; } );\n"
     "};\n";
 
+const char *anet_scene_switching_name(anet_switching_kind k)
+{
+    return (unsigned)k < sizeof switching_names / sizeof *switching_names - 1 ? switching_names[k]
+                                                                              : "?";
+}
+
 const char *anet_scene_default_text(void)
 {
     return default_text;

@@ -208,6 +208,10 @@ typedef struct {
 /* The built-in default scene as scene-file text (the active-core sheet of Mov1). */
 const char *anet_scene_default_text(void);
 
+/* The scene name of a switching kind ("telegraph", "mean-field", "frozen",
+ * "events"), from the table the parser reads; "?" for no kind. */
+const char *anet_scene_switching_name(anet_switching_kind k);
+
 /* Parses and validates a scene. `path` names a scene file, or is NULL for the
  * built-in default scene. `sets` are n_sets "KEY=VALUE" overrides applied in
  * order to the parsed file before validation (VALUE in scene-file syntax, or

@@ -197,8 +197,7 @@ static const anet_stepper_type *auto_pick(anet_sim *sim, anet_error *err)
                      "control, as cheap at equal accuracy as rk4, the cheapest fixed-step "
                      "method, on the frozen-state charts, with no step to choose "
                      "(docs/methods.md)",
-                     sc->activity.switching == ANET_SWITCH_MEAN_FIELD ? "mean-field" : "frozen",
-                     tol);
+                     anet_scene_switching_name(sc->activity.switching), tol);
         return t;
     }
     if (k >= 0 && (size_t)k < n) {
