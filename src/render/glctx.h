@@ -5,9 +5,9 @@
  * by name with anet_gl_backend_lookup. The table of known backends lives in
  * glctx.c; each backend lives in its own file (glctx_osmesa.c,
  * glctx_egl.c: EGL surfaceless, for Mesa builds without OSMesa), so adding
- * one is a new file and one line in that table. No GL or window-system header leaks through here: the
- * context is opaque and functions come back as a generic pointer, which the
- * caller casts to the right type (render/gl.h does that).
+ * one is a new file and one line in that table. No GL or window-system header leaks through here:
+ * the context is opaque and functions come back as a generic pointer, which the caller casts to the
+ * right type (render/gl.h does that).
  */
 #ifndef ANET_GLCTX_H
 #define ANET_GLCTX_H
