@@ -140,9 +140,11 @@ static void chatter_warning(const anet_sim *sim)
                 t->stability, f * sim->dt);
     if (sim->chatter_rises > 0)
         fprintf(stderr,
-                " %s frozen-state energy rose at %d checks while the spring network stayed "
-                "within its limit (c / lambda >= %.4g > dt), so the run went on.",
-                sim->chatter_t >= 0.0 ? "The" : "the", sim->chatter_rises, sim->chatter_springs_dt);
+                " %s frozen-state energy rose over checked steps (at %d check%s) while the "
+                "spring network stayed within its limit (c / lambda >= %.4g > dt), so the run "
+                "went on.",
+                sim->chatter_t >= 0.0 ? "The" : "the", sim->chatter_rises,
+                sim->chatter_rises == 1 ? "" : "s", sim->chatter_springs_dt);
     fprintf(stderr, " This is the study's own recipe at high force (docs/methods.md, \"Chatter "
                     "is not blow-up\"); for a smooth trajectory use dynamics.method = \"rkc\" "
                     "(`anet info` gives its stages once folded; outputs.observables.chatter "
