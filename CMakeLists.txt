@@ -79,6 +79,11 @@ add_library(anet_core STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/anet_shaders.c
   src/run/run.c
   src/run/images.c
+  src/study/run.c
+  src/study/charts.c
+  src/study/accuracy.c
+  src/study/steady.c
+  src/study/limits.c
 )
 target_include_directories(anet_core PUBLIC src)
 target_compile_definitions(anet_core PUBLIC _POSIX_C_SOURCE=200809L
@@ -94,7 +99,6 @@ add_executable(anet
   src/cli/cmd_bench.c
   src/cli/cmd_compare.c
   src/cli/cmd_accuracy.c
-  src/cli/accuracy_steady.c
   src/cli/cmd_limits.c
   src/cli/common.c
   src/cli/progress.c

@@ -38,6 +38,27 @@ int anet_cli_parse_scene_opts(int argc, char **argv, int run, anet_cli_scene_opt
  * the name matches without a value. */
 const char *anet_cli_option_value(int argc, char **argv, int *i, const char *name, int *missing);
 
+/* v as a finite number (the whole string), or NAN if it is not one (NULL
+ * included), so that one range check rejects both. */
+double anet_cli_number(const char *v);
+
+/* v as a whole number (base 10, the whole string) in [lo, hi] into *out:
+ * 0, or -1 if it is not one. */
+int anet_cli_whole(const char *v, long lo, long hi, long *out);
+
+/* What a list of numbers must be (anet_cli_number_list). */
+typedef struct {
+    int max;    /* at most this many values */
+    int min_ok; /* each >= min */
+    double min;
+    int sorted; /* sorted ascending, no value twice */
+} anet_cli_list_rule;
+
+/* Option opt's value s, a comma-separated list of numbers, into v[0..*n-1]
+ * by rule. ANET_OK, or ANET_EUSAGE with err naming opt, s and the fault. */
+int anet_cli_number_list(const char *opt, const char *s, const anet_cli_list_rule *rule, double *v,
+                         int *n, anet_error *err);
+
 /* If argv[*i] is a tolerance option (--threshold T, --max-diff-pixels N,
  * --max-diff-fraction F, --min-psnr DB, --no-aa; "--opt=V" too), applies it
  * to t, moves *i past its value and returns 1; returns 0 if it is not one,
@@ -54,6 +75,9 @@ void anet_cli_deterministic_env(void);
  * anet_cli_release), or the failure with err set and nothing allocated. */
 int anet_cli_build(const char *path, const char *const *sets, int n_sets, anet_scene **scene,
                    anet_sim **sim, anet_error *err);
+
+/* Whether one of o's --set items sets key. */
+int anet_cli_sets_key(const anet_cli_scene_opts *o, const char *key);
 
 /* Frees what anet_cli_build made; NULLs are fine. */
 void anet_cli_release(anet_scene *scene, anet_sim *sim);

@@ -52,12 +52,9 @@ static void sort_times(double *t)
 
 static int parse_int(const char *opt, const char *v, long lo, long hi, long *out, anet_error *err)
 {
-    char *end;
-    long x = v ? strtol(v, &end, 10) : 0;
-    if (v == NULL || *v == '\0' || *end != '\0' || x < lo || x > hi)
+    if (anet_cli_whole(v, lo, hi, out) != 0)
         return anet_error_set(err, ANET_EUSAGE, "%s: expected an integer in [%ld, %ld], got '%s'",
                               opt, lo, hi, v ? v : "");
-    *out = x;
     return ANET_OK;
 }
 

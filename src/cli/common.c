@@ -25,15 +25,92 @@ const char *anet_cli_option_value(int argc, char **argv, int *i, const char *nam
     return argv[++*i];
 }
 
-static int number_of(const char *opt, const char *v, double *out, anet_error *err)
+double anet_cli_number(const char *v)
 {
     char *end = NULL;
     errno = 0;
-    double x = strtod(v, &end);
-    if (end == v || *end != '\0' || errno != 0 || !isfinite(x))
+    double x = v != NULL ? strtod(v, &end) : NAN;
+    return v == NULL || end == v || *end != '\0' || errno != 0 || !isfinite(x) ? NAN : x;
+}
+
+int anet_cli_whole(const char *v, long lo, long hi, long *out)
+{
+    char *end = NULL;
+    errno = 0;
+    long x = v != NULL ? strtol(v, &end, 10) : 0;
+    if (v == NULL || end == v || *end != '\0' || errno != 0 || x < lo || x > hi)
+        return -1;
+    *out = x;
+    return 0;
+}
+
+static int number_of(const char *opt, const char *v, double *out, anet_error *err)
+{
+    double x = anet_cli_number(v);
+    if (isnan(x))
         return anet_error_set(err, ANET_EUSAGE, "%s: '%s' is not a number", opt, v);
     *out = x;
     return ANET_OK;
+}
+
+static int by_value(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+int anet_cli_number_list(const char *opt, const char *s, const anet_cli_list_rule *rule, double *v,
+                         int *n, anet_error *err)
+{
+    *n = 0;
+    if (s == NULL || *s == '\0')
+        return anet_error_set(err, ANET_EUSAGE, "%s needs a comma-separated list of numbers", opt);
+    char item[64];
+    for (const char *p = s;;) {
+        size_t len = strcspn(p, ",");
+        double x = len < sizeof item
+                       ? (memcpy(item, p, len), item[len] = '\0', anet_cli_number(item))
+                       : NAN;
+        if (isnan(x))
+            return anet_error_set(err, ANET_EUSAGE,
+                                  "%s '%s': not a comma-separated list of numbers (e.g. 0,1,2)",
+                                  opt, s);
+        if (rule->min_ok && x < rule->min)
+            return anet_error_set(err, ANET_EUSAGE, "%s '%s': %g is below %g", opt, s, x,
+                                  rule->min);
+        if (*n == rule->max)
+            return anet_error_set(err, ANET_EUSAGE, "%s '%s': at most %d values", opt, s,
+                                  rule->max);
+        v[(*n)++] = x;
+        if (p[len] == '\0')
+            break;
+        p += len + 1;
+    }
+    if (!rule->sorted)
+        return ANET_OK;
+    qsort(v, (size_t)*n, sizeof *v, by_value);
+    for (int i = 1; i < *n; i++)
+        if (v[i] == v[i - 1])
+            return anet_error_set(err, ANET_EUSAGE, "%s '%s': %g appears twice", opt, s, v[i]);
+    return ANET_OK;
+}
+
+int anet_cli_sets_key(const anet_cli_scene_opts *o, const char *key)
+{
+    size_t n = strlen(key);
+    for (int i = 0; i < o->n_sets; i++) {
+        const char *s = o->sets[i];
+        while (*s == ' ' || *s == '\t')
+            s++;
+        if (strncmp(s, key, n) != 0)
+            continue;
+        s += n;
+        while (*s == ' ' || *s == '\t')
+            s++;
+        if (*s == '=')
+            return 1;
+    }
+    return 0;
 }
 
 int anet_cli_tolerance_option(int argc, char **argv, int *i, anet_tolerance *t, anet_error *err)

@@ -90,11 +90,15 @@ anet_cli_test(accuracy_steady_seeds_not_whole 2 "--seeds '2.5': a whole number o
   accuracy tiny.scene --steady --seeds 2.5)
 anet_cli_test(accuracy_steady_too_many_seeds 2 "--seeds '32': a whole number of seeds, 2 to 31"
   accuracy tiny.scene --steady --seeds=32)
+# one parser of number lists (cli/common.c) for accuracy and limits
 anet_cli_test(accuracy_steady_bad_forces 2
-  "--forces '0.5,,2': a comma-separated list of at most 32 forces"
+  "--forces '0.5,,2': not a comma-separated list of numbers"
   accuracy tiny.scene --steady --forces 0.5,,2)
-anet_cli_test(accuracy_steady_forces_not_numbers 2 "--forces '1,two': a comma-separated list"
+anet_cli_test(accuracy_steady_forces_not_numbers 2
+  "--forces '1,two': not a comma-separated list of numbers"
   accuracy tiny.scene --steady --forces 1,two)
+anet_cli_test(accuracy_steady_too_many_forces 2 "--forces '1,2,3,.*,33': at most 32 values"
+  accuracy tiny.scene --steady --forces 1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,22,23,24,25,26,27,28,29,30,31,32,33)
 anet_cli_test(accuracy_steady_forces_missing 2 "--forces needs a value"
   accuracy tiny.scene --steady --forces)
 anet_cli_test(accuracy_steady_empty_window 2
