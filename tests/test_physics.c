@@ -418,7 +418,7 @@ static void auto_meets_its_tolerance(void **state)
     for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
         anet_sim *ref = auto_sheet(cases[c].sw, "adaptive", 1e-11);
         anet_sim *a = auto_sheet(cases[c].sw, "auto", cases[c].tol);
-        assert_string_equal(a->stepper->type->name, cases[c].want);
+        assert_string_equal(anet_stepper_type_of(a->stepper)->name, cases[c].want);
         assert_true(strlen(a->auto_reason) > 40);
         int64_t steps = anet_sim_time_to_step(a, 1.0);
         anet_sim_advance(ref, steps);
@@ -453,7 +453,7 @@ static void auto_meets_its_tolerance(void **state)
         big[6] = "dynamics.method=\"auto\"";
         big[7] = tl;
         anet_sim *a = make_sim(big, 8);
-        assert_string_equal(a->stepper->type->name, want50[c]);
+        assert_string_equal(anet_stepper_type_of(a->stepper)->name, want50[c]);
         anet_sim_advance(ref, anet_sim_time_to_step(a, 1.0));
         double err = rms_from(a, 1.0, ref->x, ref->y);
         print_message("auto, 50 x 50 events f = 2, tolerance %g: %s, error at t = 1 %.3g\n",
@@ -464,7 +464,7 @@ static void auto_meets_its_tolerance(void **state)
     /* telegraph: the study's heun within its limit; rkc when the bare law's
      * folding bonds put heun's limit below dt */
     anet_sim *t = auto_sheet("telegraph", "auto", 1e-6);
-    assert_string_equal(t->stepper->type->name, "heun");
+    assert_string_equal(anet_stepper_type_of(t->stepper)->name, "heun");
     assert_non_null(strstr(t->auto_reason, "first order in dt"));
     free_sim(t);
     const char *bare[] = {"network.rows=12",
@@ -475,7 +475,7 @@ static void auto_meets_its_tolerance(void **state)
                           "dynamics.method=\"auto\"",
                           "protocol=( { time = 20.0; } )"};
     t = make_sim(bare, 7);
-    assert_string_equal(t->stepper->type->name, "rkc");
+    assert_string_equal(anet_stepper_type_of(t->stepper)->name, "rkc");
     assert_non_null(strstr(t->auto_reason, "beyond 0.95 of heun's limit"));
     free_sim(t);
     /* a steady-state protocol with telegraph switching and a soft length
@@ -486,7 +486,7 @@ static void auto_meets_its_tolerance(void **state)
                             "900.0; } )",
                             "activity.cutoff=0.4"};
     t = make_sim(steady, 5);
-    assert_string_equal(t->stepper->type->name, "rkc");
+    assert_string_equal(anet_stepper_type_of(t->stepper)->name, "rkc");
     assert_true(t->dt == 0.2);
     assert_non_null(strstr(t->auto_reason, "steady-state protocol"));
     free_sim(t);
@@ -496,7 +496,7 @@ static void auto_meets_its_tolerance(void **state)
     free_sim(t);
     /* a method named in the scene is never replaced */
     t = auto_sheet("telegraph", "rk4", 1e-6);
-    assert_string_equal(t->stepper->type->name, "rk4");
+    assert_string_equal(anet_stepper_type_of(t->stepper)->name, "rk4");
     assert_string_equal(t->auto_reason, "");
     free_sim(t);
 }
@@ -622,7 +622,7 @@ static void zero_length_active_bond(void **state)
         sim->x[1] = sim->x[0];
         sim->y[1] = sim->y[0];
         double fx[2], fy[2];
-        anet_forces_apply(sim->stepper->forces, sim->x, sim->y, sim->fa, fx, fy);
+        anet_forces_apply(anet_stepper_forces(sim->stepper), sim->x, sim->y, sim->fa, fx, fy);
         for (int i = 0; i < 2; i++)
             assert_true(fx[i] == 0.0 && fy[i] == 0.0);
         anet_sim_advance(sim, 100);
@@ -793,10 +793,12 @@ static void rkc_stable_beyond_heun(void **state)
     steps = (int64_t)llround(t / dt);
     double e_prev = advance_downhill(rkc, steps);
     double rms = rms_rigid(rkc, ref);
+    anet_stepper_counters cnt;
+    anet_stepper_get_counters(rkc->stepper, &cnt);
     print_message("rkc at 10 x heun's limit (dt %.3f, %d stages, %.1f force evaluations a step): "
                   "rms from rk4 %.3g of the %.3g the relaxation moves, energy %.3g\n",
-                  dt, rkc->stepper->stages, (double)rkc->stepper->force_evals / steps, rms, moved,
-                  e_prev);
+                  dt, cnt.rkc_stages, (double)anet_stepper_force_evals(rkc->stepper) / steps, rms,
+                  moved, e_prev);
     assert_true(rms < 0.01 * moved);
     free_sim(rkc);
     free_sim(heun);
@@ -877,10 +879,11 @@ static void relax_finds_the_steady_state(void **state)
     anet_sim *r = with_method(sets, 7, "relax", 0.1, 0.4);
     int64_t nh = steps_to(h, len, 1e-9, 200000), nr = steps_to(r, len, 1e-9, 200000);
     print_message("uniform contraction to 1e-9: heun (dt 0.1) %lld force evaluations, relax %lld\n",
-                  (long long)h->stepper->force_evals, (long long)r->stepper->force_evals);
+                  (long long)anet_stepper_force_evals(h->stepper),
+                  (long long)anet_stepper_force_evals(r->stepper));
     assert_true(bond_error(h, len) < 1e-9);
     assert_true(bond_error(r, len) < 1e-9);
-    assert_true(r->stepper->force_evals * 3 < h->stepper->force_evals);
+    assert_true(anet_stepper_force_evals(r->stepper) * 3 < anet_stepper_force_evals(h->stepper));
     (void)nh;
     (void)nr;
     free_sim(h);
@@ -996,7 +999,8 @@ static void backward_euler_stable_at_any_dt(void **state)
     double rms = rms_rigid(be, ref);
     print_message("backward-euler at 100 x the explicit limit (dt %.2f, %lld steps, %.1f force "
                   "evaluations and Hessian products a step): rms from rk4 %.3g, energy %.3g\n",
-                  dt, (long long)steps, (double)be->stepper->force_evals / steps, rms, e_prev);
+                  dt, (long long)steps, (double)anet_stepper_force_evals(be->stepper) / steps, rms,
+                  e_prev);
     assert_true(rms < 1e-3);
     free_sim(be);
     free_sim(ref);
@@ -1023,7 +1027,9 @@ static void adaptive_steps_onto_switches(void **state)
     (void)state;
     anet_sim *exact = adaptive_sheet("adaptive", 0.05, 1e-11);
     anet_sim_advance(exact, 20); /* t = 1 */
-    assert_int_equal(exact->stepper->ode_failures, 0);
+    anet_stepper_counters ec;
+    anet_stepper_get_counters(exact->stepper, &ec);
+    assert_int_equal(ec.ode_failures, 0);
     double e3 = rms_from(events_sheet("rk4", 1e-3), 1.0, exact->x, exact->y);
     double e4 = rms_from(events_sheet("rk4", 1e-4), 1.0, exact->x, exact->y);
     print_message("rk4 (switches at step boundaries) against adaptive at 1e-11: dt 1e-3 %.3e, "
@@ -1035,7 +1041,9 @@ static void adaptive_steps_onto_switches(void **state)
         double tol = pow(10.0, -5.0 - 2.0 * k);
         anet_sim *a = adaptive_sheet("adaptive", 0.05, tol);
         anet_sim_advance(a, 20);
-        long evals = a->stepper->force_evals, steps = a->stepper->ode_steps;
+        anet_stepper_counters ac;
+        anet_stepper_get_counters(a->stepper, &ac);
+        long evals = anet_stepper_force_evals(a->stepper), steps = ac.ode_steps;
         double e = rms_from(a, 0.0, exact->x, exact->y);
         print_message("adaptive at tolerance %.0e: error %.3e, %ld steps, %ld force evaluations\n",
                       tol, e, steps, evals);
@@ -1053,7 +1061,9 @@ static void adaptive_steps_onto_switches(void **state)
         snprintf(ts, sizeof ts, "dynamics.tolerance=%g", tol);
         anet_sim *a = sheet_with("adaptive", 1.0, 0.6, "activity.switching=\"frozen\"", ts);
         anet_sim_advance(a, 1); /* one interval of 1: its own steps inside */
-        long evals = a->stepper->force_evals, steps = a->stepper->ode_steps;
+        anet_stepper_counters ac;
+        anet_stepper_get_counters(a->stepper, &ac);
+        long evals = anet_stepper_force_evals(a->stepper), steps = ac.ode_steps;
         double e = rms_from(a, 0.0, ref->x, ref->y);
         print_message("adaptive, frozen states, tolerance %.0e: error %.3e, %ld steps, %ld force "
                       "evaluations\n",

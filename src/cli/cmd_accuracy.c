@@ -101,10 +101,9 @@ static int relax(anet_sim *sim, anet_acc_result *res, anet_error *err)
     anet_stepper *st = sim->stepper;
     anet_error scratch;
     res->status = ANET_ACC_BUDGET;
-    while (st->force_evals < anet_acc_budget) {
+    while (anet_stepper_force_evals(st) < anet_acc_budget) {
         anet_sim_advance(sim, sim->step + 100);
-        anet_forces_apply(st->forces, sim->x, sim->y, sim->n_links > 0 ? sim->fa : NULL, fx, fy);
-        st->force_evals++;
+        anet_stepper_eval(st, sim->n_links > 0 ? sim->fa : NULL, sim->x, sim->y, fx, fy);
         if (anet_sim_check_finite(sim, &scratch) != ANET_OK) {
             res->status = ANET_ACC_UNSTABLE;
             break;
@@ -136,13 +135,14 @@ static void integrate(anet_sim *sim, const anet_acc_run *r, anet_acc_result *res
     double half[2] = {0.0, 0.0}, prev = k0 == 0 ? anet_sim_rg(sim) : 0.0;
     anet_error scratch;
     res->status = ANET_ACC_DONE;
-    while (sim->step < total && sim->stepper->force_evals < anet_acc_budget) {
+    while (sim->step < total && anet_stepper_force_evals(sim->stepper) < anet_acc_budget) {
         anet_sim_advance(sim, sim->step + 1);
         if ((sim->step % check == 0 || sim->step == total) &&
             anet_sim_check_finite(sim, &scratch) != ANET_OK) {
             /* the adaptive method leaves an interval over the budget non-finite */
-            res->status =
-                sim->stepper->force_evals >= anet_acc_budget ? ANET_ACC_BUDGET : ANET_ACC_UNSTABLE;
+            res->status = anet_stepper_force_evals(sim->stepper) >= anet_acc_budget
+                              ? ANET_ACC_BUDGET
+                              : ANET_ACC_UNSTABLE;
             return;
         }
         if (sim->step >= k0) {
@@ -173,14 +173,14 @@ int anet_acc_run_one(const anet_cli_scene_opts *o, const anet_acc_run *r, double
         return rc;
     *res = (anet_acc_result){ANET_ACC_DONE, 0, 0.0, 0.0, NAN, NAN, NAN};
     double c0 = anet_acc_cpu_now(), w0 = anet_cli_now();
-    sim->stepper->eval_budget = anet_acc_budget;
+    anet_stepper_set_eval_budget(sim->stepper, anet_acc_budget);
     if (strcmp(r->method, "relax") == 0)
         rc = relax(sim, res, err);
     else
         integrate(sim, r, res);
     res->seconds = anet_acc_cpu_now() - c0;
     res->wall = anet_cli_now() - w0;
-    res->evals = sim->stepper->force_evals;
+    res->evals = anet_stepper_force_evals(sim->stepper);
     if (res->status != ANET_ACC_DONE)
         res->rg = res->rg_first = res->rg_second = NAN;
     if (x != NULL) {

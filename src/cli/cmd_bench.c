@@ -406,14 +406,14 @@ int anet_cmd_bench(int argc, char **argv)
     anet_sim_advance(sim, steps / 10); /* warm up caches and the switching queue */
 
     double t_step[REPS], t_force[REPS], t_switch[REPS], t_ref[REPS], t_port[REPS];
-    long evals0 = sim->stepper->force_evals;
+    long evals0 = anet_stepper_force_evals(sim->stepper);
     int64_t step0 = sim->step;
     for (int r = 0; r < REPS; r++) {
         double t0 = cpu_now();
         anet_sim_advance(sim, sim->step + steps);
         t_step[r] = (cpu_now() - t0) / steps;
     }
-    double evals = (double)(sim->stepper->force_evals - evals0) / (sim->step - step0);
+    double evals = (double)(anet_stepper_force_evals(sim->stepper) - evals0) / (sim->step - step0);
 
     double *fx = malloc(lat->n_nodes * sizeof *fx), *fy = malloc(lat->n_nodes * sizeof *fy);
     anet_switching_desc sd = {ANET_SWITCH_TELEGRAPH, sim->n_links, 0.5, 1.0, sim->dt, 99};
@@ -431,7 +431,7 @@ int anet_cmd_bench(int argc, char **argv)
         double t0 = cpu_now();
         anet_forces_out o = {.fx = fx, .fy = fy};
         for (long k = 0; k < steps; k++)
-            anet_forces_eval(sim->stepper->forces, sim->x, sim->y, sim->fa, &o);
+            anet_forces_eval(anet_stepper_forces(sim->stepper), sim->x, sim->y, sim->fa, &o);
         t_force[r] = (cpu_now() - t0) / steps;
         t0 = cpu_now();
         for (long k = 0; k < steps; k++)
@@ -442,7 +442,8 @@ int anet_cmd_bench(int argc, char **argv)
     /* the same step with the portable kernel, and the straightforward bond
      * loop, in the same run: their ratios are what the machine's noise spares */
     setenv("ANET_KERNEL", "portable", 1);
-    anet_stepper *port = anet_stepper_alloc(sim->stepper->type, lat, scene->activity.cutoff);
+    anet_stepper *port =
+        anet_stepper_alloc(anet_stepper_type_of(sim->stepper), lat, scene->activity.cutoff, NULL);
     unsetenv("ANET_KERNEL");
     for (int r = 0; port && r < REPS; r++) {
         double t0 = cpu_now();
@@ -464,9 +465,9 @@ int anet_cmd_bench(int argc, char **argv)
 
     printf("sheet: %ld x %ld uniform, phi = %.4g (%d active links), telegraph switching\n", rows,
            cols, (double)sim->n_links / lat->n_bonds, sim->n_links);
-    printf("method: %s\n", sim->stepper->type->name);
+    printf("method: %s\n", anet_stepper_type_of(sim->stepper)->name);
     printf("nodes: %d\nbonds: %d\nslots: %d\n", lat->n_nodes, lat->n_bonds, lat->n_slots);
-    printf("kernel: %s\n", anet_forces_kernel(sim->stepper->forces));
+    printf("kernel: %s\n", anet_forces_kernel(anet_stepper_forces(sim->stepper)));
     printf("timing: thread CPU time, best of %d repetitions of %ld steps (median in "
            "brackets)\n",
            REPS, steps);

@@ -61,7 +61,7 @@ static void fold_prediction(const anet_sim *sim, double fmax, double lam, double
         printf("dt_max_%s_folded: %.4g%s\n", t->name, lim,
                dt > lim ? " (dt beyond: collapsed bonds chatter once folded)" : "");
     }
-    const anet_stepper_type *mt = sim->stepper->type;
+    const anet_stepper_type *mt = anet_stepper_type_of(sim->stepper);
     if (mt->stability > 0.0 && dt > mt->stability / lf)
         printf("folded: %s at dt = %g chatters once the sheet folds: collapsed ON bonds flip "
                "direction every step with an amplitude of about f dt = %.3g b; the spring "
@@ -122,10 +122,10 @@ int anet_cmd_info(int argc, char **argv)
     printf("force: %.6g\n", f);
     printf("force_max: %.6g\n", fmax);
     printf("switching: %s\n", anet_scene_switching_name(scene->activity.switching));
-    printf("method: %s\n", sim->stepper->type->name);
+    printf("method: %s\n", anet_stepper_type_of(sim->stepper)->name);
     if (sim->auto_reason[0] != '\0')
-        printf("method_auto: picked %s at dt = %g because %s\n", sim->stepper->type->name, sim->dt,
-               sim->auto_reason);
+        printf("method_auto: picked %s at dt = %g because %s\n",
+               anet_stepper_type_of(sim->stepper)->name, sim->dt, sim->auto_reason);
     printf("dt: %.6g\n", sim->dt);
     printf("lambda_max: %.10g\n", lam);
     printf("lambda_max_springs: %.10g\n", lam_s);
@@ -136,8 +136,8 @@ int anet_cmd_info(int argc, char **argv)
     printf("force_values: %d\n", sim->n_segments);
     printf("steps: %lld\n", (long long)sim->total_steps);
     printf("t_end: %.10g\n", sim->total_steps * sim->dt);
-    int evals = sim->stepper->type->force_evals;
-    if (strcmp(sim->stepper->type->name, "rkc") == 0) {
+    int evals = anet_stepper_type_of(sim->stepper)->force_evals;
+    if (strcmp(anet_stepper_type_of(sim->stepper)->name, "rkc") == 0) {
         /* its stages at the start (they follow the sheet as it deforms) */
         evals = anet_rkc_stages(sim->dt * rho);
         printf("rkc_spectral_bound: %.6g\n", rho);
@@ -196,7 +196,7 @@ int anet_cmd_info(int argc, char **argv)
         scene->n_snapshots == 0 && !out->movie.enabled && scene->n_heatmaps == 0)
         printf("computes: nothing but the resolved scene (no outputs asked for)\n");
     /* the method's own limit (rkc sizes its stages to any dt) */
-    const anet_stepper_type *mt = sim->stepper->type;
+    const anet_stepper_type *mt = anet_stepper_type_of(sim->stepper);
     if (mt->stability > 0.0 && sim->dt > mt->stability / lam)
         printf("warning: dt = %g exceeds the stability limit of %s, %.6g: `anet run` refuses it "
                "unless dynamics.allow_unstable = true\n",

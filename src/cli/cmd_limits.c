@@ -550,7 +550,8 @@ int anet_cmd_limits(int argc, char **argv)
                 goto fail;
             }
             snprintf(title, sizeof title, "%d x %d sheet, %s at dt = %g to T, N = %d steps",
-                     sim->lat->rows, sim->lat->cols, sim->stepper->type->name, sim->dt, steps);
+                     sim->lat->rows, sim->lat->cols, anet_stepper_type_of(sim->stepper)->name,
+                     sim->dt, steps);
             csv = anet_csv_open(path,
                                 "force,time,n_on,lambda_max,method,c,predicted,measured,ratio,"
                                 "at_095,at_105,step_105,half_095,quarter_095,half_105,quarter_105,"
@@ -577,7 +578,8 @@ int anet_cmd_limits(int argc, char **argv)
                                     "distance): its dt is beyond its own stability limit there; "
                                     "use a smaller dynamics.dt or a larger activity.cutoff "
                                     "(the rows so far are in %s)",
-                                    sim->stepper->type->name, sim->dt, f, times[ti], path);
+                                    anet_stepper_type_of(sim->stepper)->name, sim->dt, f, times[ti],
+                                    path);
                 goto fail;
             }
             /* the nudged start, the same at every case */

@@ -128,7 +128,7 @@ static void chatter_warning(const anet_sim *sim)
     double f = 0.0;
     for (int k = 0; k < sim->n_segments; k++)
         f = fmax(f, fabs(sim->segments[k].force));
-    const anet_stepper_type *t = sim->stepper->type;
+    const anet_stepper_type *t = anet_stepper_type_of(sim->stepper);
     fprintf(stderr, "anet: warning: bounded chatter:");
     if (sim->chatter_t >= 0.0)
         fprintf(stderr,
@@ -173,7 +173,7 @@ int anet_cmd_run(int argc, char **argv)
         fprintf(stderr, "anet: note: %s\n", note);
     if (!o.quiet && sim->auto_reason[0] != '\0')
         fprintf(stderr, "anet: note: dynamics.method = \"auto\" picked %s at dt = %g: %s\n",
-                sim->stepper->type->name, sim->dt, sim->auto_reason);
+                anet_stepper_type_of(sim->stepper)->name, sim->dt, sim->auto_reason);
     double t0 = anet_cli_now();
     int rc = anet_run_scene(scene, sim, &desc, &err);
     double wall = anet_cli_now() - t0;

@@ -95,7 +95,7 @@ static int observables_observe(void *ctx, const anet_frame *fr, anet_error *err)
         if (anet_hessian_lambda_max(sim->lat, fr->x, fr->y, fa, cut, 200, 1e-6, &lam) != ANET_OK)
             return anet_error_set(err, ANET_ENOMEM, "out of memory for the stability columns");
         double bound = anet_hessian_gershgorin(sim->lat, fr->x, fr->y, fa, cut, o->work);
-        double c = sim->stepper->type->stability;
+        double c = anet_stepper_type_of(sim->stepper)->stability;
         snprintf(extra, sizeof extra, ",%.10g,%.10g,%.10g", lam, bound,
                  c > 0.0 && lam > 0.0 ? c / lam : INFINITY);
     }
@@ -256,7 +256,7 @@ static int check_time(const anet_scene *scene, const anet_sim *sim, const char *
  * the start) is refused unless dynamics.allow_unstable; rkc has no limit. */
 int anet_run_check_stability(const anet_scene *scene, const anet_sim *sim, anet_error *err)
 {
-    const anet_stepper_type *t = sim->stepper->type;
+    const anet_stepper_type *t = anet_stepper_type_of(sim->stepper);
     if (t->stability <= 0.0 || scene->dynamics.allow_unstable)
         return ANET_OK;
     double lam = 0.0, fmax = 0.0;
@@ -318,10 +318,10 @@ static int write_resolved(const anet_scene *scene, const anet_sim *sim, const an
             (unsigned long long)scene->activity.seed,
             (unsigned long long)scene->activity.pattern_seed, sim->lat->n_nodes, sim->lat->n_bonds,
             sim->n_links, sim->lat->n_bonds > 0 ? (double)sim->n_links / sim->lat->n_bonds : 0.0,
-            sim->n_active_nodes, anet_forces_kernel(sim->stepper->forces));
+            sim->n_active_nodes, anet_forces_kernel(anet_stepper_forces(sim->stepper)));
     if (sim->auto_reason[0] != '\0')
         fprintf(a.f, "# dynamics.method = \"auto\" picked %s at dt = %g: %s\n",
-                sim->stepper->type->name, sim->dt, sim->auto_reason);
+                anet_stepper_type_of(sim->stepper)->name, sim->dt, sim->auto_reason);
     fputc('\n', a.f);
     if (anet_scene_write(scene, a.f) != ANET_OK) {
         anet_atomic_abort(&a);

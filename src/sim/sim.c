@@ -330,9 +330,8 @@ anet_sim *anet_sim_alloc(const anet_scene *scene, anet_error *err)
         goto fail;
     if (is_auto && sim->auto_reason[0] == '\0' && (stype = auto_pick(sim, err)) == NULL)
         goto fail;
-    sim->stepper = anet_stepper_alloc(stype, lat, ac->cutoff);
-    if (sim->stepper != NULL)
-        sim->stepper->tol = scene->dynamics.tolerance;
+    anet_stepper_desc stdesc = {.tolerance = scene->dynamics.tolerance};
+    sim->stepper = anet_stepper_alloc(stype, lat, ac->cutoff, &stdesc);
     if (stype->stops_on_switches && ac->switching == ANET_SWITCH_EVENTS) {
         sim->ev_cap = 4 * sim->n_links + 64;
         sim->ev_time = malloc((size_t)sim->ev_cap * sizeof *sim->ev_time);
@@ -434,14 +433,14 @@ int anet_sim_check_finite(const anet_sim *sim, anet_error *err)
                 sim->step * sim->dt, (long long)sim->step, i,
                 isfinite(dx) && isfinite(dy) ? "moved beyond any physical distance"
                                              : "has a non-finite position",
-                sim->dt, sim->stepper->type->name);
+                sim->dt, anet_stepper_type_of(sim->stepper)->name);
     }
     return ANET_OK;
 }
 
 int anet_sim_chatter_count(const anet_sim *sim)
 {
-    const double c = sim->stepper->type->stability;
+    const double c = anet_stepper_type_of(sim->stepper)->stability;
     if (!(c > 0.0) || sim->n_links == 0)
         return 0;
     const anet_lattice *lat = sim->lat;
@@ -462,6 +461,24 @@ int anet_sim_chatter_count(const anet_sim *sim)
             n++;
     }
     return n;
+}
+
+/* The report of a step that failed with status rc (anet_sim_advance), at
+ * the step it stopped at: ANET_ENUMERIC with the message
+ * anet_sim_check_finite gives for the non-finite positions it left (as
+ * when a check finds them), ANET_ENOMEM as out of memory. */
+static int step_failed(const anet_sim *sim, int rc, anet_error *err)
+{
+    const char *name = anet_stepper_type_of(sim->stepper)->name;
+    const double t = sim->step * sim->dt;
+    if (rc == ANET_ENOMEM)
+        return anet_error_set(err, ANET_ENOMEM,
+                              "out of memory at t = %.10g (step %lld) in a step of '%s'", t,
+                              (long long)sim->step, name);
+    if (rc == ANET_ENUMERIC && anet_sim_check_finite(sim, err) != ANET_OK)
+        return ANET_ENUMERIC;
+    return anet_error_set(err, rc, "%s at t = %.10g (step %lld): '%s' could not finish its step",
+                          anet_status_message(rc), t, (long long)sim->step, name);
 }
 
 /* The instability check: a first step, PROBE_MORE more when E rose in it,
@@ -513,7 +530,7 @@ static double springs_bound_ever(const anet_lattice *lat, double *row)
  * (skipped when fewer than 1 + PROBE_MORE are left). */
 static int check_stable(anet_sim *sim, int64_t last, anet_error *err)
 {
-    const anet_stepper_type *t = sim->stepper->type;
+    const anet_stepper_type *t = anet_stepper_type_of(sim->stepper);
     if (t->stability <= 0.0 || sim->scene->dynamics.allow_unstable || sim->ev_time != NULL)
         return ANET_OK;
     if (sim->step + 1 + PROBE_MORE > last)
@@ -547,7 +564,9 @@ static int check_stable(anet_sim *sim, int64_t last, anet_error *err)
             fa = sim->fa_probe;
         }
         double e0 = anet_frozen_energy(lat, sim->x, sim->y, fa, ls);
-        anet_sim_advance(sim, sim->step + 1);
+        int rc = anet_sim_advance(sim, sim->step + 1);
+        if (rc != ANET_OK)
+            return step_failed(sim, rc, err);
         double e1 = anet_frozen_energy(lat, sim->x, sim->y, fa, ls);
         double rise = (e1 - e0) / fmax(fabs(e0), 1e-300);
         if (rise > PROBE_RISE) {
@@ -619,9 +638,10 @@ static void sort_events(double *t, int *l, int n)
 /* One step of a stepper that stops on switches, with events switching: the
  * switches of the step are taken first (with their times), then the step
  * is integrated piece by piece between them, each link's force changing at
- * its own switching time. Returns 0 when the log overflowed (the caller
- * then applies the switches at the boundary, as for other methods). */
-static int advance_piecewise(anet_sim *sim)
+ * its own switching time. Sets *logged to 0 when the log overflowed (the
+ * caller then applies the switches at the boundary, as for other methods).
+ * Returns the stepper's status (the step counted either way once tried). */
+static int advance_piecewise(anet_sim *sim, int *logged)
 {
     double t0 = sim->step * sim->dt;
     /* the forces as they are during the step's first piece */
@@ -629,49 +649,61 @@ static int advance_piecewise(anet_sim *sim)
     int nc = anet_switching_advance_log(sim->sw, sim->changed, sim->ev_time, sim->ev_link,
                                         sim->ev_cap, &n_ev);
     (void)nc;
+    *logged = n_ev >= 0;
     if (n_ev < 0)
-        return 0;
+        return ANET_OK;
     sort_events(sim->ev_time, sim->ev_link, n_ev);
     double t = t0;
     const double *fa = sim->n_links > 0 ? sim->fa : NULL;
-    for (int k = 0; k < n_ev; k++) {
+    int rc = ANET_OK;
+    for (int k = 0; k < n_ev && rc == ANET_OK; k++) {
         double te = fmin(fmax(sim->ev_time[k], t), t0 + sim->dt);
         if (te > t)
-            anet_stepper_apply(sim->stepper, fa, te - t, sim->x, sim->y);
+            rc = anet_stepper_apply(sim->stepper, fa, te - t, sim->x, sim->y);
         t = te;
         int s = sim->link_slot[sim->ev_link[k]];
         sim->fa[s] = sim->fa[s] != 0.0 ? 0.0 : sim->force; /* the link switches */
     }
-    if (t0 + sim->dt > t)
-        anet_stepper_apply(sim->stepper, fa, t0 + sim->dt - t, sim->x, sim->y);
+    if (rc == ANET_OK && t0 + sim->dt > t)
+        rc = anet_stepper_apply(sim->stepper, fa, t0 + sim->dt - t, sim->x, sim->y);
     sim->step++;
-    return 1;
+    return rc;
 }
 
-void anet_sim_advance(anet_sim *sim, int64_t to)
+int anet_sim_advance(anet_sim *sim, int64_t to)
 {
     while (sim->step < to) {
+        int rc;
         if (sim->ev_time != NULL) {
-            if (advance_piecewise(sim))
+            int logged;
+            rc = advance_piecewise(sim, &logged);
+            if (rc != ANET_OK)
+                return rc;
+            if (logged)
                 continue;
             /* the log overflowed: the switches were taken; their forces
              * take effect at the boundary */
-            anet_stepper_apply(sim->stepper, sim->n_links > 0 ? sim->fa : NULL, sim->dt, sim->x,
-                               sim->y);
+            rc = anet_stepper_apply(sim->stepper, sim->n_links > 0 ? sim->fa : NULL, sim->dt,
+                                    sim->x, sim->y);
             sim->step++;
+            if (rc != ANET_OK)
+                return rc;
             for (int l = 0; l < sim->n_links; l++)
                 sim->fa[sim->link_slot[l]] = sim->force * anet_switching_weight(sim->sw, l);
             continue;
         }
-        anet_stepper_apply(sim->stepper, sim->n_links > 0 ? sim->fa : NULL, sim->dt, sim->x,
-                           sim->y);
+        rc = anet_stepper_apply(sim->stepper, sim->n_links > 0 ? sim->fa : NULL, sim->dt, sim->x,
+                                sim->y);
         sim->step++;
+        if (rc != ANET_OK)
+            return rc;
         int nc = anet_switching_advance(sim->sw, sim->changed);
         for (int c = 0; c < nc; c++) {
             int l = sim->changed[c];
             sim->fa[sim->link_slot[l]] = sim->force * anet_switching_weight(sim->sw, l);
         }
     }
+    return ANET_OK;
 }
 
 static int64_t min64(int64_t a, int64_t b)
@@ -723,7 +755,10 @@ int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn 
             int64_t next = min64(seg->step_end, min64(next_check, next_progress));
             for (int i = 0; i < n_obs; i++)
                 next = min64(next, obs[i].next_step(obs[i].ctx, seg, sim->step + 1));
-            anet_sim_advance(sim, next);
+            if ((rc = anet_sim_advance(sim, next)) != ANET_OK) {
+                rc = step_failed(sim, rc, err);
+                break;
+            }
             if (sim->step >= next_check || sim->step == seg->step_end) {
                 rc = anet_sim_check_finite(sim, err);
                 next_check = sim->step + check;

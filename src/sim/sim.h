@@ -147,8 +147,12 @@ void anet_sim_set_force(anet_sim *sim, double f);
  * springs cannot blow up, so one rise is chatter and the first one ends
  * the probing for the run. At every check the ON
  * links beyond the method's step are counted into chatter_t, chatter_max.
- * When the run stops with ANET_ENUMERIC, observers with segment_end get
- * the unfinished force value with frame->partial set. */
+ * A step the stepper itself could not finish (anet_stepper_apply) stops
+ * the run at once, at that step: ANET_ENUMERIC, with the message
+ * anet_sim_check_finite gives for the non-finite positions it leaves, or
+ * ANET_ENOMEM, told as out of memory. When the run stops with ANET_ENUMERIC,
+ * observers with segment_end get the unfinished force value with
+ * frame->partial set. */
 int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn progress,
                  void *progress_ctx, anet_error *err);
 
@@ -159,8 +163,11 @@ int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn 
 int anet_sim_check_finite(const anet_sim *sim, anet_error *err);
 
 /* Steps from the current step up to step `to` (no observers, no checks),
- * switching between steps. */
-void anet_sim_advance(anet_sim *sim, int64_t to);
+ * switching between steps. Returns ANET_OK, or the status of a step that
+ * failed (anet_stepper_apply: ANET_ENOMEM, or ANET_ENUMERIC with the
+ * positions left non-finite), stopping there: sim->step then counts the
+ * failed step, and the state is not one to go on from. */
+int anet_sim_advance(anet_sim *sim, int64_t to);
 
 /* The largest eigenvalue of the frozen-state Hessian at the current
  * positions in the worst case of the protocol: every active link ON at its

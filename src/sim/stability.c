@@ -37,14 +37,11 @@ int anet_stability_trace(const anet_sim *sim, const double *x0, const double *y0
         return anet_error_set(err, ANET_EINPUT, "stability: unknown method '%s'", method);
     const anet_lattice *lat = sim->lat;
     size_t n = (size_t)lat->n_nodes;
-    anet_stepper *st = anet_stepper_alloc(t, lat, sim->scene->activity.cutoff);
+    int rc = ANET_OK;
+    anet_stepper *st = anet_stepper_alloc(t, lat, sim->scene->activity.cutoff, NULL);
     double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
-    if (st == NULL || x == NULL || y == NULL) {
-        anet_stepper_free(st);
-        free(x);
-        free(y);
-        return anet_error_set(err, ANET_ENOMEM, "stability: out of memory");
-    }
+    if (st == NULL || x == NULL || y == NULL)
+        goto nomem;
     memcpy(x, x0 != NULL ? x0 : sim->x, n * sizeof *x);
     memcpy(y, y0 != NULL ? y0 : sim->y, n * sizeof *y);
     const double *fa = sim->n_links > 0 ? sim->fa : NULL;
@@ -52,9 +49,12 @@ int anet_stability_trace(const anet_sim *sim, const double *x0, const double *y0
     probe->e0 = e;
     probe->finite = 1;
     for (int k = 1; k <= steps; k++) {
-        anet_stepper_apply(st, fa, dt, x, y);
+        /* a step the method could not finish left the positions non-finite */
+        int step_rc = anet_stepper_apply(st, fa, dt, x, y);
+        if (step_rc == ANET_ENOMEM)
+            goto nomem;
         double e1 = anet_frozen_energy(lat, x, y, fa, sim->scene->activity.cutoff);
-        if (!isfinite(e1)) {
+        if (step_rc != ANET_OK || !isfinite(e1)) {
             probe->finite = 0;
             probe->rose = 1;
             if (probe->first_step == 0)
@@ -79,8 +79,12 @@ int anet_stability_trace(const anet_sim *sim, const double *x0, const double *y0
         memcpy(x_end, x, n * sizeof *x);
     if (y_end != NULL)
         memcpy(y_end, y, n * sizeof *y);
+    goto done;
+nomem:
+    rc = anet_error_set(err, ANET_ENOMEM, "stability: out of memory");
+done:
     anet_stepper_free(st);
     free(x);
     free(y);
-    return ANET_OK;
+    return rc;
 }

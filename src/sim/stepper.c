@@ -7,24 +7,44 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 
+#include "core/status.h"
 #include "sim/hessian.h"
 #include "sim/stability.h"
+
+/* The generic part every type shares; a type's own fields are in its state
+ * (rkc_state, be_state, ode_state, fire_state below). */
+struct anet_stepper {
+    const anet_stepper_type *type;
+    void *state; /* what type->alloc made; NULL without */
+    anet_forces *forces;
+    int n;                   /* nodes */
+    double **s;              /* n_scratch arrays of n doubles */
+    long force_evals;        /* evaluations done so far */
+    long eval_budget;        /* anet_stepper_set_eval_budget; 0: no limit */
+    const anet_lattice *lat; /* the network, and the forces' cutoff (rkc's bound) */
+    double cutoff;
+};
 
 /* Every stage goes through anet_forces_eval, which writes the stage's new
  * positions itself (o = b + a g + c F), so no stage needs a separate pass
  * over the nodes (except RK4's running sum). */
 
-static void euler_step(anet_stepper *st, const double *fa, double dt, double *x, double *y)
+static int euler_step(anet_stepper *st, void *state, const double *fa, double dt, double *x,
+                      double *y)
 {
+    (void)state;
     anet_forces_out o = {.ox = x, .oy = y, .bx = x, .by = y, .c = dt};
     anet_forces_eval(st->forces, x, y, fa, &o);
     st->force_evals++;
+    return ANET_OK;
 }
 
 /* The study's scheme: the active force is evaluated once, at r_k:
  * r* = r + dt F(r), h = Fe(r)/2 + Fa(r), r1 = r + dt h + (dt/2) Fe(r*). */
-static void heun_step(anet_stepper *st, const double *fa, double dt, double *x, double *y)
+static int heun_step(anet_stepper *st, void *state, const double *fa, double dt, double *x,
+                     double *y)
 {
+    (void)state;
     double *hx = st->s[0], *hy = st->s[1], *px = st->s[2], *py = st->s[3];
     anet_forces_out o1 = {.hx = hx, .hy = hy, .ox = px, .oy = py, .bx = x, .by = y, .c = dt};
     anet_forces_eval(st->forces, x, y, fa, &o1);
@@ -32,11 +52,14 @@ static void heun_step(anet_stepper *st, const double *fa, double dt, double *x, 
         .ox = x, .oy = y, .bx = x, .by = y, .gx = hx, .gy = hy, .a = dt, .c = 0.5 * dt};
     anet_forces_eval(st->forces, px, py, NULL, &o2); /* springs only at r* */
     st->force_evals += 2;
+    return ANET_OK;
 }
 
 /* r* = r + dt F(r), r1 = r + (dt/2) F(r) + (dt/2) F(r*) */
-static void heun_full_step(anet_stepper *st, const double *fa, double dt, double *x, double *y)
+static int heun_full_step(anet_stepper *st, void *state, const double *fa, double dt, double *x,
+                          double *y)
 {
+    (void)state;
     double *kx = st->s[0], *ky = st->s[1], *px = st->s[2], *py = st->s[3];
     anet_forces_out o1 = {.fx = kx, .fy = ky, .ox = px, .oy = py, .bx = x, .by = y, .c = dt};
     anet_forces_eval(st->forces, x, y, fa, &o1);
@@ -44,11 +67,14 @@ static void heun_full_step(anet_stepper *st, const double *fa, double dt, double
         .ox = x, .oy = y, .bx = x, .by = y, .gx = kx, .gy = ky, .a = 0.5 * dt, .c = 0.5 * dt};
     anet_forces_eval(st->forces, px, py, fa, &o2);
     st->force_evals += 2;
+    return ANET_OK;
 }
 
 /* classical RK4; a = k1 + 2 k2 + 2 k3 accumulates, r1 = r + (dt/6) (a + k4) */
-static void rk4_step(anet_stepper *st, const double *fa, double dt, double *x, double *y)
+static int rk4_step(anet_stepper *st, void *state, const double *fa, double dt, double *x,
+                    double *y)
 {
+    (void)state;
     int n = st->n;
     double *ax = st->s[0], *ay = st->s[1], *tx = st->s[2], *ty = st->s[3];
     double *kx = st->s[4], *ky = st->s[5];
@@ -67,6 +93,7 @@ static void rk4_step(anet_stepper *st, const double *fa, double dt, double *x, d
         .ox = x, .oy = y, .bx = x, .by = y, .gx = ax, .gy = ay, .a = dt / 6.0, .c = dt / 6.0};
     anet_forces_eval(st->forces, tx, ty, fa, &o4);
     st->force_evals += 4;
+    return ANET_OK;
 }
 
 /* ---- rkc --------------------------------------------------------------- */
@@ -114,6 +141,25 @@ int anet_rkc_stages(double h_rho)
     return s;
 }
 
+typedef struct {
+    int stages; /* of the last step */
+    double rho; /* the spectral-radius bound of the last step */
+} rkc_state;
+
+static void *rkc_alloc(const anet_lattice *lat, const anet_stepper_desc *desc)
+{
+    (void)lat;
+    (void)desc;
+    return calloc(1, sizeof(rkc_state));
+}
+
+static void rkc_counters(const void *state, anet_stepper_counters *c)
+{
+    const rkc_state *r = state;
+    c->rkc_stages = r->stages;
+    c->rkc_rho = r->rho;
+}
+
 /* One damped RKC2 step of s stages (Verwer, Sommeijer and Hundsdorfer 2004,
  * eq. 2.1):
  *   Y0 = r,  Y1 = Y0 + mt1 dt F(Y0),
@@ -125,14 +171,16 @@ int anet_rkc_stages(double h_rho)
  * Each stage is one fused force evaluation: the part of Yj not involving
  * F(Y(j-1)) is built in the buffer of Y(j-2) (no longer needed), then
  * anet_forces_eval adds mu_j Y(j-1) + mt_j dt F(Y(j-1)) into it. */
-static void rkc_step(anet_stepper *st, const double *fa, double dt, double *x, double *y)
+static int rkc_step(anet_stepper *st, void *state, const double *fa, double dt, double *x,
+                    double *y)
 {
     int n = st->n;
     double *f0x = st->s[0], *f0y = st->s[1];
     double *bx[3] = {st->s[2], st->s[4], st->s[6]}, *by[3] = {st->s[3], st->s[5], st->s[7]};
-    st->rho = anet_hessian_gershgorin(st->lat, x, y, fa, st->cutoff, st->s[8]);
-    int s = anet_rkc_stages(dt * st->rho);
-    st->stages = s;
+    rkc_state *rs = state;
+    rs->rho = anet_hessian_gershgorin(st->lat, x, y, fa, st->cutoff, st->s[8]);
+    int s = anet_rkc_stages(dt * rs->rho);
+    rs->stages = s;
 
     double t[ANET_RKC_MAX_STAGES + 1], t1[ANET_RKC_MAX_STAGES + 1], t2[ANET_RKC_MAX_STAGES + 1];
     double w0 = 1.0 + RKC_EPS / ((double)s * s);
@@ -182,6 +230,7 @@ static void rkc_step(anet_stepper *st, const double *fa, double dt, double *x, d
 #undef RKC_A
 #undef RKC_B
     st->force_evals += s;
+    return ANET_OK;
 }
 
 /* ---- backward-euler: Newton-CG, matrix-free ------------------------------ */
@@ -196,6 +245,40 @@ static double dot2(const double *a, const double *b, size_t n)
     for (size_t i = 0; i < n; i++)
         s += a[i] * b[i];
     return s;
+}
+
+typedef struct {
+    double *work;               /* 5 interleaved vectors of 2 n doubles */
+    int newton_iters, cg_iters; /* of the last step */
+} be_state;
+
+static void be_free(void *state)
+{
+    be_state *b = state;
+    if (b == NULL)
+        return;
+    free(b->work);
+    free(b);
+}
+
+static void *be_alloc(const anet_lattice *lat, const anet_stepper_desc *desc)
+{
+    (void)desc;
+    be_state *b = calloc(1, sizeof *b);
+    if (b == NULL)
+        return NULL;
+    if ((b->work = calloc(10 * (size_t)lat->n_nodes, sizeof(double))) == NULL) {
+        be_free(b);
+        return NULL;
+    }
+    return b;
+}
+
+static void be_counters(const void *state, anet_stepper_counters *c)
+{
+    const be_state *b = state;
+    c->newton_iters = b->newton_iters;
+    c->cg_iters = b->cg_iters;
 }
 
 /* dt-scaled Phi: dt E(r) + |r - r0|^2 / 2, whose gradient is
@@ -245,16 +328,17 @@ static int be_cg(anet_stepper *st, const double *fa, double dt, const double *x,
     return k;
 }
 
-static void be_step(anet_stepper *st, const double *fa, double dt, double *x, double *y)
+static int be_step(anet_stepper *st, void *state, const double *fa, double dt, double *x, double *y)
 {
     int n = st->n;
     size_t n2 = 2 * (size_t)n;
     double *x0 = st->s[0], *y0 = st->s[1], *fx = st->s[2], *fy = st->s[3];
     double *tx = st->s[4], *ty = st->s[5];
-    double *b = st->work, *d = b + n2, *r = d + n2, *p = r + n2, *ap = p + n2;
+    be_state *bs = state;
+    double *b = bs->work, *d = b + n2, *r = d + n2, *p = r + n2, *ap = p + n2;
     memcpy(x0, x, (size_t)n * sizeof *x0);
     memcpy(y0, y, (size_t)n * sizeof *y0);
-    st->newton_iters = st->cg_iters = 0;
+    bs->newton_iters = bs->cg_iters = 0;
     for (int it = 0; it < BE_MAX_NEWTON; it++) {
         anet_forces_out o = {.fx = fx, .fy = fy};
         anet_forces_eval(st->forces, x, y, fa, &o);
@@ -267,11 +351,11 @@ static void be_step(anet_stepper *st, const double *fa, double dt, double *x, do
         }
         if (gmax < BE_TOL)
             break;
-        st->newton_iters++;
+        bs->newton_iters++;
         /* inexact Newton: the linear solve only as good as the step needs */
         double eta = fmin(0.5, sqrt(gmax));
         int k = be_cg(st, fa, dt, x, y, b, eta, d, r, p, ap);
-        st->cg_iters += k;
+        bs->cg_iters += k;
         st->force_evals += k; /* a Hessian-vector product costs about a force evaluation */
         /* backtracking on Phi, Armijo with c = 1e-4; grad Phi . d = -b . d */
         double phi0 = be_phi(st, fa, dt, x, y, x0, y0), slope = -dot2(b, d, n2), s = 1.0;
@@ -286,34 +370,39 @@ static void be_step(anet_stepper *st, const double *fa, double dt, double *x, do
         memcpy(x, tx, (size_t)n * sizeof *x);
         memcpy(y, ty, (size_t)n * sizeof *y);
     }
+    return ANET_OK;
 }
 
 /* ---- adaptive: GSL's embedded Runge-Kutta ---------------------------------- */
 
+#define ADAPTIVE_TOL 1e-6 /* the tolerance without a desc's */
+
 typedef struct {
     gsl_odeiv2_step *step;
-    gsl_odeiv2_control *control;
+    gsl_odeiv2_control *control; /* to the desc's tolerance, made at alloc */
     gsl_odeiv2_evolve *evolve;
-    double *y;        /* 2 n: x then y */
-    double h;         /* the last step size, kept across intervals */
-    double tol;       /* the control's tolerance */
-    const double *fa; /* the active forces of the piece being integrated */
-    anet_stepper *st;
+    double *y;                    /* 2 n: x then y */
+    int n;                        /* nodes */
+    double h;                     /* the last step size, kept across intervals */
+    const double *fa;             /* the active forces of the piece being integrated */
+    anet_stepper *st;             /* the stepper of the interval being integrated */
+    long ode_steps, ode_failures; /* steps taken, and intervals it could not finish */
 } ode_state;
 
 static int ode_rhs(double t, const double y[], double dydt[], void *params)
 {
     (void)t;
     ode_state *o = params;
-    int n = o->st->n;
+    int n = o->n;
     anet_forces_out out = {.fx = dydt, .fy = dydt + n};
     anet_forces_eval(o->st->forces, y, y + n, o->fa, &out);
     o->st->force_evals++;
     return GSL_SUCCESS;
 }
 
-static void ode_free(ode_state *o)
+static void ode_free(void *state)
 {
+    ode_state *o = state;
     if (o == NULL)
         return;
     if (o->evolve != NULL)
@@ -326,41 +415,43 @@ static void ode_free(ode_state *o)
     free(o);
 }
 
-static ode_state *ode_alloc(anet_stepper *st)
+static void *ode_alloc(const anet_lattice *lat, const anet_stepper_desc *desc)
 {
     ode_state *o = calloc(1, sizeof *o);
     if (o == NULL)
         return NULL;
-    size_t dim = 2 * (size_t)st->n;
-    o->st = st;
+    o->n = lat->n_nodes;
+    size_t dim = 2 * (size_t)o->n;
+    double tol = desc->tolerance > 0.0 ? desc->tolerance : ADAPTIVE_TOL;
     o->step = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rkck, dim);
+    o->control = gsl_odeiv2_control_standard_new(tol, 0.0, 1.0, 0.0);
     o->evolve = gsl_odeiv2_evolve_alloc(dim);
     o->y = malloc(dim * sizeof *o->y);
-    if (o->step == NULL || o->evolve == NULL || o->y == NULL) {
+    if (o->step == NULL || o->control == NULL || o->evolve == NULL || o->y == NULL) {
         ode_free(o);
         return NULL;
     }
     return o;
 }
 
+static void ode_counters(const void *state, anet_stepper_counters *c)
+{
+    const ode_state *o = state;
+    c->ode_steps = o->ode_steps;
+    c->ode_failures = o->ode_failures;
+}
+
 /* Across one interval dt: evolve in GSL's adaptive steps, ending exactly at
  * dt (gsl_odeiv2_evolve_apply never steps past its end). An interval it
- * cannot finish (a step size underflow: the method is beyond its means)
- * leaves non-finite positions, which the simulation's check reports. */
-static void adaptive_step(anet_stepper *st, const double *fa, double dt, double *x, double *y)
+ * cannot finish (a step size underflow: the method is beyond its means; or
+ * the evaluation budget spent) leaves non-finite positions and returns
+ * ANET_ENUMERIC. */
+static int adaptive_step(anet_stepper *st, void *state, const double *fa, double dt, double *x,
+                         double *y)
 {
-    ode_state *o = st->ode;
-    int n = st->n;
-    if (o->control == NULL || o->tol != st->tol) {
-        if (o->control != NULL)
-            gsl_odeiv2_control_free(o->control);
-        o->tol = st->tol;
-        o->control = gsl_odeiv2_control_standard_new(o->tol, 0.0, 1.0, 0.0);
-        if (o->control == NULL) {
-            x[0] = NAN;
-            return;
-        }
-    }
+    ode_state *o = state;
+    int n = o->n;
+    o->st = st;
     o->fa = fa;
     memcpy(o->y, x, (size_t)n * sizeof *x);
     memcpy(o->y + n, y, (size_t)n * sizeof *y);
@@ -373,15 +464,16 @@ static void adaptive_step(anet_stepper *st, const double *fa, double dt, double 
         int status =
             gsl_odeiv2_evolve_apply(o->evolve, o->control, o->step, &sys, &t, dt, &o->h, o->y);
         if (status != GSL_SUCCESS || (st->eval_budget > 0 && st->force_evals > st->eval_budget)) {
-            st->ode_failures++;
+            o->ode_failures++;
             for (int i = 0; i < n; i++)
                 x[i] = y[i] = NAN;
-            return;
+            return ANET_ENUMERIC;
         }
-        st->ode_steps++;
+        o->ode_steps++;
     }
     memcpy(x, o->y, (size_t)n * sizeof *x);
     memcpy(y, o->y + n, (size_t)n * sizeof *y);
+    return ANET_OK;
 }
 
 /* ---- relax: FIRE ------------------------------------------------------- */
@@ -393,6 +485,18 @@ static void adaptive_step(anet_stepper *st, const double *fa, double dt, double 
 #define FIRE_ALPHA0  0.1
 #define FIRE_F_ALPHA 0.99
 
+typedef struct {
+    double dt, dt_max, alpha; /* FIRE's step, its cap (0: not yet set), its mixing */
+    int positive;             /* steps since the power was last <= 0 */
+} fire_state;
+
+static void *fire_alloc(const anet_lattice *lat, const anet_stepper_desc *desc)
+{
+    (void)lat;
+    (void)desc;
+    return calloc(1, sizeof(fire_state));
+}
+
 /* One FIRE iteration: F = F(r); P = F.v; v mixed towards F's direction,
  * v = (1 - alpha) v + alpha |v| F/|F|; after N_MIN steps of P > 0 the step
  * grows (x F_INC, up to dt_max) and alpha shrinks, at P <= 0 the step halves,
@@ -400,16 +504,18 @@ static void adaptive_step(anet_stepper *st, const double *fa, double dt, double 
  * v += h F, r += h v. The step starts at the scene's dt (at most dt_max)
  * and is capped at dt_max = 1 / sqrt(rho), rho the Gershgorin bound on the
  * largest eigenvalue at the first step: half the leapfrog limit 2 / sqrt(rho). */
-static void relax_step(anet_stepper *st, const double *fa, double dt, double *x, double *y)
+static int relax_step(anet_stepper *st, void *state, const double *fa, double dt, double *x,
+                      double *y)
 {
+    fire_state *fs = state;
     int n = st->n;
     double *vx = st->s[0], *vy = st->s[1], *fx = st->s[2], *fy = st->s[3];
-    if (st->fire_dt_max == 0.0) {
+    if (fs->dt_max == 0.0) {
         double rho = anet_hessian_gershgorin(st->lat, x, y, fa, st->cutoff, st->s[4]);
-        st->fire_dt_max = rho > 0.0 ? 1.0 / sqrt(rho) : dt;
-        st->fire_dt = dt < st->fire_dt_max ? dt : st->fire_dt_max;
-        st->fire_alpha = FIRE_ALPHA0;
-        st->fire_positive = 0;
+        fs->dt_max = rho > 0.0 ? 1.0 / sqrt(rho) : dt;
+        fs->dt = dt < fs->dt_max ? dt : fs->dt_max;
+        fs->alpha = FIRE_ALPHA0;
+        fs->positive = 0;
     }
     anet_forces_out o = {.fx = fx, .fy = fy};
     anet_forces_eval(st->forces, x, y, fa, &o);
@@ -420,100 +526,135 @@ static void relax_step(anet_stepper *st, const double *fa, double dt, double *x,
         vv += vx[i] * vx[i] + vy[i] * vy[i];
         ff += fx[i] * fx[i] + fy[i] * fy[i];
     }
-    double a = st->fire_alpha, mix = ff > 0.0 ? a * sqrt(vv / ff) : 0.0;
+    double a = fs->alpha, mix = ff > 0.0 ? a * sqrt(vv / ff) : 0.0;
     for (int i = 0; i < n; i++) {
         vx[i] = (1.0 - a) * vx[i] + mix * fx[i];
         vy[i] = (1.0 - a) * vy[i] + mix * fy[i];
     }
     if (p > 0.0) {
-        if (++st->fire_positive > FIRE_N_MIN) {
-            st->fire_dt = fmin(st->fire_dt * FIRE_F_INC, st->fire_dt_max);
-            st->fire_alpha *= FIRE_F_ALPHA;
+        if (++fs->positive > FIRE_N_MIN) {
+            fs->dt = fmin(fs->dt * FIRE_F_INC, fs->dt_max);
+            fs->alpha *= FIRE_F_ALPHA;
         }
     } else {
-        st->fire_positive = 0;
-        st->fire_dt *= FIRE_F_DEC;
-        st->fire_alpha = FIRE_ALPHA0;
+        fs->positive = 0;
+        fs->dt *= FIRE_F_DEC;
+        fs->alpha = FIRE_ALPHA0;
         memset(vx, 0, (size_t)n * sizeof *vx);
         memset(vy, 0, (size_t)n * sizeof *vy);
     }
-    double h = st->fire_dt;
+    double h = fs->dt;
     for (int i = 0; i < n; i++) {
         vx[i] += h * fx[i];
         vy[i] += h * fy[i];
         x[i] += h * vx[i];
         y[i] += h * vy[i];
     }
+    return ANET_OK;
 }
 
-static const anet_stepper_type euler_type = {"euler",    "forward Euler, first order", 1, 1, 2,
-                                             euler_step, ANET_STABILITY_EULER,         0};
+static const anet_stepper_type euler_type = {
+    .name = "euler",
+    .description = "forward Euler, first order",
+    .force_evals = 1,
+    .order = 1,
+    .n_scratch = 2,
+    .stability = ANET_STABILITY_EULER,
+    .step = euler_step,
+};
+
 static const anet_stepper_type heun_type = {
-    "heun",
-    "the study's Heun predictor-corrector: active force evaluated once per step, only the "
-    "spring force averaged (second order for springs alone, first order once ON active links "
-    "rotate)",
-    2,
-    2,
-    6,
-    heun_step,
-    ANET_STABILITY_HEUN,
-    0};
+    .name = "heun",
+    .description =
+        "the study's Heun predictor-corrector: active force evaluated once per step, only the "
+        "spring force averaged (second order for springs alone, first order once ON active links "
+        "rotate)",
+    .force_evals = 2,
+    .order = 2,
+    .n_scratch = 6,
+    .stability = ANET_STABILITY_HEUN,
+    .step = heun_step,
+};
+
 static const anet_stepper_type heun_full_type = {
-    "heun-full",
-    "textbook Heun (explicit trapezoid): both stages see all forces, second order",
-    2,
-    2,
-    6,
-    heun_full_step,
-    ANET_STABILITY_HEUN,
-    0};
+    .name = "heun-full",
+    .description = "textbook Heun (explicit trapezoid): both stages see all forces, second order",
+    .force_evals = 2,
+    .order = 2,
+    .n_scratch = 6,
+    .stability = ANET_STABILITY_HEUN,
+    .step = heun_full_step,
+};
+
 static const anet_stepper_type rk4_type = {
-    "rk4", "classical Runge-Kutta, fourth order", 4, 4, 6, rk4_step, ANET_STABILITY_RK4, 0};
+    .name = "rk4",
+    .description = "classical Runge-Kutta, fourth order",
+    .force_evals = 4,
+    .order = 4,
+    .n_scratch = 6,
+    .stability = ANET_STABILITY_RK4,
+    .step = rk4_step,
+};
 
 static const anet_stepper_type rkc_type = {
-    "rkc",
-    "Runge-Kutta-Chebyshev, second order, damped: as many stages as dt times the spectral "
-    "radius (bounded each step) needs, stable far beyond the other methods' step limits",
-    0,
-    2,
-    9,
-    rkc_step,
-    0.0,
-    0};
+    .name = "rkc",
+    .description =
+        "Runge-Kutta-Chebyshev, second order, damped: as many stages as dt times the spectral "
+        "radius (bounded each step) needs, stable far beyond the other methods' step limits",
+    .force_evals = 0,
+    .order = 2,
+    .n_scratch = 9,
+    .stability = 0.0,
+    .alloc = rkc_alloc,
+    .free = free,
+    .step = rkc_step,
+    .counters = rkc_counters,
+};
 
 static const anet_stepper_type backward_euler_type = {
-    "backward-euler",
-    "implicit backward Euler, first order, L-stable (stable at any dt): Newton's method with "
-    "matrix-free conjugate gradients on I + dt H",
-    0,
-    1,
-    6,
-    be_step,
-    0.0,
-    0};
+    .name = "backward-euler",
+    .description =
+        "implicit backward Euler, first order, L-stable (stable at any dt): Newton's method with "
+        "matrix-free conjugate gradients on I + dt H",
+    .force_evals = 0,
+    .order = 1,
+    .n_scratch = 6,
+    .stability = 0.0,
+    .alloc = be_alloc,
+    .free = be_free,
+    .step = be_step,
+    .counters = be_counters,
+};
 
 static const anet_stepper_type adaptive_type = {
-    "adaptive",
-    "embedded Runge-Kutta with error control (GSL's Cash-Karp 4(5)) to dynamics.tolerance, "
-    "stepping exactly onto the switching times of events switching",
-    0,
-    5,
-    0,
-    adaptive_step,
-    0.0,
-    1};
+    .name = "adaptive",
+    .description =
+        "embedded Runge-Kutta with error control (GSL's Cash-Karp 4(5)) to dynamics.tolerance, "
+        "stepping exactly onto the switching times of events switching",
+    .force_evals = 0,
+    .order = 5,
+    .n_scratch = 0,
+    .stability = 0.0,
+    .stops_on_switches = 1,
+    .alloc = ode_alloc,
+    .free = ode_free,
+    .step = adaptive_step,
+    .counters = ode_counters,
+};
 
 static const anet_stepper_type relax_type = {
-    "relax",
-    "FIRE descent to the minimum of the frozen-state (mean-field) energy, one iteration per "
-    "step: steady states only, its time has no meaning",
-    1,
-    0,
-    5,
-    relax_step,
-    0.0,
-    0};
+    .name = "relax",
+    .description =
+        "FIRE descent to the minimum of the frozen-state (mean-field) energy, one iteration per "
+        "step: steady states only, its time has no meaning",
+    .force_evals = 1,
+    .order = 0,
+    .n_scratch = 5,
+    .stability = 0.0,
+    .alloc = fire_alloc,
+    .free = free,
+    .step = relax_step,
+};
 
 static const anet_stepper_type *const all_types[] = {
     &euler_type,          &heun_type,     &heun_full_type, &rk4_type, &rkc_type,
@@ -532,8 +673,10 @@ const anet_stepper_type *anet_stepper_lookup(const char *name)
     return NULL;
 }
 
-anet_stepper *anet_stepper_alloc(const anet_stepper_type *t, const anet_lattice *lat, double cutoff)
+anet_stepper *anet_stepper_alloc(const anet_stepper_type *t, const anet_lattice *lat, double cutoff,
+                                 const anet_stepper_desc *desc)
 {
+    static const anet_stepper_desc defaults = {.tolerance = 0.0};
     anet_stepper *st = calloc(1, sizeof *st);
     if (st == NULL)
         return NULL;
@@ -550,10 +693,7 @@ anet_stepper *anet_stepper_alloc(const anet_stepper_type *t, const anet_lattice 
         if (st->s[i] == NULL)
             goto fail;
     }
-    if (t->step == be_step && (st->work = calloc(10 * (size_t)st->n, sizeof(double))) == NULL)
-        goto fail;
-    st->tol = 1e-6;
-    if (t->step == adaptive_step && (st->ode = ode_alloc(st)) == NULL)
+    if (t->alloc != NULL && (st->state = t->alloc(lat, desc != NULL ? desc : &defaults)) == NULL)
         goto fail;
     return st;
 fail:
@@ -565,17 +705,51 @@ void anet_stepper_free(anet_stepper *st)
 {
     if (st == NULL)
         return;
+    if (st->state != NULL && st->type->free != NULL)
+        st->type->free(st->state);
     if (st->s != NULL)
         for (int i = 0; i < st->type->n_scratch; i++)
             free(st->s[i]);
     free(st->s);
-    free(st->work);
-    ode_free(st->ode);
     anet_forces_free(st->forces);
     free(st);
 }
 
-void anet_stepper_apply(anet_stepper *st, const double *fa, double dt, double *x, double *y)
+int anet_stepper_apply(anet_stepper *st, const double *fa, double dt, double *x, double *y)
 {
-    st->type->step(st, fa, dt, x, y);
+    return st->type->step(st, st->state, fa, dt, x, y);
+}
+
+void anet_stepper_set_eval_budget(anet_stepper *st, long max_evals)
+{
+    st->eval_budget = max_evals > 0 ? max_evals : 0;
+}
+
+void anet_stepper_eval(anet_stepper *st, const double *fa, const double *x, const double *y,
+                       double *fx, double *fy)
+{
+    anet_forces_apply(st->forces, x, y, fa, fx, fy);
+    st->force_evals++;
+}
+
+const anet_stepper_type *anet_stepper_type_of(const anet_stepper *st)
+{
+    return st->type;
+}
+
+long anet_stepper_force_evals(const anet_stepper *st)
+{
+    return st->force_evals;
+}
+
+void anet_stepper_get_counters(const anet_stepper *st, anet_stepper_counters *c)
+{
+    *c = (anet_stepper_counters){0};
+    if (st->type->counters != NULL && st->state != NULL)
+        st->type->counters(st->state, c);
+}
+
+anet_forces *anet_stepper_forces(anet_stepper *st)
+{
+    return st->forces;
 }

@@ -42,42 +42,50 @@
 
 #include "sim/forces.h"
 
+/* A stepper: its type, the force work space, scratch arrays and the
+ * type's own state (stepper.c). Opaque: read through the accessors below. */
 typedef struct anet_stepper anet_stepper;
 
+/* Settings fixed when a stepper is made (anet_stepper_alloc; NULL: all
+ * defaults). */
+typedef struct {
+    double tolerance; /* adaptive: absolute local error tolerance (b), > 0; 0: 1e-6 */
+} anet_stepper_desc;
+
+/* The method-specific counters (anet_stepper_get_counters); 0 for the
+ * methods they do not belong to. */
+typedef struct {
+    int rkc_stages;               /* rkc: the stages of the last step */
+    double rkc_rho;               /* rkc: the spectral-radius bound of the last step */
+    int newton_iters, cg_iters;   /* backward-euler: of the last step */
+    long ode_steps, ode_failures; /* adaptive: steps taken so far, and intervals it could
+                                     not finish */
+} anet_stepper_counters;
+
+/* A stepper type, as GSL's gsl_odeiv2_step_type: what callers read (name
+ * to stops_on_switches) and the method itself (the function pointers, for
+ * stepper.c: a type with private state makes it with alloc and frees it
+ * with free; NULL alloc: none). */
 typedef struct {
     const char *name;
     const char *description;
-    int force_evals; /* force evaluations per step; 0: it varies (rkc: its stages) */
-    int order;       /* formal order for frozen states (the study's heun: 2, but 1 with
-                        rotating ON active links) */
-    int n_scratch;   /* node-sized scratch arrays it needs */
-    void (*step)(anet_stepper *st, const double *fa, double dt, double *x, double *y);
+    int force_evals;       /* force evaluations per step; 0: it varies (rkc: its stages) */
+    int order;             /* formal order for frozen states (the study's heun: 2, but 1 with
+                              rotating ON active links) */
+    int n_scratch;         /* node-sized scratch arrays it needs */
     double stability;      /* c of dt_max = c / lambda_max on the negative real axis; 0: none
                               (rkc sizes its stages to the step) */
     int stops_on_switches; /* 1: integrate each piece between the switching times of events
                               switching exactly (the simulation splits the step) */
+    /* its state for a network of lat->n_nodes nodes with the settings desc
+     * (never NULL here); NULL if out of memory */
+    void *(*alloc)(const anet_lattice *lat, const anet_stepper_desc *desc);
+    void (*free)(void *state); /* NULL is a no-op */
+    /* one step, as anet_stepper_apply; state: what alloc made (NULL without) */
+    int (*step)(anet_stepper *st, void *state, const double *fa, double dt, double *x, double *y);
+    /* its counters into c, which is zeroed first (NULL: it keeps none) */
+    void (*counters)(const void *state, anet_stepper_counters *c);
 } anet_stepper_type;
-
-struct anet_stepper {
-    const anet_stepper_type *type;
-    anet_forces *forces;
-    int n;                   /* nodes */
-    double **s;              /* n_scratch arrays of n doubles */
-    long force_evals;        /* evaluations done so far */
-    const anet_lattice *lat; /* the network, and the forces' cutoff (rkc's bound) */
-    double cutoff;
-    int stages;                              /* rkc: the stages of the last step */
-    double rho;                              /* rkc: the spectral-radius bound of the last step */
-    double fire_dt, fire_dt_max, fire_alpha; /* relax: FIRE's step, its cap, its mixing */
-    int fire_positive;                       /* relax: steps since the power was last <= 0 */
-    int newton_iters, cg_iters;              /* backward-euler: of the last step */
-    double *work; /* backward-euler: 5 interleaved vectors of 2 n doubles (made at alloc) */
-    void *ode;    /* adaptive: GSL's stepper, control and evolve state (stepper.c) */
-    double tol;   /* adaptive: absolute local error tolerance (b); set by the simulation */
-    long ode_steps, ode_failures; /* adaptive: steps taken, and intervals it could not finish */
-    long eval_budget;             /* adaptive: give an interval up (non-finite positions) once
-                                     force_evals passes this; 0: no limit */
-};
 
 /* rkc: the stability interval beta(s) of s >= 1 damped stages, and the
  * fewest stages (>= 2) whose interval holds h_rho = dt * spectral radius
@@ -92,16 +100,47 @@ const anet_stepper_type *const *anet_stepper_types(void);
 /* The type called name, or NULL. */
 const anet_stepper_type *anet_stepper_lookup(const char *name);
 
-/* A stepper of type t on lat (forces with the given cutoff). NULL if out of
+/* A stepper of type t on lat (forces with the given cutoff; lat must
+ * outlive it), with the settings desc (NULL: the defaults). NULL if out of
  * memory. */
-anet_stepper *anet_stepper_alloc(const anet_stepper_type *t, const anet_lattice *lat,
-                                 double cutoff);
+anet_stepper *anet_stepper_alloc(const anet_stepper_type *t, const anet_lattice *lat, double cutoff,
+                                 const anet_stepper_desc *desc);
 
 /* Frees; NULL is a no-op. */
 void anet_stepper_free(anet_stepper *st);
 
 /* One step of length dt from (x, y) in place, per-slot active forces fa
- * (NULL: none). */
-void anet_stepper_apply(anet_stepper *st, const double *fa, double dt, double *x, double *y);
+ * (NULL: none). Returns ANET_OK; ANET_ENOMEM when the method needs memory
+ * it cannot get (the positions untouched; none of the types here allocates
+ * in a step: alloc makes what they need); or ANET_ENUMERIC when the method
+ * could not finish the step (adaptive: a step size underflow, or the
+ * evaluation budget spent), the positions then left non-finite. A
+ * fixed-step method does not look at its result: a blow-up is for the
+ * caller to find (anet_sim_check_finite). */
+int anet_stepper_apply(anet_stepper *st, const double *fa, double dt, double *x, double *y);
+
+/* Gives an interval up (ANET_ENUMERIC) once the force evaluations so far
+ * pass max_evals; 0: no limit (the default). Only methods whose work per
+ * step has no fixed bound look at it (adaptive). */
+void anet_stepper_set_eval_budget(anet_stepper *st, long max_evals);
+
+/* The total force (fx, fy) = F(x, y) with per-slot active forces fa (NULL:
+ * none), counted as one force evaluation. */
+void anet_stepper_eval(anet_stepper *st, const double *fa, const double *x, const double *y,
+                       double *fx, double *fy);
+
+/* Its type. */
+const anet_stepper_type *anet_stepper_type_of(const anet_stepper *st);
+
+/* Force evaluations so far (steps and anet_stepper_eval; a Hessian-vector
+ * product counts as one). */
+long anet_stepper_force_evals(const anet_stepper *st);
+
+/* The method-specific counters into c. */
+void anet_stepper_get_counters(const anet_stepper *st, anet_stepper_counters *c);
+
+/* The force work space the stepper evaluates with (for its kernel's name,
+ * or evaluations that are not to be counted, as benchmarks time). */
+anet_forces *anet_stepper_forces(anet_stepper *st);
 
 #endif
