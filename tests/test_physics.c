@@ -1077,6 +1077,136 @@ static void adaptive_steps_onto_switches(void **state)
     free_sim(ref);
 }
 
+/* ---- the stepper interface ---- */
+
+/* Every type makes its own state and frees it; its counters start at 0 and
+ * count what its step did (rkc its stages, backward-euler its Newton and
+ * CG iterations, adaptive its steps); a step returns ANET_OK with finite
+ * positions; anet_stepper_eval is anet_forces_apply counted once. */
+static void stepper_types_own_their_state(void **state)
+{
+    (void)state;
+    anet_stepper_free(NULL);
+    anet_sim *sim = sheet("heun", 0.01, 0.6);
+    const anet_lattice *lat = sim->lat;
+    const double cut = sim->scene->activity.cutoff;
+    size_t n = (size_t)lat->n_nodes;
+    double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
+    double *fx = malloc(n * sizeof *fx), *fy = malloc(n * sizeof *fy);
+    double *gx = malloc(n * sizeof *gx), *gy = malloc(n * sizeof *gy);
+    assert_true(x && y && fx && fy && gx && gy);
+    for (const anet_stepper_type *const *tp = anet_stepper_types(); *tp != NULL; tp++) {
+        const anet_stepper_type *t = *tp;
+        anet_stepper *st = anet_stepper_alloc(t, lat, cut, NULL);
+        assert_non_null(st);
+        assert_ptr_equal(anet_stepper_type_of(st), t);
+        assert_int_equal(anet_stepper_force_evals(st), 0);
+        anet_stepper_counters c;
+        memset(&c, 0xff, sizeof c);
+        anet_stepper_get_counters(st, &c);
+        assert_true(c.rkc_stages == 0 && c.rkc_rho == 0.0 && c.newton_iters == 0 &&
+                    c.cg_iters == 0 && c.ode_steps == 0 && c.ode_failures == 0);
+
+        memcpy(x, sim->x, n * sizeof *x);
+        memcpy(y, sim->y, n * sizeof *y);
+        assert_int_equal(anet_stepper_apply(st, sim->fa, 0.01, x, y), ANET_OK);
+        for (size_t i = 0; i < n; i++)
+            assert_true(isfinite(x[i]) && isfinite(y[i]));
+        long ev = anet_stepper_force_evals(st);
+        anet_stepper_get_counters(st, &c);
+        print_message("%-14s one step: %ld force evaluations; rkc %d stages (rho %.3g), "
+                      "newton %d, cg %d, ode steps %ld\n",
+                      t->name, ev, c.rkc_stages, c.rkc_rho, c.newton_iters, c.cg_iters,
+                      c.ode_steps);
+        if (t->force_evals > 0)
+            assert_int_equal(ev, t->force_evals);
+        if (strcmp(t->name, "rkc") == 0) {
+            assert_true(c.rkc_stages >= 2 && c.rkc_rho > 0.0);
+            assert_int_equal(ev, c.rkc_stages);
+        } else
+            assert_true(c.rkc_stages == 0 && c.rkc_rho == 0.0);
+        if (strcmp(t->name, "backward-euler") == 0) {
+            /* a force evaluation per Newton iteration and at the converged
+             * point, a Hessian product per CG iteration */
+            assert_true(c.newton_iters >= 1 && c.cg_iters >= 1);
+            assert_int_equal(ev, c.newton_iters + 1 + c.cg_iters);
+        } else
+            assert_true(c.newton_iters == 0 && c.cg_iters == 0);
+        if (strcmp(t->name, "adaptive") == 0)
+            assert_true(c.ode_steps >= 1 && c.ode_failures == 0 && ev >= 6 * c.ode_steps);
+        else
+            assert_true(c.ode_steps == 0 && c.ode_failures == 0);
+
+        anet_stepper_eval(st, sim->fa, x, y, fx, fy);
+        assert_int_equal(anet_stepper_force_evals(st), ev + 1);
+        anet_forces_apply(anet_stepper_forces(st), x, y, sim->fa, gx, gy);
+        assert_int_equal(anet_stepper_force_evals(st), ev + 1); /* the raw kernel: not counted */
+        assert_memory_equal(fx, gx, n * sizeof *fx);
+        assert_memory_equal(fy, gy, n * sizeof *fy);
+        anet_stepper_free(st);
+    }
+
+    /* the adaptive method's tolerance is its desc's: looser, fewer evaluations */
+    const anet_stepper_type *ad = anet_stepper_lookup("adaptive");
+    long evals[2];
+    const double tols[2] = {1e-3, 1e-9};
+    for (int k = 0; k < 2; k++) {
+        anet_stepper_desc d = {.tolerance = tols[k]};
+        anet_stepper *st = anet_stepper_alloc(ad, lat, cut, &d);
+        assert_non_null(st);
+        memcpy(x, sim->x, n * sizeof *x);
+        memcpy(y, sim->y, n * sizeof *y);
+        assert_int_equal(anet_stepper_apply(st, sim->fa, 0.5, x, y), ANET_OK);
+        evals[k] = anet_stepper_force_evals(st);
+        anet_stepper_free(st);
+    }
+    assert_true(evals[0] < evals[1]);
+    free(x);
+    free(y);
+    free(fx);
+    free(fy);
+    free(gx);
+    free(gy);
+    free_sim(sim);
+}
+
+/* A step the method cannot finish is a status, not only NaN: the adaptive
+ * method over its evaluation budget gives its interval up with
+ * ANET_ENUMERIC and non-finite positions; anet_sim_advance stops at that
+ * step, and anet_sim_run stops there at once with the message of a
+ * non-finite state (not at the next check). */
+static void a_failed_step_stops_the_run(void **state)
+{
+    (void)state;
+    anet_sim *a = sheet("adaptive", 0.05, 0.6);
+    anet_stepper_set_eval_budget(a->stepper, 1);
+    assert_int_equal(anet_sim_advance(a, 5), ANET_ENUMERIC);
+    assert_int_equal(a->step, 1);
+    assert_false(isfinite(a->x[0]));
+    anet_stepper_counters c;
+    anet_stepper_get_counters(a->stepper, &c);
+    assert_int_equal(c.ode_failures, 1);
+    free_sim(a);
+
+    /* no budget: the same sheet runs on */
+    a = sheet("adaptive", 0.05, 0.6);
+    assert_int_equal(anet_sim_advance(a, 5), ANET_OK);
+    assert_int_equal(a->step, 5);
+    free_sim(a);
+
+    a = sheet("adaptive", 0.05, 0.6);
+    anet_stepper_set_eval_budget(a->stepper, 1);
+    anet_error err;
+    anet_error_reset(&err);
+    assert_int_equal(anet_sim_run(a, NULL, 0, NULL, NULL, &err), ANET_ENUMERIC);
+    assert_int_equal(err.status, ANET_ENUMERIC);
+    print_message("%s\n", err.text);
+    assert_non_null(strstr(err.text, "numerical failure at t = 0.05 (step 1): node 0 has a "
+                                     "non-finite position"));
+    assert_int_equal(a->step, 1);
+    free_sim(a);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1095,6 +1225,8 @@ int main(void)
         cmocka_unit_test(uniform_contraction),
         cmocka_unit_test(centre_of_mass_does_not_drift),
         cmocka_unit_test(zero_length_active_bond),
+        cmocka_unit_test(stepper_types_own_their_state),
+        cmocka_unit_test(a_failed_step_stops_the_run),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
