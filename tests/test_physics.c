@@ -418,7 +418,7 @@ static void auto_meets_its_tolerance(void **state)
     for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
         anet_sim *ref = auto_sheet(cases[c].sw, "adaptive", 1e-11);
         anet_sim *a = auto_sheet(cases[c].sw, "auto", cases[c].tol);
-        assert_string_equal(a->stepper->type->name, cases[c].want);
+        assert_string_equal(anet_stepper_type_of(a->stepper)->name, cases[c].want);
         assert_true(strlen(a->auto_reason) > 40);
         int64_t steps = anet_sim_time_to_step(a, 1.0);
         anet_sim_advance(ref, steps);
@@ -453,7 +453,7 @@ static void auto_meets_its_tolerance(void **state)
         big[6] = "dynamics.method=\"auto\"";
         big[7] = tl;
         anet_sim *a = make_sim(big, 8);
-        assert_string_equal(a->stepper->type->name, want50[c]);
+        assert_string_equal(anet_stepper_type_of(a->stepper)->name, want50[c]);
         anet_sim_advance(ref, anet_sim_time_to_step(a, 1.0));
         double err = rms_from(a, 1.0, ref->x, ref->y);
         print_message("auto, 50 x 50 events f = 2, tolerance %g: %s, error at t = 1 %.3g\n",
@@ -464,7 +464,7 @@ static void auto_meets_its_tolerance(void **state)
     /* telegraph: the study's heun within its limit; rkc when the bare law's
      * folding bonds put heun's limit below dt */
     anet_sim *t = auto_sheet("telegraph", "auto", 1e-6);
-    assert_string_equal(t->stepper->type->name, "heun");
+    assert_string_equal(anet_stepper_type_of(t->stepper)->name, "heun");
     assert_non_null(strstr(t->auto_reason, "first order in dt"));
     free_sim(t);
     const char *bare[] = {"network.rows=12",
@@ -475,7 +475,7 @@ static void auto_meets_its_tolerance(void **state)
                           "dynamics.method=\"auto\"",
                           "protocol=( { time = 20.0; } )"};
     t = make_sim(bare, 7);
-    assert_string_equal(t->stepper->type->name, "rkc");
+    assert_string_equal(anet_stepper_type_of(t->stepper)->name, "rkc");
     assert_non_null(strstr(t->auto_reason, "beyond 0.95 of heun's limit"));
     free_sim(t);
     /* a steady-state protocol with telegraph switching and a soft length
@@ -486,7 +486,7 @@ static void auto_meets_its_tolerance(void **state)
                             "900.0; } )",
                             "activity.cutoff=0.4"};
     t = make_sim(steady, 5);
-    assert_string_equal(t->stepper->type->name, "rkc");
+    assert_string_equal(anet_stepper_type_of(t->stepper)->name, "rkc");
     assert_true(t->dt == 0.2);
     assert_non_null(strstr(t->auto_reason, "steady-state protocol"));
     free_sim(t);
@@ -496,7 +496,7 @@ static void auto_meets_its_tolerance(void **state)
     free_sim(t);
     /* a method named in the scene is never replaced */
     t = auto_sheet("telegraph", "rk4", 1e-6);
-    assert_string_equal(t->stepper->type->name, "rk4");
+    assert_string_equal(anet_stepper_type_of(t->stepper)->name, "rk4");
     assert_string_equal(t->auto_reason, "");
     free_sim(t);
 }
@@ -622,7 +622,7 @@ static void zero_length_active_bond(void **state)
         sim->x[1] = sim->x[0];
         sim->y[1] = sim->y[0];
         double fx[2], fy[2];
-        anet_forces_apply(sim->stepper->forces, sim->x, sim->y, sim->fa, fx, fy);
+        anet_forces_apply(anet_stepper_forces(sim->stepper), sim->x, sim->y, sim->fa, fx, fy);
         for (int i = 0; i < 2; i++)
             assert_true(fx[i] == 0.0 && fy[i] == 0.0);
         anet_sim_advance(sim, 100);
@@ -793,10 +793,12 @@ static void rkc_stable_beyond_heun(void **state)
     steps = (int64_t)llround(t / dt);
     double e_prev = advance_downhill(rkc, steps);
     double rms = rms_rigid(rkc, ref);
+    anet_stepper_counters cnt;
+    anet_stepper_get_counters(rkc->stepper, &cnt);
     print_message("rkc at 10 x heun's limit (dt %.3f, %d stages, %.1f force evaluations a step): "
                   "rms from rk4 %.3g of the %.3g the relaxation moves, energy %.3g\n",
-                  dt, rkc->stepper->stages, (double)rkc->stepper->force_evals / steps, rms, moved,
-                  e_prev);
+                  dt, cnt.rkc_stages, (double)anet_stepper_force_evals(rkc->stepper) / steps, rms,
+                  moved, e_prev);
     assert_true(rms < 0.01 * moved);
     free_sim(rkc);
     free_sim(heun);
@@ -877,10 +879,11 @@ static void relax_finds_the_steady_state(void **state)
     anet_sim *r = with_method(sets, 7, "relax", 0.1, 0.4);
     int64_t nh = steps_to(h, len, 1e-9, 200000), nr = steps_to(r, len, 1e-9, 200000);
     print_message("uniform contraction to 1e-9: heun (dt 0.1) %lld force evaluations, relax %lld\n",
-                  (long long)h->stepper->force_evals, (long long)r->stepper->force_evals);
+                  (long long)anet_stepper_force_evals(h->stepper),
+                  (long long)anet_stepper_force_evals(r->stepper));
     assert_true(bond_error(h, len) < 1e-9);
     assert_true(bond_error(r, len) < 1e-9);
-    assert_true(r->stepper->force_evals * 3 < h->stepper->force_evals);
+    assert_true(anet_stepper_force_evals(r->stepper) * 3 < anet_stepper_force_evals(h->stepper));
     (void)nh;
     (void)nr;
     free_sim(h);
@@ -996,7 +999,8 @@ static void backward_euler_stable_at_any_dt(void **state)
     double rms = rms_rigid(be, ref);
     print_message("backward-euler at 100 x the explicit limit (dt %.2f, %lld steps, %.1f force "
                   "evaluations and Hessian products a step): rms from rk4 %.3g, energy %.3g\n",
-                  dt, (long long)steps, (double)be->stepper->force_evals / steps, rms, e_prev);
+                  dt, (long long)steps, (double)anet_stepper_force_evals(be->stepper) / steps, rms,
+                  e_prev);
     assert_true(rms < 1e-3);
     free_sim(be);
     free_sim(ref);
@@ -1023,7 +1027,9 @@ static void adaptive_steps_onto_switches(void **state)
     (void)state;
     anet_sim *exact = adaptive_sheet("adaptive", 0.05, 1e-11);
     anet_sim_advance(exact, 20); /* t = 1 */
-    assert_int_equal(exact->stepper->ode_failures, 0);
+    anet_stepper_counters ec;
+    anet_stepper_get_counters(exact->stepper, &ec);
+    assert_int_equal(ec.ode_failures, 0);
     double e3 = rms_from(events_sheet("rk4", 1e-3), 1.0, exact->x, exact->y);
     double e4 = rms_from(events_sheet("rk4", 1e-4), 1.0, exact->x, exact->y);
     print_message("rk4 (switches at step boundaries) against adaptive at 1e-11: dt 1e-3 %.3e, "
@@ -1035,7 +1041,9 @@ static void adaptive_steps_onto_switches(void **state)
         double tol = pow(10.0, -5.0 - 2.0 * k);
         anet_sim *a = adaptive_sheet("adaptive", 0.05, tol);
         anet_sim_advance(a, 20);
-        long evals = a->stepper->force_evals, steps = a->stepper->ode_steps;
+        anet_stepper_counters ac;
+        anet_stepper_get_counters(a->stepper, &ac);
+        long evals = anet_stepper_force_evals(a->stepper), steps = ac.ode_steps;
         double e = rms_from(a, 0.0, exact->x, exact->y);
         print_message("adaptive at tolerance %.0e: error %.3e, %ld steps, %ld force evaluations\n",
                       tol, e, steps, evals);
@@ -1053,7 +1061,9 @@ static void adaptive_steps_onto_switches(void **state)
         snprintf(ts, sizeof ts, "dynamics.tolerance=%g", tol);
         anet_sim *a = sheet_with("adaptive", 1.0, 0.6, "activity.switching=\"frozen\"", ts);
         anet_sim_advance(a, 1); /* one interval of 1: its own steps inside */
-        long evals = a->stepper->force_evals, steps = a->stepper->ode_steps;
+        anet_stepper_counters ac;
+        anet_stepper_get_counters(a->stepper, &ac);
+        long evals = anet_stepper_force_evals(a->stepper), steps = ac.ode_steps;
         double e = rms_from(a, 0.0, ref->x, ref->y);
         print_message("adaptive, frozen states, tolerance %.0e: error %.3e, %ld steps, %ld force "
                       "evaluations\n",
@@ -1065,6 +1075,136 @@ static void adaptive_steps_onto_switches(void **state)
     }
     (void)prev;
     free_sim(ref);
+}
+
+/* ---- the stepper interface ---- */
+
+/* Every type makes its own state and frees it; its counters start at 0 and
+ * count what its step did (rkc its stages, backward-euler its Newton and
+ * CG iterations, adaptive its steps); a step returns ANET_OK with finite
+ * positions; anet_stepper_eval is anet_forces_apply counted once. */
+static void stepper_types_own_their_state(void **state)
+{
+    (void)state;
+    anet_stepper_free(NULL);
+    anet_sim *sim = sheet("heun", 0.01, 0.6);
+    const anet_lattice *lat = sim->lat;
+    const double cut = sim->scene->activity.cutoff;
+    size_t n = (size_t)lat->n_nodes;
+    double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
+    double *fx = malloc(n * sizeof *fx), *fy = malloc(n * sizeof *fy);
+    double *gx = malloc(n * sizeof *gx), *gy = malloc(n * sizeof *gy);
+    assert_true(x && y && fx && fy && gx && gy);
+    for (const anet_stepper_type *const *tp = anet_stepper_types(); *tp != NULL; tp++) {
+        const anet_stepper_type *t = *tp;
+        anet_stepper *st = anet_stepper_alloc(t, lat, cut, NULL);
+        assert_non_null(st);
+        assert_ptr_equal(anet_stepper_type_of(st), t);
+        assert_int_equal(anet_stepper_force_evals(st), 0);
+        anet_stepper_counters c;
+        memset(&c, 0xff, sizeof c);
+        anet_stepper_get_counters(st, &c);
+        assert_true(c.rkc_stages == 0 && c.rkc_rho == 0.0 && c.newton_iters == 0 &&
+                    c.cg_iters == 0 && c.ode_steps == 0 && c.ode_failures == 0);
+
+        memcpy(x, sim->x, n * sizeof *x);
+        memcpy(y, sim->y, n * sizeof *y);
+        assert_int_equal(anet_stepper_apply(st, sim->fa, 0.01, x, y), ANET_OK);
+        for (size_t i = 0; i < n; i++)
+            assert_true(isfinite(x[i]) && isfinite(y[i]));
+        long ev = anet_stepper_force_evals(st);
+        anet_stepper_get_counters(st, &c);
+        print_message("%-14s one step: %ld force evaluations; rkc %d stages (rho %.3g), "
+                      "newton %d, cg %d, ode steps %ld\n",
+                      t->name, ev, c.rkc_stages, c.rkc_rho, c.newton_iters, c.cg_iters,
+                      c.ode_steps);
+        if (t->force_evals > 0)
+            assert_int_equal(ev, t->force_evals);
+        if (strcmp(t->name, "rkc") == 0) {
+            assert_true(c.rkc_stages >= 2 && c.rkc_rho > 0.0);
+            assert_int_equal(ev, c.rkc_stages);
+        } else
+            assert_true(c.rkc_stages == 0 && c.rkc_rho == 0.0);
+        if (strcmp(t->name, "backward-euler") == 0) {
+            /* a force evaluation per Newton iteration and at the converged
+             * point, a Hessian product per CG iteration */
+            assert_true(c.newton_iters >= 1 && c.cg_iters >= 1);
+            assert_int_equal(ev, c.newton_iters + 1 + c.cg_iters);
+        } else
+            assert_true(c.newton_iters == 0 && c.cg_iters == 0);
+        if (strcmp(t->name, "adaptive") == 0)
+            assert_true(c.ode_steps >= 1 && c.ode_failures == 0 && ev >= 6 * c.ode_steps);
+        else
+            assert_true(c.ode_steps == 0 && c.ode_failures == 0);
+
+        anet_stepper_eval(st, sim->fa, x, y, fx, fy);
+        assert_int_equal(anet_stepper_force_evals(st), ev + 1);
+        anet_forces_apply(anet_stepper_forces(st), x, y, sim->fa, gx, gy);
+        assert_int_equal(anet_stepper_force_evals(st), ev + 1); /* the raw kernel: not counted */
+        assert_memory_equal(fx, gx, n * sizeof *fx);
+        assert_memory_equal(fy, gy, n * sizeof *fy);
+        anet_stepper_free(st);
+    }
+
+    /* the adaptive method's tolerance is its desc's: looser, fewer evaluations */
+    const anet_stepper_type *ad = anet_stepper_lookup("adaptive");
+    long evals[2];
+    const double tols[2] = {1e-3, 1e-9};
+    for (int k = 0; k < 2; k++) {
+        anet_stepper_desc d = {.tolerance = tols[k]};
+        anet_stepper *st = anet_stepper_alloc(ad, lat, cut, &d);
+        assert_non_null(st);
+        memcpy(x, sim->x, n * sizeof *x);
+        memcpy(y, sim->y, n * sizeof *y);
+        assert_int_equal(anet_stepper_apply(st, sim->fa, 0.5, x, y), ANET_OK);
+        evals[k] = anet_stepper_force_evals(st);
+        anet_stepper_free(st);
+    }
+    assert_true(evals[0] < evals[1]);
+    free(x);
+    free(y);
+    free(fx);
+    free(fy);
+    free(gx);
+    free(gy);
+    free_sim(sim);
+}
+
+/* A step the method cannot finish is a status, not only NaN: the adaptive
+ * method over its evaluation budget gives its interval up with
+ * ANET_ENUMERIC and non-finite positions; anet_sim_advance stops at that
+ * step, and anet_sim_run stops there at once with the message of a
+ * non-finite state (not at the next check). */
+static void a_failed_step_stops_the_run(void **state)
+{
+    (void)state;
+    anet_sim *a = sheet("adaptive", 0.05, 0.6);
+    anet_stepper_set_eval_budget(a->stepper, 1);
+    assert_int_equal(anet_sim_advance(a, 5), ANET_ENUMERIC);
+    assert_int_equal(a->step, 1);
+    assert_false(isfinite(a->x[0]));
+    anet_stepper_counters c;
+    anet_stepper_get_counters(a->stepper, &c);
+    assert_int_equal(c.ode_failures, 1);
+    free_sim(a);
+
+    /* no budget: the same sheet runs on */
+    a = sheet("adaptive", 0.05, 0.6);
+    assert_int_equal(anet_sim_advance(a, 5), ANET_OK);
+    assert_int_equal(a->step, 5);
+    free_sim(a);
+
+    a = sheet("adaptive", 0.05, 0.6);
+    anet_stepper_set_eval_budget(a->stepper, 1);
+    anet_error err;
+    anet_error_reset(&err);
+    assert_int_equal(anet_sim_run(a, NULL, 0, NULL, NULL, &err), ANET_ENUMERIC);
+    assert_int_equal(err.status, ANET_ENUMERIC);
+    print_message("%s\n", err.text);
+    assert_non_null(strstr(err.text, "numerical failure at t = 0.05 (step 1): node 0 has a "
+                                     "non-finite position"));
+    assert_int_equal(a->step, 1);
+    free_sim(a);
 }
 
 int main(void)
@@ -1085,6 +1225,8 @@ int main(void)
         cmocka_unit_test(uniform_contraction),
         cmocka_unit_test(centre_of_mass_does_not_drift),
         cmocka_unit_test(zero_length_active_bond),
+        cmocka_unit_test(stepper_types_own_their_state),
+        cmocka_unit_test(a_failed_step_stops_the_run),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

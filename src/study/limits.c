@@ -468,7 +468,10 @@ static int force_cases(const anet_limits_desc *d, anet_sim *sim, double f, probe
 {
     int rc = ANET_OK;
     for (int ti = 0; ti < d->n_times && rc == ANET_OK; ti++) {
-        anet_sim_advance(sim, anet_sim_time_to_step(sim, d->times[ti]));
+        if (anet_sim_advance(sim, anet_sim_time_to_step(sim, d->times[ti])) == ANET_ENOMEM) {
+            rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
+            break;
+        }
         if (anet_sim_check_finite(sim, err) != ANET_OK) {
             anet_error_reset(err);
             rc = anet_error_set(err, ANET_ENUMERIC,
@@ -477,7 +480,8 @@ static int force_cases(const anet_limits_desc *d, anet_sim *sim, double f, probe
                                 "distance): its dt is beyond its own stability limit there; "
                                 "use a smaller dynamics.dt or a larger activity.cutoff "
                                 "(the rows so far are in %s/limits.csv)",
-                                sim->stepper->type->name, sim->dt, f, d->times[ti], d->outdir);
+                                anet_stepper_type_of(sim->stepper)->name, sim->dt, f, d->times[ti],
+                                d->outdir);
             break;
         }
         anet_limits_row row = {.force = f, .time = d->times[ti]};
@@ -524,7 +528,8 @@ int anet_limits_run(const anet_scene *scene, const anet_limits_desc *d,
         }
         if (fi == 0) { /* the first sheet names the study */
             snprintf(title, sizeof title, "%d x %d sheet, %s at dt = %g to T, N = %d steps",
-                     sim->lat->rows, sim->lat->cols, sim->stepper->type->name, sim->dt, d->steps);
+                     sim->lat->rows, sim->lat->cols, anet_stepper_type_of(sim->stepper)->name,
+                     sim->dt, d->steps);
             snprintf(path, sizeof path, "%s/limits.csv", d->outdir);
             if ((rc = probe_alloc(&p, sim->lat->n_nodes, err)) == ANET_OK &&
                 (csv = anet_csv_open(path,

@@ -62,9 +62,7 @@ anet_scene *anet_study_scene(const anet_scene *base, const anet_study_run *r, an
  * evaluation, counted). */
 static double max_force(anet_sim *sim, double *fx, double *fy)
 {
-    anet_stepper *st = sim->stepper;
-    anet_forces_apply(st->forces, sim->x, sim->y, sim->n_links > 0 ? sim->fa : NULL, fx, fy);
-    st->force_evals++;
+    anet_stepper_eval(sim->stepper, sim->n_links > 0 ? sim->fa : NULL, sim->x, sim->y, fx, fy);
     double worst = 0.0;
     for (int i = 0; i < sim->lat->n_nodes; i++)
         worst = fmax(worst, hypot(fx[i], fy[i]));
@@ -84,10 +82,15 @@ static int relax(anet_sim *sim, long budget, anet_study_result *res, anet_error 
     }
     anet_error scratch;
     res->status = ANET_STUDY_OVER;
-    while (sim->stepper->force_evals < budget) {
-        anet_sim_advance(sim, sim->step + 100);
+    int rc = ANET_OK;
+    while (anet_stepper_force_evals(sim->stepper) < budget) {
+        if ((rc = anet_sim_advance(sim, sim->step + 100)) == ANET_ENOMEM) {
+            anet_error_set(err, rc, "out of memory");
+            break;
+        }
         double worst = max_force(sim, fx, fy);
-        if (anet_sim_check_finite(sim, &scratch) != ANET_OK) {
+        if (rc != ANET_OK || anet_sim_check_finite(sim, &scratch) != ANET_OK) {
+            rc = ANET_OK;
             res->status = ANET_STUDY_UNSTABLE;
             break;
         }
@@ -100,11 +103,13 @@ static int relax(anet_sim *sim, long budget, anet_study_result *res, anet_error 
     free(fy);
     if (res->status == ANET_STUDY_DONE)
         res->rg = res->rg_first = res->rg_second = anet_sim_rg(sim);
-    return ANET_OK;
+    return rc;
 }
 
-/* A time-stepping run to t_end, with Rg averaged over its window. */
-static void integrate(anet_sim *sim, const anet_study_run *r, long budget, anet_study_result *res)
+/* A time-stepping run to t_end, with Rg averaged over its window. ANET_OK
+ * (a numerical failure is a result), or ANET_ENOMEM with err set. */
+static int integrate(anet_sim *sim, const anet_study_run *r, long budget, anet_study_result *res,
+                     anet_error *err)
 {
     int64_t total = (int64_t)llround(r->t_end / r->dt);
     int64_t k0 = r->avg_from >= 0.0 ? (int64_t)llround(r->avg_from / r->dt) : INT64_MAX;
@@ -115,14 +120,16 @@ static void integrate(anet_sim *sim, const anet_study_run *r, long budget, anet_
     double half[2] = {0.0, 0.0}, prev = k0 == 0 ? anet_sim_rg(sim) : 0.0;
     anet_error scratch;
     res->status = ANET_STUDY_DONE;
-    while (sim->step < total && sim->stepper->force_evals < budget) {
-        anet_sim_advance(sim, sim->step + 1);
-        if ((sim->step % check == 0 || sim->step == total) &&
-            anet_sim_check_finite(sim, &scratch) != ANET_OK) {
-            /* the adaptive method leaves an interval over the budget non-finite */
-            res->status =
-                sim->stepper->force_evals >= budget ? ANET_STUDY_OVER : ANET_STUDY_UNSTABLE;
-            return;
+    while (sim->step < total && anet_stepper_force_evals(sim->stepper) < budget) {
+        int rc = anet_sim_advance(sim, sim->step + 1);
+        if (rc == ANET_ENOMEM)
+            return anet_error_set(err, rc, "out of memory");
+        if (rc != ANET_OK || ((sim->step % check == 0 || sim->step == total) &&
+                              anet_sim_check_finite(sim, &scratch) != ANET_OK)) {
+            /* the adaptive method gives an interval over the budget up */
+            res->status = anet_stepper_force_evals(sim->stepper) >= budget ? ANET_STUDY_OVER
+                                                                           : ANET_STUDY_UNSTABLE;
+            return ANET_OK;
         }
         if (sim->step >= k0) {
             double rg = anet_sim_rg(sim);
@@ -133,13 +140,14 @@ static void integrate(anet_sim *sim, const anet_study_run *r, long budget, anet_
     }
     if (sim->step < total) {
         res->status = ANET_STUDY_OVER;
-        return;
+        return ANET_OK;
     }
     if (k0 < total) {
         res->rg_first = half[0] / (double)(km - k0);
         res->rg_second = half[1] / (double)(total - km);
         res->rg = (half[0] + half[1]) / (double)(total - k0);
     }
+    return ANET_OK;
 }
 
 int anet_study_run_one(const anet_scene *base, const anet_study_run *r, double *x, double *y,
@@ -156,15 +164,15 @@ int anet_study_run_one(const anet_scene *base, const anet_study_run *r, double *
     const long budget = r->budget > 0 ? r->budget : ANET_STUDY_BUDGET;
     *res = (anet_study_result){ANET_STUDY_DONE, 0, 0.0, 0.0, NAN, NAN, NAN};
     double c0 = anet_study_cpu_now(), w0 = anet_study_wall_now();
-    sim->stepper->eval_budget = budget;
+    anet_stepper_set_eval_budget(sim->stepper, budget);
     int rc = ANET_OK;
     if (strcmp(r->method, "relax") == 0)
         rc = relax(sim, budget, res, err);
     else
-        integrate(sim, r, budget, res);
+        rc = integrate(sim, r, budget, res, err);
     res->seconds = anet_study_cpu_now() - c0;
     res->wall = anet_study_wall_now() - w0;
-    res->evals = sim->stepper->force_evals;
+    res->evals = anet_stepper_force_evals(sim->stepper);
     if (res->status != ANET_STUDY_DONE)
         res->rg = res->rg_first = res->rg_second = NAN;
     if (x != NULL) {
