@@ -209,7 +209,34 @@ static void fused_evaluation_matches(void **state)
 
 /* ---- dimer ---- */
 
-static const char *methods[] = {"euler", "heun", "heun-full", "rk4"};
+/* The explicit methods (those with a stability limit in the stepper
+ * table) and what is known of each exactly: its order on a dimer (which
+ * does not rotate, so the study's heun is second order there) and the
+ * constant c of its amplification factor's error c z^(p+1) per step.
+ * explicit_methods_are_the_tables checks the list against the table. */
+static const struct {
+    const char *name;
+    int order;
+    double c;
+} explicit[] = {
+    {"euler", 1, 0.5}, {"heun", 2, 1.0 / 6}, {"heun-full", 2, 1.0 / 6}, {"rk4", 4, 1.0 / 120}};
+#define N_EXPLICIT ((int)(sizeof explicit / sizeof *explicit))
+
+static void explicit_methods_are_the_tables(void **state)
+{
+    (void)state;
+    const anet_stepper_type *const *t = anet_stepper_types();
+    int k = 0;
+    for (int i = 0; t[i] != NULL; i++) {
+        if (!(t[i]->stability > 0.0))
+            continue;
+        assert_true(k < N_EXPLICIT);
+        assert_string_equal(t[i]->name, explicit[k].name);
+        assert_int_equal(t[i]->order, explicit[k].order);
+        k++;
+    }
+    assert_int_equal(k, N_EXPLICIT);
+}
 
 /* A simulation of `base` (n settings) plus method, dt and force. */
 static anet_sim *with_method(const char **base, int n, const char *method, double dt, double f)
@@ -249,22 +276,22 @@ static double dimer_length(const char *method, double dt, double f, double l0, d
 static void dimer_relaxation(void **state)
 {
     (void)state;
-    const int order[] = {1, 2, 2, 4}; /* a dimer does not rotate: the study's heun is 2nd order */
-    for (int m = 0; m < 4; m++)
+    for (int m = 0; m < N_EXPLICIT; m++)
         for (int a = 0; a < 2; a++) {
             double f = a ? 0.4 : 0.0, l0 = 1.5, t = 1.0, ls = 1.0 - f;
             double exact = ls + (l0 - ls) * exp(-2.0 * t);
-            double e1 = fabs(dimer_length(methods[m], 0.01, f, l0, t) - exact);
-            double e2 = fabs(dimer_length(methods[m], 0.005, f, l0, t) - exact);
+            double e1 = fabs(dimer_length(explicit[m].name, 0.01, f, l0, t) - exact);
+            double e2 = fabs(dimer_length(explicit[m].name, 0.005, f, l0, t) - exact);
             double p = log2(e1 / e2);
             /* leading global error of a one-step method whose amplification
              * factor differs from exp(-z) by c z^(p+1) per step, z = lambda h:
              * |L - L*| c lambda^(p+1) h^p t */
-            const double lam = 2.0, hh = 0.01, c[] = {0.5, 1.0 / 6, 1.0 / 6, 1.0 / 120};
-            double lead = (exact - ls) * c[m] * pow(lam, order[m] + 1) * pow(hh, order[m]) * t;
+            const double lam = 2.0, hh = 0.01;
+            const int order = explicit[m].order;
+            double lead = (exact - ls) * explicit[m].c * pow(lam, order + 1) * pow(hh, order) * t;
             print_message("dimer %-9s f=%.1f err(0.01)=%.3e (leading term %.3e) order %.3f\n",
-                          methods[m], f, e1, lead, p);
-            assert_true(fabs(p - order[m]) < 0.1);
+                          explicit[m].name, f, e1, lead, p);
+            assert_true(fabs(p - order) < 0.1);
             assert_true(fabs(e1 / lead - 1.0) < 0.05);
         }
 }
@@ -541,9 +568,9 @@ static void uniform_contraction(void **state)
 static void centre_of_mass_does_not_drift(void **state)
 {
     (void)state;
-    for (int m = 0; m < 4; m++) {
+    for (int m = 0; m < N_EXPLICIT; m++) {
         char me[64];
-        snprintf(me, sizeof me, "dynamics.method=\"%s\"", methods[m]);
+        snprintf(me, sizeof me, "dynamics.method=\"%s\"", explicit[m].name);
         const char *sets[] = {"network.rows=12", "network.cols=12", "activity.force=3.0",
                               "network.jitter=0.05", me};
         anet_sim *sim = make_sim(sets, 5);
@@ -949,9 +976,8 @@ static void explicit_methods_fail_just_beyond_their_limit(void **state)
     assert_int_equal(
         anet_hessian_lambda_max(rest->lat, rest->x, rest->y, NULL, 1e-9, 0, 1e-8, &lam1), ANET_OK);
     free_sim(rest);
-    const char *explicit_methods[] = {"euler", "heun", "heun-full", "rk4"};
-    for (int m = 0; m < 4; m++)
-        expect_limit(sim, explicit_methods[m], lam0, lam1, "springs");
+    for (int m = 0; m < N_EXPLICIT; m++)
+        expect_limit(sim, explicit[m].name, lam0, lam1, "springs");
     free_sim(sim);
 
     /* With frozen ON active links (E = H + f sum |r_i - r_j|, its Hessian
@@ -966,9 +992,9 @@ static void explicit_methods_fail_just_beyond_their_limit(void **state)
     assert_int_equal(anet_hessian_lambda_max(sim->lat, sim->x, sim->y, sim->fa,
                                              sim->scene->activity.cutoff, 0, 1e-8, &lam0),
                      ANET_OK);
-    const char *full[] = {"euler", "heun-full", "rk4"};
-    for (int m = 0; m < 3; m++)
-        expect_limit(sim, full[m], lam0, lam0, "active");
+    for (int m = 0; m < N_EXPLICIT; m++)
+        if (strcmp(explicit[m].name, "heun") != 0)
+            expect_limit(sim, explicit[m].name, lam0, lam0, "active");
     free_sim(sim);
 }
 
@@ -1220,6 +1246,7 @@ int main(void)
         cmocka_unit_test(events_convergence),
         cmocka_unit_test(relax_finds_the_steady_state),
         cmocka_unit_test(explicit_methods_fail_just_beyond_their_limit),
+        cmocka_unit_test(explicit_methods_are_the_tables),
         cmocka_unit_test(backward_euler_stable_at_any_dt),
         cmocka_unit_test(adaptive_steps_onto_switches),
         cmocka_unit_test(uniform_contraction),
