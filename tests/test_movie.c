@@ -1,6 +1,7 @@
 /* MP4 movies: files decoded back with libavformat/libavcodec (codec, pixel
  * format, size, frame count, duration, timestamps, the first frame's
  * pixels, the order of the frames), faststart, odd sizes, bad settings,
+ * the presets as libx264 judges them,
  * failures and aborts that leave no file, the same bytes however the
  * encoding thread keeps up, a failure inside the encoding thread, and the
  * encoding speed at 720p (printed, not asserted). */
@@ -459,6 +460,51 @@ static void test_bad_settings(void **state)
     assert_no_temporaries();
 }
 
+/* The preset names are libx264's to judge (movie.c keeps no list): a name
+ * it does not know is ANET_EINPUT "PATH: unknown x264 preset 'NAME'", not
+ * a failure of the encoder (ANET_EIO); its names open and write a movie,
+ * the slowest ("placebo", which the scene's list lacked) and the fastest
+ * alike. */
+static void test_presets_from_x264(void **state)
+{
+    (void)state;
+    const char *bad = tmp_path("bad.mp4");
+    char want[1200];
+    snprintf(want, sizeof want, "%s: unknown x264 preset 'bogus'", bad);
+    anet_movie_desc d = desc_of(32, 32, 10);
+    d.preset = "bogus";
+    expect_input_error(d, "unknown x264 preset 'bogus'");
+    anet_error err;
+    anet_error_reset(&err);
+    assert_null(anet_movie_open(bad, &d, &err));
+    assert_string_equal(err.text, want);
+
+    const char *const good[] = {"placebo", "ultrafast"};
+    unsigned char rgba[32 * 32 * 4];
+    for (size_t i = 0; i < sizeof good / sizeof good[0]; i++) {
+        const char *path = tmp_path("preset.mp4");
+        d.preset = good[i];
+        anet_error_reset(&err);
+        anet_movie *m = anet_movie_open(path, &d, &err);
+        if (m == NULL)
+            fail_msg("preset %s: %s", good[i], err.text);
+        for (int k = 0; k < 2; k++) {
+            square_frame(rgba, 32, 32, k);
+            assert_int_equal(anet_movie_frame(m, rgba, &err), ANET_OK);
+        }
+        if (anet_movie_close(m, &err) != ANET_OK)
+            fail_msg("preset %s: close: %s", good[i], err.text);
+        decoded dec = {0};
+        decode_file(path, 10, &dec);
+        assert_int_equal(dec.width, 32);
+        assert_int_equal(dec.height, 32);
+        assert_int_equal(dec.n_frames, 2);
+        free(dec.first);
+        assert_int_equal(remove(path), 0);
+    }
+    assert_no_temporaries();
+}
+
 static void test_missing_directory(void **state)
 {
     (void)state;
@@ -888,11 +934,12 @@ static void test_worker_failure(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_round_trip),     cmocka_unit_test(test_odd_size),
-        cmocka_unit_test(test_bad_settings),   cmocka_unit_test(test_missing_directory),
-        cmocka_unit_test(test_abort),          cmocka_unit_test(test_close_onto_directory),
-        cmocka_unit_test(test_frame_order),    cmocka_unit_test(test_same_bytes),
-        cmocka_unit_test(test_worker_failure), cmocka_unit_test(test_speed_720p),
+        cmocka_unit_test(test_round_trip),           cmocka_unit_test(test_odd_size),
+        cmocka_unit_test(test_bad_settings),         cmocka_unit_test(test_presets_from_x264),
+        cmocka_unit_test(test_missing_directory),    cmocka_unit_test(test_abort),
+        cmocka_unit_test(test_close_onto_directory), cmocka_unit_test(test_frame_order),
+        cmocka_unit_test(test_same_bytes),           cmocka_unit_test(test_worker_failure),
+        cmocka_unit_test(test_speed_720p),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -39,16 +39,15 @@
  * anet_movie_open installs a callback that drops every message (once,
  * through pthread_once); failures are reported through the return codes,
  * which become anet_error texts. A program that wants FFmpeg's messages
- * can install its own callback after the first open. */
+ * can install its own callback after the first open. One message escapes:
+ * libx264 reports a preset it does not know ("x264 [error]: invalid preset
+ * 'NAME'") on stderr itself, before its log is routed through av_log; the
+ * names are libx264's to judge (open_encoder), and the scene passes only
+ * names of its list. */
 
 #define MOVIE_MAX_SIDE    16384
 #define MOVIE_MAX_THREADS 128
-
-/* x264's presets (x264_preset_names), checked here so an unknown name is a
- * clear input error rather than a failure inside avcodec_open2. */
-static const char *const x264_presets[] = {"ultrafast", "superfast", "veryfast", "faster",
-                                           "fast",      "medium",    "slow",     "slower",
-                                           "veryslow",  "placebo"};
+#define MOVIE_PATH_SIZE   1100 /* bytes of a path, with its terminating NUL */
 
 struct anet_movie {
     /* the encoder: the worker's while it runs */
@@ -65,8 +64,8 @@ struct anet_movie {
     int width, height; /* encoded (even) */
     size_t slot_bytes; /* the first `height` rows of a frame: 4 * src_width * height */
     int created;       /* the temporary exists */
-    char path[1100];
-    char tmp[1200];
+    char path[MOVIE_PATH_SIZE];
+    char tmp[MOVIE_PATH_SIZE + 100];
     /* the ring: slot[(head + k) % ANET_MOVIE_SLOTS], k < count, hold the
      * frames not yet encoded, in order; slot[head] is the one the worker
      * is converting and encoding. The others are the caller's to fill. */
@@ -78,7 +77,7 @@ struct anet_movie {
     pthread_mutex_t lock;
     pthread_cond_t filled;  /* count went up, or closing or stopping was set */
     pthread_cond_t drained; /* count went down, or failed was set */
-    int sync;               /* lock and the conditions are initialised */
+    int sync;               /* how many of lock, filled, drained are initialised */
     pthread_t worker;
     int running; /* worker started and not joined */
 };
@@ -108,47 +107,8 @@ static const char *av_text(int code, char *buf, size_t size)
     return buf;
 }
 
-/* Asks the worker to end (`flag` is m->closing or m->stopping) and joins it. */
-static void join_worker(anet_movie *m, int *flag)
-{
-    if (!m->running)
-        return;
-    pthread_mutex_lock(&m->lock);
-    *flag = 1;
-    pthread_cond_signal(&m->filled);
-    pthread_mutex_unlock(&m->lock);
-    pthread_join(m->worker, NULL);
-    m->running = 0;
-}
-
-/* Frees everything m holds (stopping the worker first); removes the
- * temporary if it was created. */
-static void movie_free(anet_movie *m)
-{
-    if (m == NULL)
-        return;
-    join_worker(m, &m->stopping);
-    if (m->sync) {
-        pthread_mutex_destroy(&m->lock);
-        pthread_cond_destroy(&m->filled);
-        pthread_cond_destroy(&m->drained);
-    }
-    for (int k = 0; k < ANET_MOVIE_SLOTS; k++)
-        free(m->slot[k]);
-    if (m->fmt != NULL) {
-        if (m->fmt->pb != NULL)
-            avio_closep(&m->fmt->pb);
-        avformat_free_context(m->fmt);
-    }
-    if (m->created)
-        remove(m->tmp);
-    avcodec_free_context(&m->enc);
-    av_frame_free(&m->frame);
-    av_packet_free(&m->pkt);
-    sws_freeContext(m->sws);
-    free(m);
-}
-
+/* desc's numbers in their ranges. The preset is libx264's to judge, when
+ * the encoder opens (open_encoder). */
 static int check_desc(const char *path, const anet_movie_desc *d, anet_error *err)
 {
     if (d->width < 2 || d->height < 2 || d->width > MOVIE_MAX_SIDE || d->height > MOVIE_MAX_SIDE)
@@ -163,146 +123,243 @@ static int check_desc(const char *path, const anet_movie_desc *d, anet_error *er
     if (d->threads < 0 || d->threads > MOVIE_MAX_THREADS)
         return anet_error_set(err, ANET_EINPUT, "%s: movie threads %d out of range (0..%d)", path,
                               d->threads, MOVIE_MAX_THREADS);
-    if (d->preset != NULL) {
-        size_t n = sizeof x264_presets / sizeof x264_presets[0];
-        size_t i = 0;
-        while (i < n && strcmp(d->preset, x264_presets[i]) != 0)
-            i++;
-        if (i == n)
-            return anet_error_set(err, ANET_EINPUT, "%s: unknown x264 preset '%.80s'", path,
-                                  d->preset);
-    }
     return ANET_OK;
 }
 
-anet_movie *anet_movie_open(const char *path, const anet_movie_desc *desc, anet_error *err)
+/* Sets err to "PATH: WHAT: FFmpeg's text for rc" and returns its status:
+ * ANET_ENOMEM when rc is AVERROR(ENOMEM), else ANET_EIO. */
+static int av_fail(anet_error *err, const char *path, const char *what, int rc)
 {
     char avmsg[256];
-    const char *what = NULL; /* the step that failed with AVERROR code rc */
-    int rc = 0;
-    AVDictionary *opts = NULL;
-    anet_movie *m = NULL;
+    return anet_error_set(err, rc == AVERROR(ENOMEM) ? ANET_ENOMEM : ANET_EIO, "%s: %s: %s", path,
+                          what, av_text(rc, avmsg, sizeof avmsg));
+}
 
-    pthread_once(&quiet_once, install_quiet_log);
-    if (strlen(path) >= sizeof m->path) {
-        anet_error_set(err, ANET_EINPUT, "%.60s...: path too long (at most %zu bytes)", path,
-                       sizeof m->path - 1);
-        return NULL;
-    }
-    if (check_desc(path, desc, err) != ANET_OK)
-        return NULL;
-    const AVCodec *codec = avcodec_find_encoder_by_name("libx264");
-    if (codec == NULL) {
-        anet_error_set(err, ANET_EIO,
-                       "%s: this libavcodec has no H.264 encoder libx264 (build FFmpeg with "
-                       "--enable-libx264)",
-                       path);
-        return NULL;
-    }
-    m = calloc(1, sizeof *m);
-    if (m == NULL) {
-        anet_error_set(err, ANET_ENOMEM, "%s: out of memory", path);
-        return NULL;
-    }
-    snprintf(m->path, sizeof m->path, "%s", path);
-    snprintf(m->tmp, sizeof m->tmp, "%s.tmp-%ld", path, (long)getpid());
-    anet_error_reset(&m->werr);
-    m->src_width = desc->width;
-    int width = desc->width & ~1, height = desc->height & ~1;
-    int fps = desc->fps;
-    m->width = width;
-    m->height = height;
+/* Asks the worker to end (`flag` is m->closing or m->stopping) and joins it. */
+static void join_worker(anet_movie *m, int *flag)
+{
+    if (!m->running)
+        return;
+    pthread_mutex_lock(&m->lock);
+    *flag = 1;
+    pthread_cond_signal(&m->filled);
+    pthread_mutex_unlock(&m->lock);
+    pthread_join(m->worker, NULL);
+    m->running = 0;
+}
 
-    /* the ring of frames waiting for the worker, and its lock */
-    what = "cannot set up the frame queue";
-    if ((rc = pthread_mutex_init(&m->lock, NULL)) != 0) {
-        rc = AVERROR(rc);
-        goto fail;
+/* ---- the steps of anet_movie_open, each with its undoing --------------
+ *
+ * Each open_* step either makes all it is for, or fails with err set and
+ * leaves m as it found it (through its close_*). Each close_* frees what
+ * its step holds, also when only part of it was made, and is a no-op when
+ * nothing is. */
+
+/* Frees the ring's buffers and destroys the lock and conditions made. */
+static void close_ring(anet_movie *m)
+{
+    for (int k = 0; k < ANET_MOVIE_SLOTS; k++) {
+        free(m->slot[k]);
+        m->slot[k] = NULL;
     }
-    if ((rc = pthread_cond_init(&m->filled, NULL)) != 0) {
-        pthread_mutex_destroy(&m->lock);
-        rc = AVERROR(rc);
-        goto fail;
-    }
-    if ((rc = pthread_cond_init(&m->drained, NULL)) != 0) {
+    if (m->sync > 2)
+        pthread_cond_destroy(&m->drained);
+    if (m->sync > 1)
         pthread_cond_destroy(&m->filled);
+    if (m->sync > 0)
         pthread_mutex_destroy(&m->lock);
-        rc = AVERROR(rc);
+    m->sync = 0;
+}
+
+/* The ring of frames waiting for the worker: its lock and conditions
+ * (m->sync = 3) and ANET_MOVIE_SLOTS buffers of m->slot_bytes. */
+static int open_ring(anet_movie *m, anet_error *err)
+{
+    int rc;
+    if ((rc = pthread_mutex_init(&m->lock, NULL)) != 0)
         goto fail;
-    }
     m->sync = 1;
-    m->slot_bytes = (size_t)4 * desc->width * height;
-    rc = AVERROR(ENOMEM);
+    if ((rc = pthread_cond_init(&m->filled, NULL)) != 0)
+        goto fail;
+    m->sync = 2;
+    if ((rc = pthread_cond_init(&m->drained, NULL)) != 0)
+        goto fail;
+    m->sync = 3;
+    rc = ENOMEM;
     for (int k = 0; k < ANET_MOVIE_SLOTS; k++)
         if ((m->slot[k] = malloc(m->slot_bytes)) == NULL)
             goto fail;
+    return ANET_OK;
 
-    /* the muxer, told the format: the temporary's name has no .mp4 ending */
-    what = "cannot set up the mp4 muxer";
-    if ((rc = avformat_alloc_output_context2(&m->fmt, NULL, "mp4", m->tmp)) < 0)
-        goto fail;
-    rc = AVERROR(ENOMEM);
-    if ((m->st = avformat_new_stream(m->fmt, NULL)) == NULL)
-        goto fail;
-    if ((m->enc = avcodec_alloc_context3(codec)) == NULL)
-        goto fail;
-    if ((m->frame = av_frame_alloc()) == NULL || (m->pkt = av_packet_alloc()) == NULL)
-        goto fail;
+fail:
+    close_ring(m);
+    return av_fail(err, m->path, "cannot set up the frame queue", AVERROR(rc));
+}
 
-    /* the encoder: frame i has pts i in time base 1/fps */
-    AVCodecContext *enc = m->enc;
-    enc->width = width;
-    enc->height = height;
-    enc->pix_fmt = AV_PIX_FMT_YUV420P;
-    enc->time_base = (AVRational){1, fps};
-    enc->framerate = (AVRational){fps, 1};
-    enc->sample_aspect_ratio = (AVRational){1, 1};
-    enc->gop_size = 2 * fps;
-    enc->thread_count = desc->threads;
-    enc->color_range = AVCOL_RANGE_MPEG;
-    enc->colorspace = AVCOL_SPC_BT709;
-    enc->color_primaries = AVCOL_PRI_BT709;
-    enc->color_trc = AVCOL_TRC_BT709;
-    if (m->fmt->oformat->flags & AVFMT_GLOBALHEADER)
-        enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-    what = "cannot set the x264 options";
-    if ((rc = av_opt_set(enc->priv_data, "preset", desc->preset ? desc->preset : "veryfast", 0)) <
-            0 ||
-        (rc = av_opt_set_double(enc->priv_data, "crf", desc->crf < 0 ? 20.0 : desc->crf, 0)) < 0)
-        goto fail;
-    what = "cannot open the x264 encoder";
-    if ((rc = avcodec_open2(enc, codec, NULL)) < 0)
-        goto fail;
-    what = "cannot set up the video stream";
-    if ((rc = avcodec_parameters_from_context(m->st->codecpar, enc)) < 0)
-        goto fail;
-    /* the mp4 muxer scales this up to a multiple of fps of at least 10000
-     * per second; every timestamp stays an exact multiple of 1/fps */
-    m->st->time_base = enc->time_base;
-    m->st->avg_frame_rate = enc->framerate;
+static void close_conversion(anet_movie *m)
+{
+    av_frame_free(&m->frame);
+    sws_freeContext(m->sws);
+    m->sws = NULL;
+}
 
-    /* the frame, and the RGBA -> yuv420p conversion (BT.709, limited range,
-     * as tagged above) */
+/* The frame the worker converts into (yuv420p, m->width x m->height, its
+ * buffers allocated) and the RGBA -> yuv420p conversion, BT.709 limited
+ * range as the encoder tags the stream: m->frame and m->sws. */
+static int open_conversion(anet_movie *m, anet_error *err)
+{
+    const char *what = "cannot allocate a frame";
+    int rc = AVERROR(ENOMEM);
+    if ((m->frame = av_frame_alloc()) == NULL)
+        goto fail;
     m->frame->format = AV_PIX_FMT_YUV420P;
-    m->frame->width = width;
-    m->frame->height = height;
-    what = "cannot allocate a frame";
+    m->frame->width = m->width;
+    m->frame->height = m->height;
     if ((rc = av_frame_get_buffer(m->frame, 0)) < 0)
         goto fail;
-    m->sws = sws_getContext(width, height, AV_PIX_FMT_RGBA, width, height, AV_PIX_FMT_YUV420P,
-                            SWS_BILINEAR | SWS_ACCURATE_RND, NULL, NULL, NULL);
     what = "cannot set up the colour conversion";
     rc = AVERROR(ENOMEM);
+    m->sws = sws_getContext(m->width, m->height, AV_PIX_FMT_RGBA, m->width, m->height,
+                            AV_PIX_FMT_YUV420P, SWS_BILINEAR | SWS_ACCURATE_RND, NULL, NULL, NULL);
     if (m->sws == NULL)
         goto fail;
     const int *bt709 = sws_getCoefficients(SWS_CS_ITU709);
     if ((rc = sws_setColorspaceDetails(m->sws, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16)) < 0)
         goto fail;
+    return ANET_OK;
 
-    /* the temporary, and the header; faststart rewrites the file at the
-     * trailer so the index (moov) precedes the frames (mdat) */
+fail:
+    close_conversion(m);
+    return av_fail(err, m->path, what, rc);
+}
+
+/* An encoder context of codec for width x height yuv420p (BT.709, limited
+ * range, square pixels) at desc's fps and threads, frame i stamped i in
+ * time base 1/fps, a key frame every 2 s; out-of-band headers when
+ * global_header. Not opened, no private options set; NULL when out of
+ * memory. */
+static AVCodecContext *encoder_context(const AVCodec *codec, int width, int height,
+                                       const anet_movie_desc *desc, int global_header)
+{
+    AVCodecContext *enc = avcodec_alloc_context3(codec);
+    if (enc == NULL)
+        return NULL;
+    enc->width = width;
+    enc->height = height;
+    enc->pix_fmt = AV_PIX_FMT_YUV420P;
+    enc->time_base = (AVRational){1, desc->fps};
+    enc->framerate = (AVRational){desc->fps, 1};
+    enc->sample_aspect_ratio = (AVRational){1, 1};
+    enc->gop_size = 2 * desc->fps;
+    enc->thread_count = desc->threads;
+    enc->color_range = AVCOL_RANGE_MPEG;
+    enc->colorspace = AVCOL_SPC_BT709;
+    enc->color_primaries = AVCOL_PRI_BT709;
+    enc->color_trc = AVCOL_TRC_BT709;
+    if (global_header)
+        enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    return enc;
+}
+
+/* x264's rate factor for desc (its crf, or 20). */
+static double crf_of(const anet_movie_desc *desc)
+{
+    return desc->crf < 0 ? 20.0 : desc->crf;
+}
+
+/* Whether desc's preset is why an encoder of desc failed to open: one of
+ * the same settings but libx264's default preset opens. (libx264 checks
+ * the name only as the encoder opens, failing with a bare
+ * AVERROR(EINVAL).) */
+static int preset_to_blame(const AVCodec *codec, int width, int height, const anet_movie_desc *desc,
+                           int global_header)
+{
+    AVCodecContext *enc = encoder_context(codec, width, height, desc, global_header);
+    int opens = enc != NULL && av_opt_set_double(enc->priv_data, "crf", crf_of(desc), 0) >= 0 &&
+                avcodec_open2(enc, codec, NULL) >= 0;
+    avcodec_free_context(&enc);
+    return opens;
+}
+
+static void close_encoder(anet_movie *m)
+{
+    avcodec_free_context(&m->enc);
+    av_packet_free(&m->pkt);
+}
+
+/* The H.264 encoder of m->width x m->height (encoder_context) at desc's
+ * crf and preset, opened, and the packet it fills: m->enc and m->pkt. A
+ * preset libx264 does not know is ANET_EINPUT "PATH: unknown x264 preset
+ * 'NAME'"; libx264 is the authority on the names. */
+static int open_encoder(anet_movie *m, const AVCodec *codec, const anet_movie_desc *desc,
+                        int global_header, anet_error *err)
+{
+    const char *what = "cannot set up the x264 encoder";
+    int rc = AVERROR(ENOMEM), opening = 0;
+    m->enc = encoder_context(codec, m->width, m->height, desc, global_header);
+    if (m->enc == NULL || (m->pkt = av_packet_alloc()) == NULL)
+        goto fail;
+    what = "cannot set the x264 options";
+    if ((rc = av_opt_set(m->enc->priv_data, "preset", desc->preset ? desc->preset : "veryfast",
+                         0)) < 0 ||
+        (rc = av_opt_set_double(m->enc->priv_data, "crf", crf_of(desc), 0)) < 0)
+        goto fail;
+    what = "cannot open the x264 encoder";
+    opening = 1;
+    if ((rc = avcodec_open2(m->enc, codec, NULL)) < 0)
+        goto fail;
+    return ANET_OK;
+
+fail:
+    close_encoder(m);
+    if (opening && rc == AVERROR(EINVAL) && desc->preset != NULL &&
+        preset_to_blame(codec, m->width, m->height, desc, global_header))
+        return anet_error_set(err, ANET_EINPUT, "%s: unknown x264 preset '%.80s'", m->path,
+                              desc->preset);
+    return av_fail(err, m->path, what, rc);
+}
+
+/* Closes the temporary (removing it if it was created) and frees the
+ * muxer. */
+static void close_muxer(anet_movie *m)
+{
+    if (m->fmt != NULL) {
+        if (m->fmt->pb != NULL)
+            avio_closep(&m->fmt->pb);
+        avformat_free_context(m->fmt);
+        m->fmt = NULL;
+        m->st = NULL;
+    }
+    if (m->created)
+        remove(m->tmp);
+    m->created = 0;
+}
+
+/* The mp4 muxer (format mp4: the temporary's name has no .mp4 ending)
+ * with one video stream of the opened encoder m->enc, writing into the
+ * temporary m->tmp, created (m->created), its header written; faststart
+ * rewrites the file at the trailer so the index (moov) precedes the
+ * frames (mdat). m->fmt and m->st. */
+static int open_muxer(anet_movie *m, const AVOutputFormat *mp4, anet_error *err)
+{
+    char avmsg[256];
+    AVDictionary *opts = NULL;
+    const char *what = "cannot set up the mp4 muxer";
+    int rc;
+    if ((rc = avformat_alloc_output_context2(&m->fmt, mp4, NULL, m->tmp)) < 0)
+        goto fail;
+    rc = AVERROR(ENOMEM);
+    if ((m->st = avformat_new_stream(m->fmt, NULL)) == NULL)
+        goto fail;
+    what = "cannot set up the video stream";
+    if ((rc = avcodec_parameters_from_context(m->st->codecpar, m->enc)) < 0)
+        goto fail;
+    /* the mp4 muxer scales this up to a multiple of fps of at least 10000
+     * per second; every timestamp stays an exact multiple of 1/fps */
+    m->st->time_base = m->enc->time_base;
+    m->st->avg_frame_rate = m->enc->framerate;
     if ((rc = avio_open(&m->fmt->pb, m->tmp, AVIO_FLAG_WRITE)) < 0) {
-        anet_error_set(err, ANET_EIO, "%s: cannot create: %s", path,
+        anet_error_set(err, ANET_EIO, "%s: cannot create: %s", m->path,
                        av_text(rc, avmsg, sizeof avmsg));
         what = NULL;
         goto fail;
@@ -319,23 +376,92 @@ anet_movie *anet_movie_open(const char *path, const anet_movie_desc *desc, anet_
         goto fail;
     }
     av_dict_free(&opts);
-
-    /* the worker, last: from here on the encoder is its own */
-    what = "cannot start the encoding thread";
-    if ((rc = pthread_create(&m->worker, NULL, worker_main, m)) != 0) {
-        rc = AVERROR(rc);
-        goto fail;
-    }
-    m->running = 1;
-    return m;
+    return ANET_OK;
 
 fail:
-    if (what != NULL)
-        anet_error_set(err, rc == AVERROR(ENOMEM) ? ANET_ENOMEM : ANET_EIO, "%s: %s: %s", path,
-                       what, av_text(rc, avmsg, sizeof avmsg));
     av_dict_free(&opts);
-    movie_free(m);
-    return NULL;
+    close_muxer(m);
+    return what != NULL ? av_fail(err, m->path, what, rc) : ANET_EIO;
+}
+
+/* The worker, last: from here on the encoder is its own (m->running). */
+static int start_worker(anet_movie *m, anet_error *err)
+{
+    int rc = pthread_create(&m->worker, NULL, worker_main, m);
+    if (rc != 0)
+        return av_fail(err, m->path, "cannot start the encoding thread", AVERROR(rc));
+    m->running = 1;
+    return ANET_OK;
+}
+
+/* Frees everything m holds (stopping the worker first); removes the
+ * temporary if it was created. */
+static void movie_free(anet_movie *m)
+{
+    if (m == NULL)
+        return;
+    join_worker(m, &m->stopping);
+    close_muxer(m);
+    close_encoder(m);
+    close_conversion(m);
+    close_ring(m);
+    free(m);
+}
+
+/* A movie of nothing yet but its names (path, and the temporary
+ * "PATH.tmp-PID") and sizes: desc's, encoded rounded down to even. */
+static anet_movie *movie_alloc(const char *path, const anet_movie_desc *desc, anet_error *err)
+{
+    anet_movie *m = calloc(1, sizeof *m);
+    if (m == NULL) {
+        anet_error_set(err, ANET_ENOMEM, "%s: out of memory", path);
+        return NULL;
+    }
+    snprintf(m->path, sizeof m->path, "%s", path);
+    snprintf(m->tmp, sizeof m->tmp, "%s.tmp-%ld", path, (long)getpid());
+    anet_error_reset(&m->werr);
+    m->src_width = desc->width;
+    m->width = desc->width & ~1;
+    m->height = desc->height & ~1;
+    m->slot_bytes = (size_t)4 * desc->width * m->height;
+    return m;
+}
+
+anet_movie *anet_movie_open(const char *path, const anet_movie_desc *desc, anet_error *err)
+{
+    pthread_once(&quiet_once, install_quiet_log);
+    if (strlen(path) >= MOVIE_PATH_SIZE) {
+        anet_error_set(err, ANET_EINPUT, "%.60s...: path too long (at most %d bytes)", path,
+                       MOVIE_PATH_SIZE - 1);
+        return NULL;
+    }
+    if (check_desc(path, desc, err) != ANET_OK)
+        return NULL;
+    const AVCodec *codec = avcodec_find_encoder_by_name("libx264");
+    if (codec == NULL) {
+        anet_error_set(err, ANET_EIO,
+                       "%s: this libavcodec has no H.264 encoder libx264 (build FFmpeg with "
+                       "--enable-libx264)",
+                       path);
+        return NULL;
+    }
+    const AVOutputFormat *mp4 = av_guess_format("mp4", NULL, NULL);
+    if (mp4 == NULL) {
+        av_fail(err, path, "cannot set up the mp4 muxer", AVERROR(EINVAL));
+        return NULL;
+    }
+    int global_header = (mp4->flags & AVFMT_GLOBALHEADER) != 0;
+
+    anet_movie *m = movie_alloc(path, desc, err);
+    if (m == NULL)
+        return NULL;
+    if (open_ring(m, err) != ANET_OK || open_conversion(m, err) != ANET_OK ||
+        open_encoder(m, codec, desc, global_header, err) != ANET_OK ||
+        open_muxer(m, mp4, err) != ANET_OK || start_worker(m, err) != ANET_OK) {
+        movie_free(m); /* removes the temporary if it was created */
+        return NULL;
+    }
+    return m;
 }
 
 void anet_movie_size(const anet_movie *m, int *width, int *height)

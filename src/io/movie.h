@@ -31,7 +31,7 @@ typedef struct {
     int width, height;  /* of the frames given, 2..16384 */
     int fps;            /* frames per second, 1..240 */
     int crf;            /* x264 constant rate factor 0..51; < 0: default 20 */
-    const char *preset; /* x264 preset; NULL: "veryfast" */
+    const char *preset; /* x264 preset, as libx264 knows them; NULL: "veryfast" */
     int threads;        /* encoder threads 0..128; 0: x264's choice (all cores) */
 } anet_movie_desc;
 
