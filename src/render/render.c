@@ -581,17 +581,37 @@ static void view_of(const anet_renderer *r, const anet_draw_list *dl, double v[4
     v[3] += m;
 }
 
-static int reserve(anet_renderer *r, size_t n, anet_error *err)
+/* Room in the staging buffers for dl: instance floats for the largest pass
+ * and the triangles' indices. ANET_OK or ANET_ENOMEM with err set. */
+static int reserve(anet_renderer *r, const anet_draw_list *dl, anet_error *err)
 {
-    if (n <= r->inst_cap)
-        return ANET_OK;
-    float *p = realloc(r->inst, n * sizeof *p);
-    if (p == NULL)
-        return anet_error_set(err, ANET_ENOMEM, "render: no memory for %zu instance floats", n);
-    r->inst = p;
-    r->inst_cap = n;
+    size_t n = (size_t)dl->n_links * LINK_FLOATS;
+    if ((size_t)dl->n_nodes * NODE_FLOATS > n) /* NODE_FLOATS >= FACE_FLOATS */
+        n = (size_t)dl->n_nodes * NODE_FLOATS;
+    if (n > r->inst_cap) {
+        float *p = realloc(r->inst, n * sizeof *p);
+        if (p == NULL)
+            return anet_error_set(err, ANET_ENOMEM, "render: no memory for %zu instance floats", n);
+        r->inst = p;
+        r->inst_cap = n;
+    }
+    if ((size_t)dl->n_faces * 3 > r->idx_cap) {
+        GLuint *p = realloc(r->idx, (size_t)dl->n_faces * 3 * sizeof *p);
+        if (p == NULL)
+            return anet_error_set(err, ANET_ENOMEM, "render: no memory for %d triangles",
+                                  dl->n_faces);
+        r->idx = p;
+        r->idx_cap = (size_t)dl->n_faces * 3;
+    }
     return ANET_OK;
 }
+
+/* Where a draw puts the world: positions are staged relative to the view
+ * centre (cx, cy), in double, and scaled by `scale` pixels per unit. */
+typedef struct {
+    double cx, cy;
+    float scale;
+} placement;
 
 static void set_view_uniforms(const anet_renderer *r, const pass *p, float scale)
 {
@@ -601,139 +621,111 @@ static void set_view_uniforms(const anet_renderer *r, const pass *p, float scale
     gl->Uniform2f(p->u_viewport, (float)r->width, (float)r->height);
 }
 
-int anet_renderer_draw(anet_renderer *r, const anet_draw_list *dl, unsigned char *rgba,
-                       anet_error *err)
+/* Uploads the first n * floats staged floats (r->inst) into pass p's
+ * buffer and draws them with p's vertex array (its program and uniforms
+ * already set): with indices (n_idx of them, staged in r->idx) as indexed
+ * triangles of n vertices, else as n instances of the 4-vertex quad. */
+static void upload_and_draw(const anet_renderer *r, const pass *p, int n, int floats, int n_idx)
 {
-    if (r == NULL || rgba == NULL)
-        return anet_error_set(err, ANET_EINPUT, "render: no renderer or no image buffer");
-    int rc = check_draw_list(dl, err);
-    if (rc != ANET_OK)
-        return rc;
-    size_t need = (size_t)dl->n_links * LINK_FLOATS;
-    if ((size_t)dl->n_nodes * NODE_FLOATS > need) /* NODE_FLOATS >= FACE_FLOATS */
-        need = (size_t)dl->n_nodes * NODE_FLOATS;
-    if ((rc = reserve(r, need, err)) != ANET_OK)
-        return rc;
-    if ((size_t)dl->n_faces * 3 > r->idx_cap) {
-        GLuint *p = realloc(r->idx, (size_t)dl->n_faces * 3 * sizeof *p);
-        if (p == NULL)
-            return anet_error_set(err, ANET_ENOMEM, "render: no memory for %d triangles",
-                                  dl->n_faces);
-        r->idx = p;
-        r->idx_cap = (size_t)dl->n_faces * 3;
-    }
-    if ((rc = r->backend->make_current(r->ctx, err)) != ANET_OK)
-        return rc;
     const anet_gl *gl = &r->gl;
+    gl->BindVertexArray(p->vao);
+    gl->BindBuffer(GL_ARRAY_BUFFER, p->vbo);
+    gl->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)((size_t)n * floats * sizeof(float)), r->inst,
+                   GL_STREAM_DRAW);
+    if (n_idx > 0) {
+        /* into the index buffer bound to p's vertex array */
+        gl->BufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)((size_t)n_idx * sizeof(GLuint)),
+                       r->idx, GL_STREAM_DRAW);
+        gl->DrawElements(GL_TRIANGLES, n_idx, GL_UNSIGNED_INT, NULL);
+    } else
+        gl->DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, n);
+}
 
-    double v[4];
-    view_of(r, dl, v);
-    double cx = 0.5 * (v[0] + v[1]), cy = 0.5 * (v[2] + v[3]);
-    double s = fmin(r->width / (v[1] - v[0]), r->height / (v[3] - v[2]));
-
-    gl->BindFramebuffer(GL_FRAMEBUFFER, r->fbo_ms);
-    gl->Viewport(0, 0, r->width, r->height);
-    gl->ClearColor(r->background[0], r->background[1], r->background[2], 1.0f);
-    gl->Clear(GL_COLOR_BUFFER_BIT);
-
-    if (dl->n_faces > 0) {
-        /* opaque triangles, one vertex per node */
-        for (int i = 0; i < dl->n_nodes; i++) {
-            float *f = r->inst + (size_t)i * FACE_FLOATS;
-            f[0] = (float)(dl->x[i] - cx);
-            f[1] = (float)(dl->y[i] - cy);
-            f[2] = (float)dl->node_value[i];
-        }
-        for (int t = 0; t < 3 * dl->n_faces; t++)
-            r->idx[t] = (GLuint)dl->faces[t];
-        gl->UseProgram(r->faces.prog);
-        set_view_uniforms(r, &r->faces, (float)s);
-        gl->Uniform1f(r->u_range, (float)dl->value_range);
-        gl->Uniform1f(r->u_entries, (float)r->cmap->n);
-        gl->Uniform1i(r->u_cmap, 0);
-        gl->ActiveTexture(GL_TEXTURE0);
-        gl->BindTexture(GL_TEXTURE_2D, r->cmap_tex);
-        gl->BindVertexArray(r->faces.vao);
-        gl->BindBuffer(GL_ARRAY_BUFFER, r->faces.vbo);
-        gl->BufferData(GL_ARRAY_BUFFER,
-                       (GLsizeiptr)((size_t)dl->n_nodes * FACE_FLOATS * sizeof(float)), r->inst,
-                       GL_STREAM_DRAW);
-        gl->BufferData(GL_ELEMENT_ARRAY_BUFFER,
-                       (GLsizeiptr)((size_t)dl->n_faces * 3 * sizeof(GLuint)), r->idx,
-                       GL_STREAM_DRAW);
-        gl->DrawElements(GL_TRIANGLES, 3 * dl->n_faces, GL_UNSIGNED_INT, NULL);
-        gl->BindTexture(GL_TEXTURE_2D, 0);
+/* The shaded triangles, opaque, one vertex per node with its value, the
+ * colour map from its texture. */
+static void draw_faces(anet_renderer *r, const anet_draw_list *dl, const placement *pl)
+{
+    const anet_gl *gl = &r->gl;
+    for (int i = 0; i < dl->n_nodes; i++) {
+        float *f = r->inst + (size_t)i * FACE_FLOATS;
+        f[0] = (float)(dl->x[i] - pl->cx);
+        f[1] = (float)(dl->y[i] - pl->cy);
+        f[2] = (float)dl->node_value[i];
     }
+    for (int t = 0; t < 3 * dl->n_faces; t++)
+        r->idx[t] = (GLuint)dl->faces[t];
+    gl->UseProgram(r->faces.prog);
+    set_view_uniforms(r, &r->faces, pl->scale);
+    gl->Uniform1f(r->u_range, (float)dl->value_range);
+    gl->Uniform1f(r->u_entries, (float)r->cmap->n);
+    gl->Uniform1i(r->u_cmap, 0);
+    gl->ActiveTexture(GL_TEXTURE0);
+    gl->BindTexture(GL_TEXTURE_2D, r->cmap_tex);
+    upload_and_draw(r, &r->faces, dl->n_nodes, FACE_FLOATS, 3 * dl->n_faces);
+    gl->BindTexture(GL_TEXTURE_2D, 0);
+}
 
-    gl->Enable(GL_BLEND);
-    /* Colour: coverage-weighted over; alpha stays 1 on the opaque background. */
-    gl->BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-
-    if (dl->n_links > 0) {
-        const float *colors[3] = {r->passive, r->active_on, r->active_off};
-        for (int l = 0; l < dl->n_links; l++) {
-            float *f = r->inst + (size_t)l * LINK_FLOATS;
-            int a = dl->a[l], b = dl->b[l];
-            float mapped[3];
-            const float *c = colors[dl->category[l]];
-            if (dl->link_value != NULL) {
-                anet_colormap_symmetric(r->cmap, dl->link_value[l], dl->value_range, mapped);
-                c = mapped;
-            }
-            f[0] = (float)(dl->x[a] - cx);
-            f[1] = (float)(dl->y[a] - cy);
-            f[2] = (float)(dl->x[b] - cx);
-            f[3] = (float)(dl->y[b] - cy);
-            f[4] = c[0];
-            f[5] = c[1];
-            f[6] = c[2];
+/* The links, blended: each in its category's colour, or the colour map's
+ * colour of its value when the draw list gives link values. */
+static void draw_links(anet_renderer *r, const anet_draw_list *dl, const placement *pl)
+{
+    const anet_gl *gl = &r->gl;
+    const float *colors[3] = {r->passive, r->active_on, r->active_off};
+    for (int l = 0; l < dl->n_links; l++) {
+        float *f = r->inst + (size_t)l * LINK_FLOATS;
+        int a = dl->a[l], b = dl->b[l];
+        float mapped[3];
+        const float *c = colors[dl->category[l]];
+        if (dl->link_value != NULL) {
+            anet_colormap_symmetric(r->cmap, dl->link_value[l], dl->value_range, mapped);
+            c = mapped;
         }
-        /* Lines under a pixel wide are drawn one pixel wide and fainter. */
-        float w = r->link_width;
-        gl->UseProgram(r->links.prog);
-        set_view_uniforms(r, &r->links, (float)s);
-        gl->Uniform1f(r->links.u_size, 0.5f * (w > 1.0f ? w : 1.0f));
-        gl->Uniform1f(r->links.u_alpha, w < 1.0f ? w : 1.0f);
-        gl->Uniform1f(r->links.u_margin, r->margin);
-        gl->BindVertexArray(r->links.vao);
-        gl->BindBuffer(GL_ARRAY_BUFFER, r->links.vbo);
-        gl->BufferData(GL_ARRAY_BUFFER,
-                       (GLsizeiptr)((size_t)dl->n_links * LINK_FLOATS * sizeof(float)), r->inst,
-                       GL_STREAM_DRAW);
-        gl->DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, dl->n_links);
+        f[0] = (float)(dl->x[a] - pl->cx);
+        f[1] = (float)(dl->y[a] - pl->cy);
+        f[2] = (float)(dl->x[b] - pl->cx);
+        f[3] = (float)(dl->y[b] - pl->cy);
+        f[4] = c[0];
+        f[5] = c[1];
+        f[6] = c[2];
     }
+    /* Lines under a pixel wide are drawn one pixel wide and fainter. */
+    float w = r->link_width;
+    gl->UseProgram(r->links.prog);
+    set_view_uniforms(r, &r->links, pl->scale);
+    gl->Uniform1f(r->links.u_size, 0.5f * (w > 1.0f ? w : 1.0f));
+    gl->Uniform1f(r->links.u_alpha, w < 1.0f ? w : 1.0f);
+    gl->Uniform1f(r->links.u_margin, r->margin);
+    upload_and_draw(r, &r->links, dl->n_links, LINK_FLOATS, 0);
+}
 
-    if (r->node_radius > 0.0f && dl->n_nodes > 0) {
-        for (int i = 0; i < dl->n_nodes; i++) {
-            float *f = r->inst + (size_t)i * NODE_FLOATS;
-            f[0] = (float)(dl->x[i] - cx);
-            f[1] = (float)(dl->y[i] - cy);
-            f[2] = r->node[0];
-            f[3] = r->node[1];
-            f[4] = r->node[2];
-        }
-        /* Discs under a pixel across are drawn one pixel across, fainter by
-         * the ratio of the areas. */
-        float rad = r->node_radius;
-        gl->UseProgram(r->nodes.prog);
-        set_view_uniforms(r, &r->nodes, (float)s);
-        gl->Uniform1f(r->nodes.u_size, rad > 0.5f ? rad : 0.5f);
-        gl->Uniform1f(r->nodes.u_alpha, rad < 0.5f ? 4.0f * rad * rad : 1.0f);
-        gl->Uniform1f(r->nodes.u_margin, r->margin);
-        gl->BindVertexArray(r->nodes.vao);
-        gl->BindBuffer(GL_ARRAY_BUFFER, r->nodes.vbo);
-        gl->BufferData(GL_ARRAY_BUFFER,
-                       (GLsizeiptr)((size_t)dl->n_nodes * NODE_FLOATS * sizeof(float)), r->inst,
-                       GL_STREAM_DRAW);
-        gl->DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, dl->n_nodes);
+/* The node discs, blended over the links, all in the node colour. */
+static void draw_nodes(anet_renderer *r, const anet_draw_list *dl, const placement *pl)
+{
+    const anet_gl *gl = &r->gl;
+    for (int i = 0; i < dl->n_nodes; i++) {
+        float *f = r->inst + (size_t)i * NODE_FLOATS;
+        f[0] = (float)(dl->x[i] - pl->cx);
+        f[1] = (float)(dl->y[i] - pl->cy);
+        f[2] = r->node[0];
+        f[3] = r->node[1];
+        f[4] = r->node[2];
     }
-    gl->BindVertexArray(0);
-    gl->BindBuffer(GL_ARRAY_BUFFER, 0);
-    gl->UseProgram(0);
-    gl->Disable(GL_BLEND);
-    if ((rc = check_gl(r, "drawing", err)) != ANET_OK)
-        return rc;
+    /* Discs under a pixel across are drawn one pixel across, fainter by
+     * the ratio of the areas. */
+    float rad = r->node_radius;
+    gl->UseProgram(r->nodes.prog);
+    set_view_uniforms(r, &r->nodes, pl->scale);
+    gl->Uniform1f(r->nodes.u_size, rad > 0.5f ? rad : 0.5f);
+    gl->Uniform1f(r->nodes.u_alpha, rad < 0.5f ? 4.0f * rad * rad : 1.0f);
+    gl->Uniform1f(r->nodes.u_margin, r->margin);
+    upload_and_draw(r, &r->nodes, dl->n_nodes, NODE_FLOATS, 0);
+}
 
+/* Resolves the drawing buffer (with MSAA) and reads it back into rgba, top
+ * row first. ANET_OK or ANET_EIO with err set. */
+static int read_back(anet_renderer *r, unsigned char *rgba, anet_error *err)
+{
+    const anet_gl *gl = &r->gl;
     if (r->samples > 0) {
         gl->BindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo_ms);
         gl->BindFramebuffer(GL_DRAW_FRAMEBUFFER, r->fbo_res);
@@ -744,7 +736,8 @@ int anet_renderer_draw(anet_renderer *r, const anet_draw_list *dl, unsigned char
     gl->PixelStorei(GL_PACK_ALIGNMENT, 1);
     gl->ReadPixels(0, 0, r->width, r->height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
     gl->BindFramebuffer(GL_FRAMEBUFFER, 0);
-    if ((rc = check_gl(r, "resolving and reading back the image", err)) != ANET_OK)
+    int rc = check_gl(r, "resolving and reading back the image", err);
+    if (rc != ANET_OK)
         return rc;
 
     /* GL's first row is the bottom one. */
@@ -757,6 +750,44 @@ int anet_renderer_draw(anet_renderer *r, const anet_draw_list *dl, unsigned char
         memcpy(bottom, r->row, stride);
     }
     return ANET_OK;
+}
+
+int anet_renderer_draw(anet_renderer *r, const anet_draw_list *dl, unsigned char *rgba,
+                       anet_error *err)
+{
+    if (r == NULL || rgba == NULL)
+        return anet_error_set(err, ANET_EINPUT, "render: no renderer or no image buffer");
+    int rc;
+    if ((rc = check_draw_list(dl, err)) != ANET_OK || (rc = reserve(r, dl, err)) != ANET_OK ||
+        (rc = r->backend->make_current(r->ctx, err)) != ANET_OK)
+        return rc;
+    const anet_gl *gl = &r->gl;
+
+    double v[4];
+    view_of(r, dl, v);
+    placement pl = {0.5 * (v[0] + v[1]), 0.5 * (v[2] + v[3]),
+                    (float)fmin(r->width / (v[1] - v[0]), r->height / (v[3] - v[2]))};
+
+    gl->BindFramebuffer(GL_FRAMEBUFFER, r->fbo_ms);
+    gl->Viewport(0, 0, r->width, r->height);
+    gl->ClearColor(r->background[0], r->background[1], r->background[2], 1.0f);
+    gl->Clear(GL_COLOR_BUFFER_BIT);
+    if (dl->n_faces > 0)
+        draw_faces(r, dl, &pl);
+    gl->Enable(GL_BLEND);
+    /* Colour: coverage-weighted over; alpha stays 1 on the opaque background. */
+    gl->BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    if (dl->n_links > 0)
+        draw_links(r, dl, &pl);
+    if (r->node_radius > 0.0f && dl->n_nodes > 0)
+        draw_nodes(r, dl, &pl);
+    gl->BindVertexArray(0);
+    gl->BindBuffer(GL_ARRAY_BUFFER, 0);
+    gl->UseProgram(0);
+    gl->Disable(GL_BLEND);
+    if ((rc = check_gl(r, "drawing", err)) != ANET_OK)
+        return rc;
+    return read_back(r, rgba, err);
 }
 
 int anet_renderer_set_view(anet_renderer *r, const double view[4], anet_error *err)
