@@ -27,6 +27,7 @@
 #include "render/glctx.h"
 #include "render/colormap.h"
 #include "render/render.h"
+#include "scene/scene.h"
 
 #define W   64
 #define H   48
@@ -127,6 +128,51 @@ static void expect_between(const unsigned char *img, int col, int row, const flo
             fail_msg("pixel (col %d, row %d) channel %d = %d: not between colour %.0f and white",
                      col, row, k, p[k], lo);
     }
+}
+
+/* The colour c[0..2] is "#rrggbb" hex, to the float's last bit as the run
+ * converts a scene's colours (src/run/images.c). */
+static void expect_hex(const float c[3], const char *hex, const char *what)
+{
+    if (strlen(hex) != 7 || hex[0] != '#')
+        fail_msg("%s: '%s' is not #rrggbb", what, hex);
+    for (int k = 0; k < 3; k++) {
+        char byte[3] = {hex[1 + 2 * k], hex[2 + 2 * k], '\0'};
+        float want = (float)strtol(byte, NULL, 16) / 255.0f;
+        if (c[k] != want)
+            fail_msg("%s: channel %d is %.9g, the scene's %s gives %.9g", what, k, c[k], hex, want);
+    }
+}
+
+/* The renderer's default colours (used when a description sets none, and
+ * by the heat maps' pictures, which have no colour keys) are the scene's
+ * defaults of the colour keys (src/scene/scene.c, the source of truth):
+ * kept in step until render takes them from its callers. */
+static void test_default_colours_are_the_scenes(void **state)
+{
+    (void)state;
+    anet_error err;
+    anet_error_reset(&err);
+    anet_scene *sc = anet_scene_load(NULL, NULL, 0, &err);
+    if (sc == NULL)
+        fail_msg("default scene: %s", err.text);
+    anet_render_desc c;
+    memset(&c, 0, sizeof c);
+    anet_render_default_colors(&c);
+    const anet_scene_picture *pics[1 + ANET_MAX_SNAPSHOTS];
+    int n = 0;
+    pics[n++] = &sc->outputs.movie.pic;
+    for (int i = 0; i < sc->n_snapshots; i++)
+        pics[n++] = &sc->snapshots[i].pic;
+    assert_true(n >= 2); /* the default scene has a movie and snapshots */
+    for (int i = 0; i < n; i++) {
+        expect_hex(c.passive, pics[i]->passive_color, "passive");
+        expect_hex(c.active_on, pics[i]->on_color, "active ON");
+        expect_hex(c.active_off, pics[i]->off_color, "active OFF");
+        expect_hex(c.node, pics[i]->node_color, "node");
+        expect_hex(c.background, pics[i]->background, "background");
+    }
+    anet_scene_free(sc);
 }
 
 static void test_scene_colours(void **state)
@@ -872,6 +918,7 @@ int main(int argc, char **argv)
         return cmocka_run_group_tests(tests, NULL, NULL);
     }
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_default_colours_are_the_scenes),
         cmocka_unit_test(test_scene_colours),
         cmocka_unit_test(test_nodes_drawn_over_links),
         cmocka_unit_test(test_aspect_ratio_kept),

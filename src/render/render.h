@@ -77,7 +77,10 @@ int anet_renderer_set_view(anet_renderer *r, const double view[4], anet_error *e
 /* "GL_RENDERER; GL_VERSION" of the context (a fingerprint for baselines). */
 const char *anet_renderer_info(const anet_renderer *r);
 
-/* Fills the default colours into desc (and sets colors_set). */
+/* Fills the default colours into desc (and sets colors_set). They copy the
+ * scene's defaults of the colour keys (src/scene/scene.c, the source of
+ * truth, which render may not include); tests/test_render.c checks they
+ * agree. */
 void anet_render_default_colors(anet_render_desc *desc);
 
 #endif
