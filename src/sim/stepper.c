@@ -571,7 +571,7 @@ static const anet_stepper_type heun_type = {
         "rotate)",
     .force_evals = 2,
     .order = 2,
-    .n_scratch = 6,
+    .n_scratch = 4,
     .stability = ANET_STABILITY_HEUN,
     .step = heun_step,
 };
@@ -581,7 +581,7 @@ static const anet_stepper_type heun_full_type = {
     .description = "textbook Heun (explicit trapezoid): both stages see all forces, second order",
     .force_evals = 2,
     .order = 2,
-    .n_scratch = 6,
+    .n_scratch = 4,
     .stability = ANET_STABILITY_HEUN,
     .step = heun_full_step,
 };
