@@ -52,7 +52,17 @@ add_library(anet_core STATIC
   src/core/error.c
   src/core/rng.c
   src/core/stats.c
-  src/scene/scene.c
+  src/scene/schema.c
+  src/scene/fmt.c
+  src/scene/diag.c
+  src/scene/parse.c
+  src/scene/validate.c
+  src/scene/checks.c
+  src/scene/set.c
+  src/scene/load.c
+  src/scene/write.c
+  src/scene/protocol.c
+  src/scene/reference.c
   src/scene/overlay.c
   src/sim/lattice.c
   src/sim/pattern.c

@@ -16,6 +16,7 @@
 #include "core/status.h"
 #include "render/text.h"
 #include "scene/scene.h"
+#include "sim/stepper.h"
 #include "testutil.h"
 
 static char tmpdir[256];
@@ -115,7 +116,7 @@ static void check_picture_defaults(const anet_scene_picture *p, const char *over
     assert_true(p->range == 0.0);
     assert_int_equal(p->colorbar, 1);
     assert_string_equal(p->overlay, overlay);
-    assert_string_equal(p->font, ANET_TEXT_DEFAULT_FONT);
+    assert_string_equal(p->font, ANET_SCENE_DEFAULT_FONT);
     assert_int_equal(p->font_size, 20);
     assert_string_equal(p->passive_color, "#1f59d9");
     assert_string_equal(p->on_color, "#d91a1a");
@@ -1486,7 +1487,7 @@ static anet_scene *round_trip(const anet_scene *a)
 
 /* The picture keys of a heat map at their defaults, as written. */
 #define HEATMAP_PICTURE_DEFAULTS                                                                   \
-    "            font = \"" ANET_TEXT_DEFAULT_FONT "\";\n"                                         \
+    "            font = \"" ANET_SCENE_DEFAULT_FONT "\";\n"                                        \
     "            font_size = 14;\n"                                                                \
     "            width = 720;\n"                                                                   \
     "            height = 640;\n"                                                                  \
@@ -1578,7 +1579,7 @@ static void test_write_round_trip(void **state)
                                      "        range = \"auto\";\n"
                                      "        colorbar = true;\n"
                                      "        overlay = \"t = {t}   f = {f}   Rg = {rg}\";\n"
-                                     "        font = \"" ANET_TEXT_DEFAULT_FONT "\";\n"
+                                     "        font = \"" ANET_SCENE_DEFAULT_FONT "\";\n"
                                      "        font_size = 20;\n"
                                      "        passive_color = \"#1f59d9\";\n"
                                      "        on_color = \"#d91a1a\";\n"
@@ -1754,6 +1755,59 @@ static void test_switching_names(void **state)
     assert_string_equal(anet_scene_switching_name((anet_switching_kind)99), "?");
 }
 
+/* The scene layer's table of methods is the stepper table's names, in its
+ * order; dynamics.method takes each of them and "auto", and lists them in
+ * that order when a name is unknown. */
+static void test_method_names(void **state)
+{
+    (void)state;
+    const anet_stepper_type *const *types = anet_stepper_types();
+    const char *const *names = anet_scene_method_names();
+    char all[512] = "";
+    int i = 0;
+    for (; types[i] != NULL; i++) {
+        assert_non_null(names[i]);
+        assert_string_equal(names[i], types[i]->name);
+        char set[64];
+        snprintf(set, sizeof set, "dynamics.method=%s", names[i]);
+        const char *sets[] = {set};
+        anet_error err;
+        anet_error_reset(&err);
+        anet_scene *sc = anet_scene_load(NULL, sets, 1, &err);
+        if (sc == NULL)
+            fail_msg("%s: %s", set, err.text);
+        assert_string_equal(sc->dynamics.method, types[i]->name);
+        anet_scene_free(sc);
+        snprintf(all + strlen(all), sizeof all - strlen(all), "\"%s\", ", types[i]->name);
+    }
+    assert_null(names[i]);
+    strncat(all, "\"auto\"", sizeof all - strlen(all) - 1);
+    expect_set_error(NULL, "dynamics.method=x",
+                     "--set 'dynamics.method=x': dynamics.method: unknown method \"x\": must be "
+                     "one of ",
+                     all, NULL);
+    const char *sets[] = {"dynamics.method=auto"};
+    anet_scene *sc = load_ok("", sets, 1);
+    assert_string_equal(sc->dynamics.method, "auto");
+    anet_scene_free(sc);
+}
+
+/* The scene's default font is the one the text code falls back to when it
+ * is given none (tests/test_raster.c checks that fallback), and every
+ * picture's font key starts at it. */
+static void test_default_font(void **state)
+{
+    (void)state;
+    assert_string_equal(ANET_SCENE_DEFAULT_FONT, ANET_TEXT_DEFAULT_FONT);
+    anet_scene *sc = load_ok("outputs = { movie = {}; snapshot = ( { file = \"a.png\"; } ); "
+                             "heatmap = ( { file = \"b.png\"; } ); };\n",
+                             NULL, 0);
+    assert_string_equal(sc->outputs.movie.pic.font, ANET_SCENE_DEFAULT_FONT);
+    assert_string_equal(sc->snapshots[0].pic.font, ANET_SCENE_DEFAULT_FONT);
+    assert_string_equal(sc->heatmaps[0].pic.font, ANET_SCENE_DEFAULT_FONT);
+    anet_scene_free(sc);
+}
+
 /* ------------------------------------------------------------------------ */
 /* docs/scenes.md                                                            */
 
@@ -1853,7 +1907,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_overlay_template),    cmocka_unit_test(test_default_scene),
-        cmocka_unit_test(test_switching_names),     cmocka_unit_test(test_empty_file_is_defaults),
+        cmocka_unit_test(test_switching_names),     cmocka_unit_test(test_method_names),
+        cmocka_unit_test(test_default_font),        cmocka_unit_test(test_empty_file_is_defaults),
         cmocka_unit_test(test_parse_file),          cmocka_unit_test(test_large_seeds),
         cmocka_unit_test(test_error_syntax),        cmocka_unit_test(test_error_missing_file),
         cmocka_unit_test(test_error_unknown_key),   cmocka_unit_test(test_error_type),

@@ -22,6 +22,14 @@
 #define ANET_MAX_STATE_TIMES 64
 #define ANET_DESC_MAX        1024
 
+/* The font file of every picture's text when the scene names none
+ * (fonts-dejavu-core): the default of the font keys. render/text.h's
+ * fallback for callers that pass no font is the same file
+ * (tests/test_scene.c checks). */
+#ifndef ANET_SCENE_DEFAULT_FONT
+#define ANET_SCENE_DEFAULT_FONT "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
+#endif
+
 typedef enum {
     ANET_PATTERN_UNIFORM,
     ANET_PATTERN_CORE,
@@ -142,7 +150,7 @@ typedef struct {
     int fps;                    /* frames per second of the file, in [1, 240] */
     int color;                  /* anet_color_kind */
     int crf;                    /* x264 constant rate factor, in [0, 51] */
-    char preset[ANET_NAME_MAX]; /* x264 preset: "ultrafast" ... "veryslow" */
+    char preset[ANET_NAME_MAX]; /* x264 preset: "ultrafast" ... "placebo" */
     anet_scene_picture pic;     /* width/height odd: rounded down to even (with a note) */
 } anet_scene_movie;
 
@@ -211,6 +219,11 @@ const char *anet_scene_default_text(void);
 /* The scene name of a switching kind ("telegraph", "mean-field", "frozen",
  * "events"), from the table the parser reads; "?" for no kind. */
 const char *anet_scene_switching_name(anet_switching_kind k);
+
+/* The dynamics.method values other than "auto", in the stepper table's
+ * order (sim/stepper.c's anet_stepper_types(); tests/test_scene.c checks
+ * the two agree), NULL-terminated: the table the parser reads. */
+const char *const *anet_scene_method_names(void);
 
 /* Parses and validates a scene. `path` names a scene file, or is NULL for the
  * built-in default scene. `sets` are n_sets "KEY=VALUE" overrides applied in

@@ -1,0 +1,183 @@
+/* Loading a scene (anet_scene_load): the built-in default scene's text, the
+ * file read, then defaults -> the parsed tree -> each --set grafted into it
+ * -> every key validated into the struct -> the checks that span keys.
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <libconfig.h>
+
+#include "scene/scene.h"
+#include "scene/schema.h"
+
+#define DEFAULT_SOURCE "<default>" /* the built-in scene's name in messages */
+
+static const char default_text[] =
+    "# The built-in default scene: the active-core sheet of the movie \"Mov1\".\n"
+    "# A 50 x 50 triangular sheet (2500 nodes, 7301 bonds) whose central square\n"
+    "# of bonds carries contractile force dipoles (phi ~ 0.2) that switch on and\n"
+    "# off as a telegraph process; the sheet folds from its core.\n"
+    "# Units: lengths b, forces K b, times gamma/K.\n"
+    "\n"
+    "description = \"Mov1: active-core sheet, 50 x 50, phi = 0.202, f = 3 K b\";\n"
+    "\n"
+    "network = {\n"
+    "    rows = 50;           # rows of nodes\n"
+    "    cols = 50;           # nodes per row\n"
+    "    keep = 1.0;          # bond keep probability: an intact sheet\n"
+    "    seed = 7;            # dilution seed\n"
+    "    jitter = 0.0;        # no initial displacement\n"
+    "    jitter_seed = 3;\n"
+    "};\n"
+    "\n"
+    "activity = {\n"
+    "    pattern = \"core\";    # active links in a central square\n"
+    "    phi = 0.202;         # target fraction of active links\n"
+    "    force = 3.0;         # f > 0: contractile dipoles (K b)\n"
+    "    p_on = 0.5;          # stationary ON probability\n"
+    "    tau = 1.0;           # decorrelation time of the switching\n"
+    "    switching = \"telegraph\";\n"
+    "    seed = 1;            # switching seed\n"
+    "    pattern_seed = 1;    # used by the uniform pattern only\n"
+    "};\n"
+    "\n"
+    "dynamics = {\n"
+    "    method = \"heun\";     # the study's predictor-corrector\n"
+    "    dt = 0.01;\n"
+    "    check_every = 1.0;   # time between finiteness checks\n"
+    "};\n"
+    "\n"
+    "# One stage at activity.force for 2000 time units; averages are taken from\n"
+    "# average_from, which defaults to 0.9 * time = 1800.\n"
+    "protocol = (\n"
+    "    { time = 2000.0; }\n"
+    ");\n"
+    "\n"
+    "outputs = {\n"
+    "    observables = { file = \"observables.csv\"; every = 1.0; };\n"
+    "    summary = { file = \"summary.csv\"; every = 1.0; };\n"
+    "    state = { file = \"state.csv\"; at = ( \"end\" ); };\n"
+    "    # the movie Mov1: a frame every 5 time units, 401 frames at 30 fps;\n"
+    "    # the camera stays on the undeformed sheet, so folding shows as shrinking\n"
+    "    movie = { file = \"Mov1.mp4\"; every = 5.0; fps = 30; width = 1280; height = 720; };\n"
+    "    snapshot = ( { file = \"final.png\"; at = \"end\"; } );\n"
+    "    # the per-node stress of the final shape, one 8 x 8 pixel cell per node\n"
+    "    heatmap = ( { file = \"stress.png\"; at = \"end\"; },\n"
+    "                { file = \"stress_network.png\"; at = \"end\"; layout = \"network\"; } );\n"
+    "};\n";
+
+const char *anet_scene_default_text(void)
+{
+    return default_text;
+}
+
+static char *read_file(const char *path, size_t *len, anet_error *err)
+{
+    FILE *f = fopen(path, "rb");
+    buf b = {0};
+    char chunk[8192];
+    if (f == NULL) {
+        sc_report(err, ANET_EIO, "%s: cannot read: %s", path, strerror(errno));
+        return NULL;
+    }
+    for (;;) {
+        size_t got = fread(chunk, 1, sizeof chunk, f);
+        sc_buf_add(&b, chunk, got);
+        if (got < sizeof chunk)
+            break;
+    }
+    int failed = ferror(f);
+    int e = errno;
+    fclose(f);
+    if (failed) {
+        free(b.p);
+        sc_report(err, ANET_EIO, "%s: cannot read: %s", path, strerror(e));
+        return NULL;
+    }
+    if (b.oom) {
+        free(b.p);
+        sc_report(err, ANET_ENOMEM, "%s: out of memory", path);
+        return NULL;
+    }
+    if (b.p == NULL)
+        sc_buf_add(&b, "", 0);
+    if (b.oom) {
+        sc_report(err, ANET_ENOMEM, "%s: out of memory", path);
+        return NULL;
+    }
+    *len = b.n;
+    return b.p;
+}
+
+anet_scene *anet_scene_load(const char *path, const char *const *sets, int n_sets, anet_error *err)
+{
+    anet_error local;
+    config_t cfg;
+    int have_cfg = 0;
+    char *text = NULL;
+    origin *origins = NULL;
+    size_t len = 0;
+    anet_scene *sc = NULL;
+    ctx c = {0};
+    if (err == NULL) {
+        err = &local;
+        anet_error_reset(err);
+    }
+    c.err = err;
+    c.file = path ? path : DEFAULT_SOURCE;
+    if (sets == NULL)
+        n_sets = 0;
+    if (path != NULL) {
+        text = read_file(path, &len, err);
+        if (text == NULL)
+            return NULL;
+    }
+    const char *src = text ? text : default_text;
+    if (text == NULL)
+        len = strlen(default_text);
+
+    sc = calloc(1, sizeof *sc);
+    if (sc == NULL || (n_sets > 0 && (origins = calloc((size_t)n_sets, sizeof *origins)) == NULL)) {
+        sc_report(err, ANET_ENOMEM, "%s: out of memory", c.file);
+        goto fail;
+    }
+    c.scene = sc;
+    snprintf(sc->source, sizeof sc->source, "%s", c.file);
+    sc_scene_defaults(&c);
+
+    have_cfg = 1;
+    if (sc_parse_text(c.file, src, len, &cfg, err, NULL) != ANET_OK)
+        goto fail;
+    c.cfg = &cfg;
+    for (int i = 0; i < n_sets; i++) {
+        origins[i].text = sets[i] ? sets[i] : "";
+        if (sc_apply_set(&c, &cfg, &origins[i]) != ANET_OK)
+            goto fail;
+    }
+    if (sc_walk_group(&c, config_root_setting(&cfg), "", "") != ANET_OK)
+        goto fail;
+    if (sc_cross_checks(&c) != ANET_OK)
+        goto fail;
+    config_destroy(&cfg);
+    free(origins);
+    free(text);
+    return sc;
+fail:
+    if (have_cfg)
+        config_destroy(&cfg);
+    free(origins);
+    free(text);
+    anet_scene_free(sc);
+    return NULL;
+}
+
+void anet_scene_free(anet_scene *scene)
+{
+    if (scene == NULL)
+        return;
+    for (int i = 0; i < scene->n_stages && i < ANET_MAX_STAGES; i++)
+        free(scene->stages[i].list);
+    free(scene);
+}
