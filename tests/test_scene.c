@@ -648,8 +648,9 @@ static void test_movie(void **state)
     anet_scene_free(s);
 
     /* the lower ends, and every preset */
-    static const char *const presets[] = {"ultrafast", "superfast", "veryfast", "faster",  "fast",
-                                          "medium",    "slow",      "slower",   "veryslow"};
+    static const char *const presets[] = {"ultrafast", "superfast", "veryfast", "faster",
+                                          "fast",      "medium",    "slow",     "slower",
+                                          "veryslow",  "placebo"};
     for (size_t i = 0; i < sizeof presets / sizeof presets[0]; i++) {
         char text[256];
         snprintf(text, sizeof text,
@@ -672,10 +673,11 @@ static void test_error_movie(void **state)
     expect_error("outputs = {\n  movie = {\n    preset = \"veryfst\";\n  };\n};\n",
                  "t.scene:3: outputs.movie.preset: unknown preset \"veryfst\": must be one of "
                  "\"ultrafast\", \"superfast\", \"veryfast\", \"faster\", \"fast\", "
-                 "\"medium\", \"slow\", \"slower\", \"veryslow\" (did you mean 'veryfast'?)",
+                 "\"medium\", \"slow\", \"slower\", \"veryslow\", \"placebo\" (did you mean "
+                 "'veryfast'?)",
                  NULL);
-    expect_error("outputs = { movie = { preset = \"placebo\"; }; };\n",
-                 "outputs.movie.preset: unknown preset \"placebo\"", NULL);
+    expect_error("outputs = { movie = { preset = \"insane\"; }; };\n",
+                 "outputs.movie.preset: unknown preset \"insane\"", NULL);
     expect_error("outputs = { movie = { preset = 3; }; };\n",
                  "outputs.movie.preset: expected a string, got an integer (3)", NULL);
     /* ranges */

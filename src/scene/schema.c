@@ -46,8 +46,10 @@ static const char *const color_names[] = {"links", "stress", "both", NULL};
 static const char *const view_names[] = {"sheet", "fit", NULL};
 static const char *const layout_names[] = {"lattice", "network", NULL};
 static const char *const colormap_names[] = {"blue-white-red", NULL};
-static const char *const preset_names[] = {"ultrafast", "superfast", "veryfast", "faster",   "fast",
-                                           "medium",    "slow",      "slower",   "veryslow", NULL};
+static const char *const preset_names[] = {"ultrafast", "superfast", "veryfast", "faster",
+                                           "fast",      "medium",    "slow",     "slower",
+                                           "veryslow",  "placebo",   NULL};
+
 /* The stepper names (sim/stepper.c's table, in its order: tests/test_scene.c
  * checks), and with them "auto", which the simulation resolves (sim.c). */
 #define METHOD_NAMES                                                                               \
