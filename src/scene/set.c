@@ -133,7 +133,8 @@ static int split_key(const char *key, size_t len, component *comp, int *n)
 }
 
 /* The --set VALUE as a setting "value" of tmp; literal strings for string
- * keys that do not parse as one. */
+ * keys that do not parse as one. tmp is initialised in every case: the
+ * caller destroys it. */
 static int parse_value(ctx *c, const origin *o, const char *kpath, const key *k, const char *value,
                        config_t *tmp, config_setting_t **out)
 {
@@ -145,6 +146,7 @@ static int parse_value(ctx *c, const origin *o, const char *kpath, const key *k,
     sc_buf_str(&doc, "\n;");
     if (doc.oom) {
         free(doc.p);
+        config_init(tmp); /* the caller destroys it in every case */
         return sc_report(c->err, ANET_ENOMEM, "--set '%s': out of memory", o->text);
     }
     int rc = sc_parse_text("--set", doc.p, doc.n, tmp, &perr, o->text);
