@@ -20,6 +20,7 @@
 #include "render/colormap.h"
 #include "render/raster.h"
 #include "render/text.h"
+#include "scene/scene.h" /* ANET_SCENE_DEFAULT_FONT */
 #include "testutil.h"
 
 /* ---- helpers ---- */
@@ -61,7 +62,7 @@ static anet_text *open_default_font(int size)
 {
     anet_error err;
     anet_error_reset(&err);
-    anet_text *t = anet_text_alloc(NULL, size, &err);
+    anet_text *t = anet_text_alloc(ANET_SCENE_DEFAULT_FONT, size, &err);
     if (t == NULL)
         fail_msg("default font: %s", err.text);
     return t;
@@ -369,7 +370,7 @@ static void test_text_measure_and_draw_inside_box(void **state)
     (void)state;
     anet_text *t = open_default_font(16);
     assert_int_equal(anet_text_pixel_size(t), 16);
-    assert_string_equal(anet_text_font_path(t), ANET_TEXT_DEFAULT_FONT);
+    assert_string_equal(anet_text_font_path(t), ANET_SCENE_DEFAULT_FONT);
     anet_error err;
     anet_error_reset(&err);
     const char *strings[] = {"Hello, sigma",
@@ -513,10 +514,16 @@ static void test_text_missing_font(void **state)
 
     /* bad sizes */
     anet_error_reset(&err);
-    assert_null(anet_text_alloc(NULL, 0, &err));
+    assert_null(anet_text_alloc(ANET_SCENE_DEFAULT_FONT, 0, &err));
     assert_int_equal(err.status, ANET_EINPUT);
     anet_error_reset(&err);
-    assert_null(anet_text_alloc(NULL, 5000, &err));
+    assert_null(anet_text_alloc(ANET_SCENE_DEFAULT_FONT, 5000, &err));
+    assert_int_equal(err.status, ANET_EINPUT);
+    /* no font: the default is the scene's to give */
+    anet_error_reset(&err);
+    assert_null(anet_text_alloc(NULL, 14, &err));
+    assert_string_equal(err.text, "no font file given");
+    assert_null(anet_text_alloc("", 14, &err));
     assert_int_equal(err.status, ANET_EINPUT);
 
     /* the composed image passes the error on */
@@ -598,6 +605,7 @@ static void test_heatmap_image(void **state)
     v[11] = 2.0; /* (3, 2) */
     v[5] = NAN;  /* (1, 1) */
     anet_heatmap_desc d = {0};
+    d.font = ANET_SCENE_DEFAULT_FONT;
     d.rows = ROWS;
     d.cols = COLS;
     d.values = v;
@@ -752,6 +760,7 @@ static void test_heatmap_image_large(void **state)
     for (int n = 0; n < N * N; n++)
         v[n] = n / N == 10 ? (n % N - 24.5) / 10.0 : NAN;
     anet_heatmap_desc d = {0};
+    d.font = ANET_SCENE_DEFAULT_FONT;
     d.rows = N;
     d.cols = N;
     d.values = v;

@@ -27,6 +27,7 @@
 #include "render/glctx.h"
 #include "render/colormap.h"
 #include "render/render.h"
+#include "run/images.h"
 #include "scene/scene.h"
 
 #define W   64
@@ -55,6 +56,8 @@ static anet_render_desc scene_desc(void)
     d.view[1] = W;
     d.view[2] = 0.0;
     d.view[3] = H;
+    static const anet_scene_picture no_colors; /* the scene's default colours */
+    anet_images_colors(&no_colors, &d);
     return d;
 }
 
@@ -144,11 +147,11 @@ static void expect_hex(const float c[3], const char *hex, const char *what)
     }
 }
 
-/* The renderer's default colours (used when a description sets none, and
- * by the heat maps' pictures, which have no colour keys) are the scene's
- * defaults of the colour keys (src/scene/scene.c, the source of truth):
- * kept in step until render takes them from its callers. */
-static void test_default_colours_are_the_scenes(void **state)
+/* The pictures' colours into a render description: each picture of the
+ * default scene gives its colour keys' values exactly (8-bit sRGB / 255),
+ * and a picture without colour keys (a network heat map's) the scene's
+ * default colours, the one definition of them. */
+static void test_picture_colours(void **state)
 {
     (void)state;
     anet_error err;
@@ -156,9 +159,6 @@ static void test_default_colours_are_the_scenes(void **state)
     anet_scene *sc = anet_scene_load(NULL, NULL, 0, &err);
     if (sc == NULL)
         fail_msg("default scene: %s", err.text);
-    anet_render_desc c;
-    memset(&c, 0, sizeof c);
-    anet_render_default_colors(&c);
     const anet_scene_picture *pics[1 + ANET_MAX_SNAPSHOTS];
     int n = 0;
     pics[n++] = &sc->outputs.movie.pic;
@@ -166,12 +166,25 @@ static void test_default_colours_are_the_scenes(void **state)
         pics[n++] = &sc->snapshots[i].pic;
     assert_true(n >= 2); /* the default scene has a movie and snapshots */
     for (int i = 0; i < n; i++) {
+        anet_render_desc c;
+        memset(&c, 0, sizeof c);
+        anet_images_colors(pics[i], &c);
         expect_hex(c.passive, pics[i]->passive_color, "passive");
         expect_hex(c.active_on, pics[i]->on_color, "active ON");
         expect_hex(c.active_off, pics[i]->off_color, "active OFF");
         expect_hex(c.node, pics[i]->node_color, "node");
         expect_hex(c.background, pics[i]->background, "background");
+        expect_hex(c.passive, ANET_SCENE_PASSIVE_COLOR, "passive default");
     }
+    static const anet_scene_picture none;
+    anet_render_desc c;
+    memset(&c, 0, sizeof c);
+    anet_images_colors(&none, &c);
+    expect_hex(c.passive, ANET_SCENE_PASSIVE_COLOR, "passive");
+    expect_hex(c.active_on, ANET_SCENE_ON_COLOR, "active ON");
+    expect_hex(c.active_off, ANET_SCENE_OFF_COLOR, "active OFF");
+    expect_hex(c.node, ANET_SCENE_NODE_COLOR, "node");
+    expect_hex(c.background, ANET_SCENE_BACKGROUND_COLOR, "background");
     anet_scene_free(sc);
 }
 
@@ -183,10 +196,7 @@ static void test_scene_colours(void **state)
     anet_draw_list dl = scene();
     unsigned char *img = draw(r, &dl, W, H);
 
-    anet_render_desc c;
-    memset(&c, 0, sizeof c);
-    anet_render_default_colors(&c);
-    assert_int_equal(c.colors_set, 1);
+    const anet_render_desc c = scene_desc();
 
     for (int i = 10; i <= 54; i++)
         expect_px(img, i, 7, c.passive, 1.0, TOL, "passive centre line");
@@ -232,8 +242,7 @@ static void test_nodes_drawn_over_links(void **state)
     anet_renderer *r = make(&d);
     anet_draw_list dl = scene();
     unsigned char *img = draw(r, &dl, W, H);
-    anet_render_desc c;
-    anet_render_default_colors(&c);
+    const anet_render_desc c = scene_desc();
     /* Node 0 at world (8, 40.5): pixel centres (7.5, 40.5) and (8.5, 40.5)
      * are half a pixel from it, well inside the disc. */
     expect_px(img, 7, 7, c.node, 1.0, TOL, "node 0");
@@ -918,7 +927,7 @@ int main(int argc, char **argv)
         return cmocka_run_group_tests(tests, NULL, NULL);
     }
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_default_colours_are_the_scenes),
+        cmocka_unit_test(test_picture_colours),
         cmocka_unit_test(test_scene_colours),
         cmocka_unit_test(test_nodes_drawn_over_links),
         cmocka_unit_test(test_aspect_ratio_kept),

@@ -1794,13 +1794,12 @@ static void test_method_names(void **state)
     anet_scene_free(sc);
 }
 
-/* The scene's default font is the one the text code falls back to when it
- * is given none (tests/test_raster.c checks that fallback), and every
- * picture's font key starts at it. */
+/* Every picture's font key starts at the scene's default font (the only
+ * definition of it: the text code takes a font file, never a default of
+ * its own). */
 static void test_default_font(void **state)
 {
     (void)state;
-    assert_string_equal(ANET_SCENE_DEFAULT_FONT, ANET_TEXT_DEFAULT_FONT);
     anet_scene *sc = load_ok("outputs = { movie = {}; snapshot = ( { file = \"a.png\"; } ); "
                              "heatmap = ( { file = \"b.png\"; } ); };\n",
                              NULL, 0);

@@ -17,6 +17,7 @@
 #include "io/png.h"
 #include "render/colormap.h"
 #include "render/render.h"
+#include "run/images.h"
 #include "run/run.h"
 #include "sim/lattice.h"
 
@@ -662,8 +663,9 @@ static void one_link_against_the_tolerance(void **state)
     rd.view[0] = -3.0;
     rd.view[1] = 53.0;
     rd.view[2] = -3.0;
-    rd.view[3] = 46.0; /* 720 / 49 pixels per b */
-    anet_render_default_colors(&rd);
+    rd.view[3] = 46.0;                         /* 720 / 49 pixels per b */
+    static const anet_scene_picture no_colors; /* the scene's default colours */
+    anet_images_colors(&no_colors, &rd);
     anet_error err;
     anet_error_reset(&err);
     anet_renderer *r = anet_renderer_alloc(&rd, &err);

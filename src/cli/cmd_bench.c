@@ -183,7 +183,8 @@ static int movie_bench_setup(movie_bench *mb, anet_error *err)
     mb->samples = rd.samples;
     rd.link_width = (float)(on ? mv->pic.link_width : 2.0);
     rd.node_radius = (float)(on ? mv->pic.node_radius : 0.0);
-    anet_render_default_colors(&rd);
+    static const anet_scene_picture no_colors; /* the scene's default colours */
+    anet_images_colors(on ? &mv->pic : &no_colors, &rd);
     double x0 = lat->x0[0], x1 = x0, y0 = lat->y0[0], y1 = y0;
     for (int i = 1; i < lat->n_nodes; i++) {
         x0 = lat->x0[i] < x0 ? lat->x0[i] : x0;

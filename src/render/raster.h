@@ -98,7 +98,7 @@ typedef struct {
     const char *colormap; /* NULL or "": "coolwarm" */
     const char *title;    /* line above the map, e.g. "t = 2000, f = 3"; NULL or "": none */
     const char *units;    /* e.g. "sigma_mean (K b^2)"; NULL or "": none */
-    const char *font;     /* NULL: ANET_TEXT_DEFAULT_FONT */
+    const char *font;     /* the font file (required) */
     int font_size;        /* pixels; 0: 14 */
     int margin;           /* pixels around and between the parts; 0: 16 (at least 2) */
     int bar_width;        /* colour strip width, pixels; 0: 16 */

@@ -66,23 +66,6 @@ struct anet_renderer {
     char info[512];
 };
 
-void anet_render_default_colors(anet_render_desc *desc)
-{
-    /* 8-bit sRGB, as the scenes write them: #1f59d9, #d91a1a, #f2a6a6,
-     * #404040, #ffffff */
-    static const float passive[3] = {31 / 255.0f, 89 / 255.0f, 217 / 255.0f};
-    static const float on[3] = {217 / 255.0f, 26 / 255.0f, 26 / 255.0f};
-    static const float off[3] = {242 / 255.0f, 166 / 255.0f, 166 / 255.0f};
-    static const float node[3] = {64 / 255.0f, 64 / 255.0f, 64 / 255.0f};
-    static const float background[3] = {1.0f, 1.0f, 1.0f};
-    memcpy(desc->passive, passive, sizeof passive);
-    memcpy(desc->active_on, on, sizeof on);
-    memcpy(desc->active_off, off, sizeof off);
-    memcpy(desc->node, node, sizeof node);
-    memcpy(desc->background, background, sizeof background);
-    desc->colors_set = 1;
-}
-
 const char *anet_renderer_info(const anet_renderer *r)
 {
     return r != NULL ? r->info : "";
@@ -135,15 +118,13 @@ static int check_desc(const anet_render_desc *d, anet_error *err)
     int rc_view = check_view(d->view, err);
     if (rc_view != ANET_OK)
         return rc_view;
-    if (d->colors_set) {
-        int rc;
-        if ((rc = check_color(d->passive, "passive", err)) != ANET_OK ||
-            (rc = check_color(d->active_on, "active_on", err)) != ANET_OK ||
-            (rc = check_color(d->active_off, "active_off", err)) != ANET_OK ||
-            (rc = check_color(d->node, "node", err)) != ANET_OK ||
-            (rc = check_color(d->background, "background", err)) != ANET_OK)
-            return rc;
-    }
+    int rc;
+    if ((rc = check_color(d->passive, "passive", err)) != ANET_OK ||
+        (rc = check_color(d->active_on, "active_on", err)) != ANET_OK ||
+        (rc = check_color(d->active_off, "active_off", err)) != ANET_OK ||
+        (rc = check_color(d->node, "node", err)) != ANET_OK ||
+        (rc = check_color(d->background, "background", err)) != ANET_OK)
+        return rc;
     return ANET_OK;
 }
 
@@ -403,14 +384,11 @@ anet_renderer *anet_renderer_alloc(const anet_render_desc *desc, anet_error *err
     r->link_width = desc->link_width > 0.0f ? desc->link_width : DEFAULT_WIDTH;
     r->node_radius = desc->node_radius;
     memcpy(r->view, desc->view, sizeof r->view);
-    anet_render_desc colors = *desc;
-    if (!colors.colors_set)
-        anet_render_default_colors(&colors);
-    memcpy(r->passive, colors.passive, sizeof r->passive);
-    memcpy(r->active_on, colors.active_on, sizeof r->active_on);
-    memcpy(r->active_off, colors.active_off, sizeof r->active_off);
-    memcpy(r->node, colors.node, sizeof r->node);
-    memcpy(r->background, colors.background, sizeof r->background);
+    memcpy(r->passive, desc->passive, sizeof r->passive);
+    memcpy(r->active_on, desc->active_on, sizeof r->active_on);
+    memcpy(r->active_off, desc->active_off, sizeof r->active_off);
+    memcpy(r->node, desc->node, sizeof r->node);
+    memcpy(r->background, desc->background, sizeof r->background);
 
     r->row = malloc((size_t)r->width * 4);
     if (r->row == NULL) {

@@ -46,8 +46,9 @@ typedef struct {
                           anti-aliases links and discs, docs/rendering.md) */
     float link_width;  /* pixels; 0: 2.0 */
     float node_radius; /* pixels; 0: no nodes drawn */
-    float passive[3], active_on[3], active_off[3], node[3], background[3]; /* RGB in [0,1] */
-    int colors_set;       /* 0: the defaults (docs/rendering.md) for all colours */
+    /* RGB in [0,1], required (the defaults are the scene's: run/images.h,
+       anet_images_colors) */
+    float passive[3], active_on[3], active_off[3], node[3], background[3];
     double view[4];       /* world rectangle xmin, xmax, ymin, ymax to show */
     const char *backend;  /* NULL or "osmesa" */
     const char *colormap; /* map of the shaded triangles (render/colormap.h); NULL: coolwarm */
@@ -76,11 +77,5 @@ int anet_renderer_set_view(anet_renderer *r, const double view[4], anet_error *e
 
 /* "GL_RENDERER; GL_VERSION" of the context (a fingerprint for baselines). */
 const char *anet_renderer_info(const anet_renderer *r);
-
-/* Fills the default colours into desc (and sets colors_set). They copy the
- * scene's defaults of the colour keys (src/scene/scene.c, the source of
- * truth, which render may not include); tests/test_render.c checks they
- * agree. */
-void anet_render_default_colors(anet_render_desc *desc);
 
 #endif

@@ -61,8 +61,12 @@ static int check_readable(const char *path, anet_error *err)
 
 anet_text *anet_text_alloc(const char *font_path, int pixel_size, anet_error *err)
 {
-    const char *path =
-        font_path != NULL && font_path[0] != '\0' ? font_path : ANET_TEXT_DEFAULT_FONT;
+    const char *path = font_path != NULL ? font_path : "";
+    if (path[0] == '\0') {
+        /* the default font is a scene default (scene.h), not this layer's */
+        anet_error_set(err, ANET_EINPUT, "no font file given");
+        return NULL;
+    }
     if (pixel_size < 1 || pixel_size > 1000) {
         anet_error_set(err, ANET_EINPUT, "font '%s': pixel size %d: must be in 1..1000", path,
                        pixel_size);

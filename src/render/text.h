@@ -21,11 +21,6 @@
 
 #include "core/error.h"
 
-/* The font used when none is named (fonts-dejavu-core). */
-#ifndef ANET_TEXT_DEFAULT_FONT
-#define ANET_TEXT_DEFAULT_FONT "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
-#endif
-
 typedef struct anet_text anet_text;
 
 typedef struct {
@@ -42,8 +37,8 @@ typedef enum {
     ANET_TEXT_TOP_LEFT = 1  /* (x, y) is the top-left corner of the box */
 } anet_text_anchor;
 
-/* Opens the font file (NULL: ANET_TEXT_DEFAULT_FONT) at pixel_size pixels
- * per em (1..1000). NULL with err set: ANET_EIO "font 'path': cannot open:
+/* Opens the font file (required: the default font is the scene's, ANET_SCENE_DEFAULT_FONT) at
+ * pixel_size pixels per em (1..1000). NULL with err set: ANET_EIO "font 'path': cannot open:
  * <reason>" when the file cannot be read, ANET_EIO "font 'path': not a font
  * FreeType can read ..." when it is not a font, ANET_EINPUT for a bad size,
  * ANET_ENOMEM. */

@@ -58,6 +58,24 @@ struct anet_images {
     anet_renderer *movie_r;
 };
 
+void anet_images_colors(const anet_scene_picture *pic, anet_render_desc *desc)
+{
+    static const char *const defaults[5] = {ANET_SCENE_PASSIVE_COLOR, ANET_SCENE_ON_COLOR,
+                                            ANET_SCENE_OFF_COLOR, ANET_SCENE_NODE_COLOR,
+                                            ANET_SCENE_BACKGROUND_COLOR};
+    const char *hex[5] = {pic->passive_color, pic->on_color, pic->off_color, pic->node_color,
+                          pic->background};
+    float *rgb[5] = {desc->passive, desc->active_on, desc->active_off, desc->node,
+                     desc->background};
+    for (int k = 0; k < 5; k++) {
+        const char *h = hex[k][0] == '#' ? hex[k] : defaults[k];
+        for (int c = 0; c < 3; c++) {
+            char byte[3] = {h[1 + 2 * c], h[2 + 2 * c], '\0'};
+            rgb[k][c] = (float)strtol(byte, NULL, 16) / 255.0f;
+        }
+    }
+}
+
 static char *scene_text(const anet_scene *scene)
 {
     char *buf = NULL;
@@ -340,16 +358,7 @@ static anet_renderer *picture_renderer(const anet_images *im, const picture *p,
     desc.link_width = (float)p->pic->link_width;
     desc.node_radius = (float)p->pic->node_radius;
     const anet_scene_picture *pic = p->pic;
-    const char *hex[5] = {pic->passive_color, pic->on_color, pic->off_color, pic->node_color,
-                          pic->background};
-    float *rgb[5] = {desc.passive, desc.active_on, desc.active_off, desc.node, desc.background};
-    anet_render_default_colors(&desc); /* the heat maps' pictures have no colour keys */
-    for (int k = 0; k < 5; k++)
-        if (hex[k][0] == '#')
-            for (int c = 0; c < 3; c++) {
-                char byte[3] = {hex[k][1 + 2 * c], hex[k][2 + 2 * c], '\0'};
-                rgb[k][c] = (float)strtol(byte, NULL, 16) / 255.0f;
-            }
+    anet_images_colors(pic, &desc);
     view_box(pic, im->sim->lat, fr->x, fr->y, desc.view);
     anet_error e;
     anet_error_reset(&e);

@@ -11,6 +11,7 @@
 #define ANET_IMAGES_H
 
 #include "core/error.h"
+#include "render/render.h"
 #include "render/text.h"
 #include "scene/scene.h"
 #include "sim/sim.h"
@@ -54,5 +55,10 @@ anet_observer anet_images_observer(anet_images *im);
 /* The observer of the heat maps (per-node sigma_mean, so it asks for the
  * stress, at its own times only). */
 anet_observer anet_images_heat_observer(anet_images *im);
+
+/* The picture's colours ("#rrggbb") into desc as RGB in [0, 1]; where the
+ * picture has none (a network heat map's picture has no colour keys) the
+ * scene's defaults (ANET_SCENE_*_COLOR). */
+void anet_images_colors(const anet_scene_picture *pic, anet_render_desc *desc);
 
 #endif

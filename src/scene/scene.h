@@ -26,6 +26,16 @@
  * (fonts-dejavu-core): the default of the font keys. render/text.h's
  * fallback for callers that pass no font is the same file
  * (tests/test_scene.c checks). */
+/* The default colours of every picture ("#rrggbb", 8-bit sRGB): the
+ * defaults of the colour keys, and the colours of pictures that have no
+ * colour keys (the network heat maps). The only definition: lower layers
+ * take colours from their callers. */
+#define ANET_SCENE_PASSIVE_COLOR    "#1f59d9"
+#define ANET_SCENE_ON_COLOR         "#d91a1a"
+#define ANET_SCENE_OFF_COLOR        "#f2a6a6"
+#define ANET_SCENE_NODE_COLOR       "#404040"
+#define ANET_SCENE_BACKGROUND_COLOR "#ffffff"
+
 #ifndef ANET_SCENE_DEFAULT_FONT
 #define ANET_SCENE_DEFAULT_FONT "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
 #endif

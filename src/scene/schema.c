@@ -133,18 +133,19 @@ static const char *const method_choices[] = {METHOD_NAMES, "auto", NULL};
 #define IMAGE_COLOR_KEYS(P, F)                                                                     \
     {.path = P ".passive_color",                                                                   \
      F(pic.passive_color),                                                                         \
-     IMAGE_COLOR_KEY("#1f59d9", "the passive links")},                                             \
+     IMAGE_COLOR_KEY(ANET_SCENE_PASSIVE_COLOR, "the passive links")},                              \
         {.path = P ".on_color",                                                                    \
          F(pic.on_color),                                                                          \
-         IMAGE_COLOR_KEY("#d91a1a", "the active links while ON")},                                 \
+         IMAGE_COLOR_KEY(ANET_SCENE_ON_COLOR, "the active links while ON")},                       \
         {.path = P ".off_color",                                                                   \
          F(pic.off_color),                                                                         \
-         IMAGE_COLOR_KEY("#f2a6a6", "the active links while OFF")},                                \
+         IMAGE_COLOR_KEY(ANET_SCENE_OFF_COLOR, "the active links while OFF")},                     \
         {.path = P ".node_color",                                                                  \
          F(pic.node_color),                                                                        \
-         IMAGE_COLOR_KEY("#404040", "the node discs")},                                            \
+         IMAGE_COLOR_KEY(ANET_SCENE_NODE_COLOR, "the node discs")},                                \
     {                                                                                              \
-        .path = P ".background", F(pic.background), IMAGE_COLOR_KEY("#ffffff", "the background")   \
+        .path = P ".background", F(pic.background),                                                \
+        IMAGE_COLOR_KEY(ANET_SCENE_BACKGROUND_COLOR, "the background")                             \
     }
 #define MV(m) SC(outputs.movie.m)
 #define IMAGE_FONT                                                                                 \
