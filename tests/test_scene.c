@@ -1794,6 +1794,33 @@ static void test_method_names(void **state)
     anet_scene_free(sc);
 }
 
+/* The key of a --set item, as the parser and the commands read it. */
+static void test_set_key(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *item, *key;
+    } ok[] = {{"activity.force=2", "activity.force"},
+              {"  activity.force \t= 2", "activity.force"},
+              {"protocol.[0].time=1=2", "protocol.[0].time"},
+              {"a.b=", "a.b"}};
+    for (size_t i = 0; i < sizeof ok / sizeof *ok; i++) {
+        const char *k = NULL;
+        size_t len = 0;
+        if (anet_scene_set_key(ok[i].item, &k, &len) != ANET_OK)
+            fail_msg("'%s': no key", ok[i].item);
+        if (len != strlen(ok[i].key) || strncmp(k, ok[i].key, len) != 0)
+            fail_msg("'%s': key '%.*s', expected '%s'", ok[i].item, (int)len, k, ok[i].key);
+    }
+    static const char *const bad[] = {"activity.force", "=2", "  = 2", ""};
+    for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+        const char *k;
+        size_t len;
+        if (anet_scene_set_key(bad[i], &k, &len) != ANET_EINPUT)
+            fail_msg("'%s': a key where there is none", bad[i]);
+    }
+}
+
 /* Every picture's font key starts at the scene's default font (the only
  * definition of it: the text code takes a font file, never a default of
  * its own). */
@@ -1907,22 +1934,39 @@ static void test_overlay_template(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_overlay_template),    cmocka_unit_test(test_default_scene),
-        cmocka_unit_test(test_switching_names),     cmocka_unit_test(test_method_names),
-        cmocka_unit_test(test_default_font),        cmocka_unit_test(test_empty_file_is_defaults),
-        cmocka_unit_test(test_parse_file),          cmocka_unit_test(test_large_seeds),
-        cmocka_unit_test(test_error_syntax),        cmocka_unit_test(test_error_missing_file),
-        cmocka_unit_test(test_error_unknown_key),   cmocka_unit_test(test_error_type),
-        cmocka_unit_test(test_error_range),         cmocka_unit_test(test_error_enum),
-        cmocka_unit_test(test_error_protocol),      cmocka_unit_test(test_snapshots),
-        cmocka_unit_test(test_error_snapshots),     cmocka_unit_test(test_movie),
-        cmocka_unit_test(test_error_movie),         cmocka_unit_test(test_heatmaps),
-        cmocka_unit_test(test_error_heatmaps),      cmocka_unit_test(test_set_heatmaps),
-        cmocka_unit_test(test_set_scalar),          cmocka_unit_test(test_set_protocol),
-        cmocka_unit_test(test_set_snapshots),       cmocka_unit_test(test_set_movie),
-        cmocka_unit_test(test_set_errors),          cmocka_unit_test(test_write_round_trip),
-        cmocka_unit_test(test_forces_sweep),        cmocka_unit_test(test_forces_hysteresis),
-        cmocka_unit_test(test_forces_other_stages), cmocka_unit_test(test_docs_in_sync),
+        cmocka_unit_test(test_overlay_template),
+        cmocka_unit_test(test_default_scene),
+        cmocka_unit_test(test_switching_names),
+        cmocka_unit_test(test_method_names),
+        cmocka_unit_test(test_default_font),
+        cmocka_unit_test(test_set_key),
+        cmocka_unit_test(test_empty_file_is_defaults),
+        cmocka_unit_test(test_parse_file),
+        cmocka_unit_test(test_large_seeds),
+        cmocka_unit_test(test_error_syntax),
+        cmocka_unit_test(test_error_missing_file),
+        cmocka_unit_test(test_error_unknown_key),
+        cmocka_unit_test(test_error_type),
+        cmocka_unit_test(test_error_range),
+        cmocka_unit_test(test_error_enum),
+        cmocka_unit_test(test_error_protocol),
+        cmocka_unit_test(test_snapshots),
+        cmocka_unit_test(test_error_snapshots),
+        cmocka_unit_test(test_movie),
+        cmocka_unit_test(test_error_movie),
+        cmocka_unit_test(test_heatmaps),
+        cmocka_unit_test(test_error_heatmaps),
+        cmocka_unit_test(test_set_heatmaps),
+        cmocka_unit_test(test_set_scalar),
+        cmocka_unit_test(test_set_protocol),
+        cmocka_unit_test(test_set_snapshots),
+        cmocka_unit_test(test_set_movie),
+        cmocka_unit_test(test_set_errors),
+        cmocka_unit_test(test_write_round_trip),
+        cmocka_unit_test(test_forces_sweep),
+        cmocka_unit_test(test_forces_hysteresis),
+        cmocka_unit_test(test_forces_other_stages),
+        cmocka_unit_test(test_docs_in_sync),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

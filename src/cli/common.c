@@ -97,17 +97,11 @@ int anet_cli_number_list(const char *opt, const char *s, const anet_cli_list_rul
 
 int anet_cli_sets_key(const anet_cli_scene_opts *o, const char *key)
 {
-    size_t n = strlen(key);
     for (int i = 0; i < o->n_sets; i++) {
-        const char *s = o->sets[i];
-        while (*s == ' ' || *s == '\t')
-            s++;
-        if (strncmp(s, key, n) != 0)
-            continue;
-        s += n;
-        while (*s == ' ' || *s == '\t')
-            s++;
-        if (*s == '=')
+        const char *k;
+        size_t len;
+        if (anet_scene_set_key(o->sets[i], &k, &len) == ANET_OK && len == strlen(key) &&
+            strncmp(k, key, len) == 0)
             return 1;
     }
     return 0;

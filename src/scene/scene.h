@@ -248,6 +248,11 @@ const char *const *anet_scene_method_names(void);
  * "FILE: cannot read: reason" if the file cannot be read, or ANET_ENOMEM. */
 anet_scene *anet_scene_load(const char *path, const char *const *sets, int n_sets, anet_error *err);
 
+/* The KEY of a --set item "KEY=VALUE" (the text before its first '=',
+ * spaces around it trimmed) as *key, *len: ANET_OK, or ANET_EINPUT if the
+ * item has no '=' or an empty key. The parser reads items with it. */
+int anet_scene_set_key(const char *item, const char **key, size_t *len);
+
 /* Frees a scene; NULL is a no-op. */
 void anet_scene_free(anet_scene *scene);
 

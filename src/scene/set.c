@@ -198,18 +198,30 @@ typedef struct {
     int n;
 } set_key;
 
-/* The key of the --set item o, the text before its '=' at eq, into sk. */
-static int resolve_key(ctx *c, const origin *o, const char *eq, set_key *sk)
+int anet_scene_set_key(const char *item, const char **key, size_t *len)
 {
-    char spath[KEY_MAX] = "";
-    const char *kb = o->text, *ke = eq;
+    const char *eq = strchr(item, '=');
+    if (eq == NULL)
+        return ANET_EINPUT;
+    const char *kb = item, *ke = eq;
     while (kb < ke && isspace((unsigned char)*kb))
         kb++;
     while (ke > kb && isspace((unsigned char)ke[-1]))
         ke--;
-    if (kb == ke)
+    *key = kb;
+    *len = (size_t)(ke - kb);
+    return kb == ke ? ANET_EINPUT : ANET_OK;
+}
+
+/* The key of the --set item o into sk. */
+static int resolve_key(ctx *c, const origin *o, set_key *sk)
+{
+    char spath[KEY_MAX] = "";
+    const char *kb;
+    size_t len;
+    if (anet_scene_set_key(o->text, &kb, &len) != ANET_OK)
         return set_fail(c, o, NULL, "expected KEY=VALUE");
-    if (split_key(kb, (size_t)(ke - kb), sk->comp, &sk->n) != 0)
+    if (split_key(kb, len, sk->comp, &sk->n) != 0)
         return set_fail(c, o, NULL,
                         "expected KEY=VALUE with KEY a dotted path such as activity.force or "
                         "protocol.[0].time");
@@ -325,11 +337,9 @@ oom:
 
 int sc_apply_set(ctx *c, config_t *cfg, origin *o)
 {
-    const char *eq = strchr(o->text, '=');
     set_key sk;
-    if (eq == NULL)
-        return set_fail(c, o, NULL, "expected KEY=VALUE");
-    int rc = resolve_key(c, o, eq, &sk);
+    int rc = resolve_key(c, o, &sk);
+    const char *eq = strchr(o->text, '=');
     if (rc != ANET_OK)
         return rc;
     const key *target = sk.ks[sk.n - 1];
