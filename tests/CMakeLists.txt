@@ -29,6 +29,13 @@ target_link_libraries(test_movie PRIVATE PkgConfig::LIBAV)
 # The renderer when Mesa offers no 3.3 core context: a clear error, no crash.
 add_test(NAME test_render_no_context COMMAND test_render --no-context)
 
+# The layers (docs/architecture.md): no file of src/ includes a higher
+# layer; and the check names a file that does (tests/layers/bad).
+add_test(NAME layers COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/layers.sh ${PROJECT_SOURCE_DIR}/src)
+add_test(NAME layers_names_a_violation
+  COMMAND sh -c "out=$(sh \"$0\" \"$1\"); rc=$?; printf '%s\\n' \"$out\"; [ $rc = 1 ] && printf '%s\\n' \"$out\" | grep -q 'up.h:2: the core layer includes sim/'"
+          ${CMAKE_CURRENT_SOURCE_DIR}/layers.sh ${CMAKE_CURRENT_SOURCE_DIR}/layers/bad)
+
 # Command-line tests: tests/cli/expect.sh NAME EXIT REGEX -- ARGS...
 # runs `anet ARGS...` and checks its exit code and that stderr+stdout match REGEX.
 function(anet_cli_test name code regex)

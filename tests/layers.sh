@@ -20,28 +20,28 @@ allowed() {
     *) echo "" ;;
     esac
 }
-bad=0
-for dir in "$src"/*/; do
+out=$(for dir in "$src"/*/; do
     layer=$(basename "$dir")
     ok=$(allowed "$layer")
     if [ -z "$ok" ]; then
-        echo "layers.sh: $dir: a folder that is not a known layer (add it to tests/layers.sh and docs/architecture.md)"
-        bad=1
+        echo "$dir: a folder that is not a known layer (add it to tests/layers.sh and docs/architecture.md)"
         continue
     fi
     for f in "$dir"*.c "$dir"*.h; do
         [ -e "$f" ] || continue
-        grep -n '^#include "[a-z_]*/' "$f" | while IFS= read -r line; do
+        grep -n '^[[:space:]]*#[[:space:]]*include[[:space:]]*"[a-z_]*/' "$f" |
+        while IFS= read -r line; do
             n=${line%%:*}
-            inc=$(printf '%s\n' "$line" | sed 's/.*#include "\([a-z_]*\)\/.*/\1/')
+            inc=$(printf '%s\n' "$line" | sed 's/.*include[[:space:]]*"\([a-z_]*\)\/.*/\1/')
             case " $ok " in
             *" $inc "*) ;;
             *) echo "$f:$n: the $layer layer includes $inc/ (it may include: $ok)" ;;
             esac
         done
     done
-done > /tmp/layers.$$ 
-if [ -s /tmp/layers.$$ ]; then cat /tmp/layers.$$; bad=1; fi
-rm -f /tmp/layers.$$
-[ $bad = 0 ] && echo "layers.sh: every include goes down or across its own layer"
-exit $bad
+done)
+if [ -n "$out" ]; then
+    printf '%s\n' "$out"
+    exit 1
+fi
+echo "layers.sh: every include of $src stays in its layer or goes down"

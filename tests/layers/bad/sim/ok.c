@@ -1,0 +1,2 @@
+#include "core/error.h"
+#include "scene/scene.h"
