@@ -1746,11 +1746,7 @@ static void test_switching_names(void **state)
         char set[64];
         snprintf(set, sizeof set, "activity.switching=\"%s\"", names[i]);
         const char *sets[] = {set};
-        anet_error err;
-        anet_error_reset(&err);
-        anet_scene *sc = anet_scene_load(NULL, sets, 1, &err);
-        if (sc == NULL)
-            fail_msg("%s: %s", set, err.text);
+        anet_scene *sc = load_ok(NULL, sets, 1);
         assert_string_equal(anet_scene_switching_name(sc->activity.switching), names[i]);
         anet_scene_free(sc);
     }
@@ -1773,11 +1769,7 @@ static void test_method_names(void **state)
         char set[64];
         snprintf(set, sizeof set, "dynamics.method=%s", names[i]);
         const char *sets[] = {set};
-        anet_error err;
-        anet_error_reset(&err);
-        anet_scene *sc = anet_scene_load(NULL, sets, 1, &err);
-        if (sc == NULL)
-            fail_msg("%s: %s", set, err.text);
+        anet_scene *sc = load_ok(NULL, sets, 1);
         assert_string_equal(sc->dynamics.method, types[i]->name);
         anet_scene_free(sc);
         snprintf(all + strlen(all), sizeof all - strlen(all), "\"%s\", ", types[i]->name);

@@ -23,6 +23,8 @@ typedef struct {
     double forces[MAX_FORCES];
     int n_forces;
     long budget;
+    char *rest[ANET_MAX_SETS * 2 + 8]; /* the scene options */
+    int n_rest;
     anet_cli_scene_opts scene;
 } options;
 
@@ -216,19 +218,17 @@ static int own_option(int argc, char **argv, int *i, options *o, int *used,
     return ANET_OK;
 }
 
-/* Our options, then the scene options from what is left. */
+/* Our options; the rest are the scene options. */
 static int parse(int argc, char **argv, options *o, anet_error *err)
 {
-    static char *rest[ANET_MAX_SETS * 2 + 8];
-    int n_rest = 0;
     const char *steady_only = NULL;
     *o = (options){.avg_from = -1.0, .seeds = 5.0};
     for (int i = 2; i < argc; i++) {
         int used;
         if (own_option(argc, argv, &i, o, &used, &steady_only, err) != ANET_OK)
             return err->status;
-        if (!used && n_rest < (int)(sizeof rest / sizeof rest[0]))
-            rest[n_rest++] = argv[i];
+        if (!used && o->n_rest < (int)(sizeof o->rest / sizeof o->rest[0]))
+            o->rest[o->n_rest++] = argv[i];
     }
     if (o->steady && o->frozen)
         return anet_error_set(err, ANET_EUSAGE,
@@ -236,10 +236,6 @@ static int parse(int argc, char **argv, options *o, anet_error *err)
                               "the switching)");
     if (!o->steady && steady_only != NULL)
         return anet_error_set(err, ANET_EUSAGE, "%s needs --steady", steady_only);
-    if (anet_cli_parse_scene_opts(n_rest, rest, 1, &o->scene, err) != ANET_OK)
-        return err->status;
-    if (o->scene.outdir[0] == '.' && o->scene.outdir[1] == '\0')
-        o->scene.outdir = "accuracy";
     return ANET_OK;
 }
 
@@ -248,10 +244,9 @@ int anet_cmd_accuracy(int argc, char **argv)
     anet_error err;
     anet_error_reset(&err);
     options o;
-    if (parse(argc, argv, &o, &err) != ANET_OK)
-        return anet_cli_fail(&err);
-    anet_scene *scene = anet_scene_load(o.scene.scene_path, o.scene.sets, o.scene.n_sets, &err);
-    if (scene == NULL)
+    anet_scene *scene = NULL;
+    if (parse(argc, argv, &o, &err) != ANET_OK ||
+        (scene = anet_cli_study_scene(o.n_rest, o.rest, "accuracy", &o.scene, &err)) == NULL)
         return anet_cli_fail(&err);
     /* the runs' force: activity.force when the user set it, else the protocol's */
     const double force =

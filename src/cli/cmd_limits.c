@@ -16,6 +16,8 @@
 typedef struct {
     double forces[MAX_VALUES], times[MAX_VALUES];
     int n_forces, n_times, steps;
+    char *rest[ANET_MAX_SETS * 2 + 8]; /* the scene options */
+    int n_rest;
     anet_cli_scene_opts scene;
 } options;
 
@@ -31,15 +33,6 @@ static int lim_begin(void *ctx, const char *title, anet_error *err)
     return ANET_OK;
 }
 
-static const char *verdict_text(const anet_limits_outcome *o, char *buf, size_t n)
-{
-    if (o->verdict == ANET_LIMITS_PASS)
-        snprintf(buf, n, "stable");
-    else
-        snprintf(buf, n, "%s@%d", anet_limits_verdict_name(o->verdict), o->step);
-    return buf;
-}
-
 static int lim_row(void *ctx, const anet_limits_row *r, anet_error *err)
 {
     (void)ctx;
@@ -47,8 +40,8 @@ static int lim_row(void *ctx, const anet_limits_row *r, anet_error *err)
     char b95[40], b105[40];
     printf("%5g %6g %5d %10.5g %-9s %10.5g %10.5g %6.3f %-14s %-14s %10.5g %6.3f\n", r->force,
            r->time, r->n_on, r->lambda, r->method, r->predicted, r->measured,
-           r->measured / r->predicted, verdict_text(&r->at095, b95, sizeof b95),
-           verdict_text(&r->at105, b105, sizeof b105), r->lambda_probe,
+           r->measured / r->predicted, anet_limits_verdict_text(&r->at095, b95, sizeof b95),
+           anet_limits_verdict_text(&r->at105, b105, sizeof b105), r->lambda_probe,
            r->measured / (r->c / r->lambda_probe));
     fflush(stdout);
     return ANET_OK;
@@ -65,13 +58,12 @@ static int steps_option(const char *v, int *steps, anet_error *err)
     return ANET_OK;
 }
 
-/* Our options, then the scene options from what is left. */
+/* Our options; the rest are the scene options. */
 static int parse(int argc, char **argv, options *o, anet_error *err)
 {
     static const anet_cli_list_rule forces = {MAX_VALUES, 0, 0.0, 1},
                                     times = {MAX_VALUES, 1, 0.0, 1};
-    static char *rest[ANET_MAX_SETS * 2 + 8];
-    int n_rest = 0, rc = ANET_OK;
+    int rc = ANET_OK;
     *o = (options){.forces = {0.0, 0.5, 1.0, 2.0, 4.0, 6.0},
                    .times = {0.0, 20.0, 200.0},
                    .n_forces = 6,
@@ -88,14 +80,10 @@ static int parse(int argc, char **argv, options *o, anet_error *err)
             rc = anet_cli_number_list("--times", none ? "" : v, &times, o->times, &o->n_times, err);
         else if ((v = anet_cli_option_value(argc, argv, &i, "--steps", &none)) != NULL || none)
             rc = steps_option(none ? "" : v, &o->steps, err);
-        else if (n_rest < (int)(sizeof rest / sizeof rest[0]))
-            rest[n_rest++] = argv[i];
+        else if (o->n_rest < (int)(sizeof o->rest / sizeof o->rest[0]))
+            o->rest[o->n_rest++] = argv[i];
     }
-    if (rc != ANET_OK || anet_cli_parse_scene_opts(n_rest, rest, 1, &o->scene, err) != ANET_OK)
-        return err->status;
-    if (o->scene.outdir[0] == '.' && o->scene.outdir[1] == '\0')
-        o->scene.outdir = "limits";
-    return ANET_OK;
+    return rc;
 }
 
 int anet_cmd_limits(int argc, char **argv)
@@ -103,10 +91,9 @@ int anet_cmd_limits(int argc, char **argv)
     anet_error err;
     anet_error_reset(&err);
     options o;
-    if (parse(argc, argv, &o, &err) != ANET_OK)
-        return anet_cli_fail(&err);
-    anet_scene *scene = anet_scene_load(o.scene.scene_path, o.scene.sets, o.scene.n_sets, &err);
-    if (scene == NULL)
+    anet_scene *scene = NULL;
+    if (parse(argc, argv, &o, &err) != ANET_OK ||
+        (scene = anet_cli_study_scene(o.n_rest, o.rest, "limits", &o.scene, &err)) == NULL)
         return anet_cli_fail(&err);
     anet_limits_desc d = {o.forces, o.n_forces, o.times, o.n_times, o.steps, o.scene.outdir};
     anet_limits_observer obs = {NULL, lim_begin, lim_row};

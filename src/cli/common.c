@@ -95,6 +95,16 @@ int anet_cli_number_list(const char *opt, const char *s, const anet_cli_list_rul
     return ANET_OK;
 }
 
+anet_scene *anet_cli_study_scene(int n, char **args, const char *dir, anet_cli_scene_opts *o,
+                                 anet_error *err)
+{
+    if (anet_cli_parse_scene_opts(n, args, 1, o, err) != ANET_OK)
+        return NULL;
+    if (o->outdir[0] == '.' && o->outdir[1] == '\0')
+        o->outdir = dir;
+    return anet_scene_load(o->scene_path, o->sets, o->n_sets, err);
+}
+
 int anet_cli_sets_key(const anet_cli_scene_opts *o, const char *key)
 {
     for (int i = 0; i < o->n_sets; i++) {

@@ -5,7 +5,6 @@
 #include <string.h>
 
 #include "io/csv.h"
-#include "sim/sim.h"
 #include "sim/stepper.h"
 #include "study/accuracy.h"
 #include "study/charts.h"
@@ -96,17 +95,17 @@ static int make_curves(double lam, double t_end, anet_accuracy_curve *cv)
 static int probe(const anet_scene *scene, const anet_accuracy_desc *d, anet_accuracy_info *info,
                  anet_error *err)
 {
-    anet_sim *sim = anet_sim_alloc(scene, err);
-    if (sim == NULL)
-        return err->status;
+    anet_study_sheet sh;
+    int rc = anet_study_sheet_of(scene, 1, &sh, err);
+    if (rc != ANET_OK)
+        return rc;
     memset(info, 0, sizeof *info);
-    info->rows = sim->lat->rows;
-    info->cols = sim->lat->cols;
+    info->rows = sh.rows;
+    info->cols = sh.cols;
     info->frozen = d->frozen;
     info->budget = d->budget > 0 ? d->budget : ANET_STUDY_BUDGET;
-    info->t_end = d->t_end > 0.0 ? d->t_end : fmin(5.0, (double)sim->total_steps * sim->dt);
-    int rc = anet_sim_lambda_worst(sim, 1e-6, &info->lambda, NULL, err);
-    anet_sim_free(sim);
+    info->t_end = d->t_end > 0.0 ? d->t_end : fmin(5.0, sh.total_time);
+    info->lambda = sh.lambda;
     info->force = d->force;
     if (rc == ANET_OK && isnan(d->force))
         rc = anet_study_first_force(scene, &info->force, err);

@@ -371,7 +371,7 @@ static void probe_free(probe *p)
     free(p->yb);
 }
 
-static const char *verdict_text(const anet_limits_outcome *o, char *buf, size_t n)
+const char *anet_limits_verdict_text(const anet_limits_outcome *o, char *buf, size_t n)
 {
     if (o->verdict == ANET_LIMITS_PASS)
         snprintf(buf, n, "stable");
@@ -400,11 +400,11 @@ static int write_row(anet_csv *csv, const anet_limits_row *r, anet_error *err)
         csv, err, "%.10g,%.10g,%d,%.10g,%s,%.10g,%.10g,%s,%s,%s,%s,%d,%s,%s,%s,%s,%s,%s,%s",
         r->force, r->time, r->n_on, r->lambda, r->method, r->c, r->predicted,
         num(v[0], 32, 10, r->measured), num(v[1], 32, 6, ratio),
-        verdict_text(&r->at095, b95, sizeof b95), anet_limits_verdict_name(r->at105.verdict),
-        r->at105.step, num(v[2], 32, 4, r->at095.half), num(v[3], 32, 4, r->at095.quarter),
-        num(v[4], 32, 4, r->at105.half), num(v[5], 32, 4, r->at105.quarter),
-        num(v[6], 32, 10, r->lambda_probe), num(v[7], 32, 10, pred_probe),
-        num(v[8], 32, 6, r->measured / pred_probe));
+        anet_limits_verdict_text(&r->at095, b95, sizeof b95),
+        anet_limits_verdict_name(r->at105.verdict), r->at105.step, num(v[2], 32, 4, r->at095.half),
+        num(v[3], 32, 4, r->at095.quarter), num(v[4], 32, 4, r->at105.half),
+        num(v[5], 32, 4, r->at105.quarter), num(v[6], 32, 10, r->lambda_probe),
+        num(v[7], 32, 10, pred_probe), num(v[8], 32, 6, r->measured / pred_probe));
 }
 
 /* The sheet for force f: the scene with telegraph switching and one

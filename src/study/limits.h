@@ -43,6 +43,10 @@ typedef struct {
 /* "none", "nonfinite", "energy", "half-step". */
 const char *anet_limits_verdict_name(int verdict);
 
+/* An outcome as a table shows it: "stable", or "<verdict>@<step>", into
+ * buf; returns buf. */
+const char *anet_limits_verdict_text(const anet_limits_outcome *o, char *buf, size_t n);
+
 /* One method at one case. */
 typedef struct {
     double force, time; /* the case */

@@ -187,6 +187,23 @@ int anet_study_run_one(const anet_scene *base, const anet_study_run *r, double *
     return rc;
 }
 
+int anet_study_sheet_of(const anet_scene *scene, int want_lambda, anet_study_sheet *sh,
+                        anet_error *err)
+{
+    anet_sim *sim = anet_sim_alloc(scene, err);
+    if (sim == NULL)
+        return err->status;
+    *sh = (anet_study_sheet){.rows = sim->lat->rows,
+                             .cols = sim->lat->cols,
+                             .total_time = (double)sim->total_steps * sim->dt};
+    if (sim->n_segments > 0)
+        sh->first_time =
+            (double)(sim->segments[0].step_end - sim->segments[0].step_begin) * sim->dt;
+    int rc = want_lambda ? anet_sim_lambda_worst(sim, 1e-6, &sh->lambda, NULL, err) : ANET_OK;
+    anet_sim_free(sim);
+    return rc;
+}
+
 int anet_study_first_force(const anet_scene *scene, double *force, anet_error *err)
 {
     double *forces = NULL;

@@ -5,7 +5,6 @@
 #include <string.h>
 
 #include "io/csv.h"
-#include "sim/sim.h"
 #include "study/charts.h"
 #include "study/steady.h"
 
@@ -168,25 +167,21 @@ const char *anet_steady_agrees(const anet_steady_case *c, const anet_steady_case
 static int probe(const anet_scene *scene, const anet_steady_desc *s, anet_steady_info *info,
                  anet_error *err)
 {
-    anet_sim *sim = anet_sim_alloc(scene, err);
-    if (sim == NULL)
-        return err->status;
+    anet_study_sheet sh;
+    int rc = anet_study_sheet_of(scene, 0, &sh, err);
+    if (rc != ANET_OK)
+        return rc;
     memset(info, 0, sizeof *info);
-    info->rows = sim->lat->rows;
-    info->cols = sim->lat->cols;
+    info->rows = sh.rows;
+    info->cols = sh.cols;
     info->seeds = s->seeds;
     info->agreement = s->n_forces > 0;
     double t = s->t_end;
     if (!(t > 0.0))
-        t = sim->n_segments > 0
-                ? fmin(ANET_STEADY_T_CAP,
-                       (double)(sim->segments[0].step_end - sim->segments[0].step_begin) * sim->dt)
-                : ANET_STEADY_T_CAP;
-    anet_sim_free(sim);
+        t = sh.first_time > 0.0 ? fmin(ANET_STEADY_T_CAP, sh.first_time) : ANET_STEADY_T_CAP;
     info->force = s->force;
     if (isnan(s->force)) {
-        int rc = anet_study_first_force(scene, &info->force, err);
-        if (rc != ANET_OK)
+        if ((rc = anet_study_first_force(scene, &info->force, err)) != ANET_OK)
             return rc;
     }
     info->t_end = fmax(GRID, GRID * round(t / GRID));

@@ -74,6 +74,20 @@ anet_scene *anet_study_scene(const anet_scene *base, const anet_study_run *r, an
 int anet_study_run_one(const anet_scene *base, const anet_study_run *r, double *x, double *y,
                        anet_study_result *res, anet_error *err);
 
+/* What the studies read of the scene's sheet, built as the scene says. */
+typedef struct {
+    int rows, cols;
+    double total_time; /* of the whole protocol */
+    double first_time; /* of its first force value; 0: none */
+    double lambda;     /* lambda_max in the worst case at the start (anet_sim_lambda_worst,
+                          to 1e-6), if asked for; else 0 */
+} anet_study_sheet;
+
+/* The sheet of scene into *sh (with lambda if want_lambda). ANET_OK, or
+ * the failure to build it with err set. */
+int anet_study_sheet_of(const anet_scene *scene, int want_lambda, anet_study_sheet *sh,
+                        anet_error *err);
+
 /* The protocol's first force value into *force (activity.force for a
  * protocol that runs none). ANET_OK, or ANET_ENOMEM with err set. */
 int anet_study_first_force(const anet_scene *scene, double *force, anet_error *err);
