@@ -94,6 +94,7 @@ add_library(anet_core STATIC
   src/study/accuracy.c
   src/study/steady.c
   src/study/limits.c
+  src/study/sweep.c
 )
 target_include_directories(anet_core PUBLIC src)
 target_compile_definitions(anet_core PUBLIC _POSIX_C_SOURCE=200809L
@@ -110,6 +111,7 @@ add_executable(anet
   src/cli/cmd_compare.c
   src/cli/cmd_accuracy.c
   src/cli/cmd_limits.c
+  src/cli/cmd_sweep.c
   src/cli/common.c
   src/cli/progress.c
 )

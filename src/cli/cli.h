@@ -34,8 +34,10 @@ int anet_cli_parse_scene_opts(int argc, char **argv, int run, anet_cli_scene_opt
                               anet_error *err);
 
 /* The value of option name at argv[*i]: "--name=V", or "--name V" (then *i
- * moves past V); NULL if argv[*i] is not that option. *missing is set when
- * the name matches without a value. */
+ * moves past V); NULL if argv[*i] is not that option. When the name
+ * matches, *missing says whether its value is missing (1) or not (0);
+ * for another option it is left alone, so a chain of tests starting it at
+ * 0 ends with it set if any matched without a value. */
 const char *anet_cli_option_value(int argc, char **argv, int *i, const char *name, int *missing);
 
 /* v as a finite number (the whole string), or NAN if it is not one (NULL
@@ -101,6 +103,7 @@ int anet_cmd_bench(int argc, char **argv);
 int anet_cmd_compare(int argc, char **argv);
 int anet_cmd_accuracy(int argc, char **argv);
 int anet_cmd_limits(int argc, char **argv);
+int anet_cmd_sweep(int argc, char **argv);
 
 /* Help of one command (NULL: general help) to out; nonzero if unknown. */
 int anet_cli_help(const char *command, FILE *out);

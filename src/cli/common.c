@@ -11,13 +11,11 @@ const char *anet_cli_option_value(int argc, char **argv, int *i, const char *nam
 {
     const char *a = argv[*i];
     size_t n = strlen(name);
+    if (strncmp(a, name, n) != 0 || (a[n] != '=' && a[n] != '\0'))
+        return NULL; /* another option: *missing stays as the caller's tests left it */
     *missing = 0;
-    if (strncmp(a, name, n) != 0)
-        return NULL;
     if (a[n] == '=')
         return a + n + 1;
-    if (a[n] != '\0')
-        return NULL;
     if (*i + 1 >= argc) {
         *missing = 1;
         return NULL;
@@ -126,7 +124,7 @@ int anet_cli_tolerance_option(int argc, char **argv, int *i, anet_tolerance *t, 
         return 1;
     }
     for (int k = 0; k < 4; k++) {
-        int missing;
+        int missing = 0;
         const char *v = anet_cli_option_value(argc, argv, i, names[k], &missing);
         if (missing) {
             anet_error_set(err, ANET_EUSAGE, "%s needs a value", names[k]);
@@ -329,6 +327,9 @@ static const char general_help[] =
     "  limits [SCENE] [-o DIR] [--forces F,..] [--times T,..] [--steps N]\n"
     "                      measured against predicted stability limits of the explicit\n"
     "                      methods, against force and folding: CSV, charts\n"
+    "  sweep [SCENE] -o DIR --vary KEY=VALUES... [--samples N] [--jobs N]\n"
+    "                      the scene at every point of a grid of keys, each sampled over\n"
+    "                      seeds, on every core; resumable; combined into CSV tables\n"
     "  help [COMMAND]      help on a command; `anet help scene` prints the scene keys\n"
     "\n"
     "  --version, --help\n"
@@ -465,6 +466,35 @@ static const char limits_help[] =
     "exit: 0 done, 2 bad command line or scene, 3 the scene's own run blew up before a\n"
     "state time, 4 an output could not be written.\n";
 
+static const char sweep_help[] =
+    "usage: anet sweep [SCENE] [-o DIR] [--set KEY=VALUE]... [--vary KEY=VALUES]...\n"
+    "                  [--zip] [--samples N] [--seed-key KEY] [--jobs N] [--quiet]\n"
+    "\n"
+    "Runs SCENE at every point of the varied keys, each point --samples times, on\n"
+    "--jobs worker processes (default: every core), the costliest runs first. VALUES\n"
+    "is a list V1,V2,... (scene-file values, or bare words for string keys) or a range\n"
+    "FROM:TO:STEP of numbers, both ends included; several --vary give their product,\n"
+    "or with --zip their values taken together. Sample s sets the seed key (default\n"
+    "activity.seed) to the scene's seed + s, so sample 0 is the scene as written.\n"
+    "Every run is an ordinary run of the scene with its keys set (the --set first,\n"
+    "then the point's keys, then the seed) in DIR/runs/pPPPP-sSSS, with its\n"
+    "resolved.scene, its outputs and its log (whose first line is the `anet run`\n"
+    "command that repeats it alone); a scene without outputs.summary gets one.\n"
+    "\n"
+    "Resumable: a run is done once its outputs are complete and DIR/runs/X/done is\n"
+    "written; the same sweep started again into DIR (default ./sweep) skips the done\n"
+    "runs and runs the others again; a different one (scene, keys, values, samples,\n"
+    "seed key: DIR/sweep.manifest) is refused. A failed run is recorded\n"
+    "(DIR/runs/X/failed) and the others go on; the exit code is then 3.\n"
+    "\n"
+    "Writes DIR/sweep.csv (a row per run and stage: point, sample, the varied keys,\n"
+    "the seed, then the run's summary.csv columns) and DIR/ensemble.csv (a row per\n"
+    "point and stage: the samples, and the mean, standard deviation and 95 %\n"
+    "interval half-width of every summary column). docs/sweeps.md.\n"
+    "\n"
+    "exit: 0 done, 2 bad command line or scene (nothing written), 3 some runs failed,\n"
+    "4 an output could not be written.\n";
+
 static const char bench_help[] =
     "usage: anet bench [--steps N] [--rows R] [--cols C] [--method NAME]\n"
     "       anet bench --movie\n"
@@ -493,6 +523,8 @@ int anet_cli_help(const char *command, FILE *out)
         fputs(accuracy_help, out);
     else if (strcmp(command, "limits") == 0)
         fputs(limits_help, out);
+    else if (strcmp(command, "sweep") == 0)
+        fputs(sweep_help, out);
     else if (strcmp(command, "scene") == 0)
         anet_scene_reference(out);
     else if (strcmp(command, "help") == 0)

@@ -5,6 +5,27 @@
 
 #include "cli/cli.h"
 
+/* The commands, in the order the help lists them. */
+static const struct {
+    const char *name;
+    int (*fn)(int argc, char **argv);
+} commands[] = {{"run", anet_cmd_run},           {"info", anet_cmd_info},
+                {"bench", anet_cmd_bench},       {"compare", anet_cmd_compare},
+                {"accuracy", anet_cmd_accuracy}, {"limits", anet_cmd_limits},
+                {"sweep", anet_cmd_sweep}};
+#define N_COMMANDS ((int)(sizeof commands / sizeof *commands))
+
+/* "run, info, ..., help": every command's name. */
+static const char *command_list(void)
+{
+    static char list[256];
+    size_t k = 0;
+    for (int i = 0; i < N_COMMANDS; i++)
+        k += (size_t)snprintf(list + k, sizeof list - k, "%s, ", commands[i].name);
+    snprintf(list + k, sizeof list - k, "help");
+    return list;
+}
+
 int main(int argc, char **argv)
 {
     /* library code reports through status codes; GSL must not abort */
@@ -24,11 +45,8 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "help") == 0) {
         if (anet_cli_help(argc > 2 ? argv[2] : NULL, stdout) != 0) {
-            fprintf(stderr,
-                    "anet: no help on '%s' (commands: run, info, bench, compare, accuracy, limits, "
-                    "help; "
-                    "topics: scene)\n",
-                    argv[2]);
+            fprintf(stderr, "anet: no help on '%s' (commands: %s; topics: scene)\n", argv[2],
+                    command_list());
             return 2;
         }
         return 0;
@@ -36,21 +54,9 @@ int main(int argc, char **argv)
     for (int i = 2; i < argc; i++)
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0)
             return anet_cli_help(cmd, stdout) ? 2 : 0;
-    if (strcmp(cmd, "run") == 0)
-        return anet_cmd_run(argc, argv);
-    if (strcmp(cmd, "info") == 0)
-        return anet_cmd_info(argc, argv);
-    if (strcmp(cmd, "bench") == 0)
-        return anet_cmd_bench(argc, argv);
-    if (strcmp(cmd, "compare") == 0)
-        return anet_cmd_compare(argc, argv);
-    if (strcmp(cmd, "accuracy") == 0)
-        return anet_cmd_accuracy(argc, argv);
-    if (strcmp(cmd, "limits") == 0)
-        return anet_cmd_limits(argc, argv);
-    fprintf(stderr,
-            "anet: unknown command '%s' (commands: run, info, bench, compare, accuracy, limits, "
-            "help)\n",
-            cmd);
+    for (int i = 0; i < N_COMMANDS; i++)
+        if (strcmp(cmd, commands[i].name) == 0)
+            return commands[i].fn(argc, argv);
+    fprintf(stderr, "anet: unknown command '%s' (commands: %s)\n", cmd, command_list());
     return 2;
 }

@@ -253,6 +253,14 @@ anet_scene *anet_scene_load(const char *path, const char *const *sets, int n_set
  * item has no '=' or an empty key. The parser reads items with it. */
 int anet_scene_set_key(const char *item, const char **key, size_t *len);
 
+/* Whether path names a seed key (a key of the scene's seed kind, such as
+ * activity.seed or network.seed; list items not included). */
+int anet_scene_key_is_seed(const char *path);
+
+/* The value of the seed key path in scene into *seed: ANET_OK, or
+ * ANET_EINPUT if path is not a seed key. */
+int anet_scene_seed(const anet_scene *scene, const char *path, uint64_t *seed);
+
 /* Frees a scene; NULL is a no-op. */
 void anet_scene_free(anet_scene *scene);
 

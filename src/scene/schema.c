@@ -676,6 +676,21 @@ const key *sc_find_key(const char *path)
     return NULL;
 }
 
+int anet_scene_key_is_seed(const char *path)
+{
+    const key *k = sc_find_key(path);
+    return k != NULL && k->kind == K_SEED && k->in == IN_SCENE;
+}
+
+int anet_scene_seed(const anet_scene *scene, const char *path, uint64_t *seed)
+{
+    const key *k = sc_find_key(path);
+    if (k == NULL || k->kind != K_SEED || k->in != IN_SCENE)
+        return ANET_EINPUT;
+    memcpy(seed, (const char *)scene + k->off, sizeof *seed);
+    return ANET_OK;
+}
+
 /* The last component of a dotted path. */
 const char *sc_leaf(const char *path)
 {

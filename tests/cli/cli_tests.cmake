@@ -108,6 +108,9 @@ anet_cli_test(accuracy_steady_window_after_end 2 "--average-from 30: the averagi
   accuracy tiny.scene --steady --time 20 --average-from 30)
 anet_cli_test(accuracy_steady_negative_window 2 "--average-from '-1': must be a time >= 0"
   accuracy tiny.scene --steady --average-from -1)
+# a missing value is named whichever option it is (not "unknown option")
+anet_cli_test(accuracy_time_needs_value 2 "--time needs a value" accuracy tiny.scene --time)
+anet_cli_test(accuracy_budget_needs_value 2 "--budget needs a value" accuracy tiny.scene --budget)
 anet_cli_test(accuracy_seeds_need_steady 2 "--seeds needs --steady"
   accuracy tiny.scene --seeds 3)
 anet_cli_test(accuracy_steady_not_frozen 2 "--frozen and --steady exclude each other"
@@ -158,3 +161,15 @@ endif()
 add_test(NAME cli_speedup_sweep_quick
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/speedup_check.sh $<TARGET_FILE:anet>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_speedup)
+# anet sweep: runs against single runs, the ensemble against awk, --jobs 1
+# against --jobs 2, a kill and a resume, bad input (sweep_check.sh)
+add_test(NAME cli_sweep
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_check.sh $<TARGET_FILE:anet>
+          ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep)
+anet_cli_test(help_sweep 0 "usage: anet sweep .*--vary KEY=VALUES.*--samples N.*--jobs N"
+  help sweep)
+anet_cli_test(sweep_bad_samples 2 "--samples '0': a whole number, 1 to 100000"
+  sweep tiny.scene --samples 0)
+anet_cli_test(sweep_bad_jobs 2 "--jobs 'two': a whole number, 1 to 4096"
+  sweep tiny.scene --jobs two)
+anet_cli_test(sweep_vary_needs_value 2 "--vary needs a value" sweep tiny.scene --vary)

@@ -1,0 +1,134 @@
+/* anet sweep [SCENE] [-o DIR] [--set KEY=VALUE]... [--vary KEY=VALUES]...
+ *            [--samples N] [--seed-key KEY] [--zip] [--jobs N] [--quiet]
+ *
+ * The options and the progress line; the sweep itself is
+ * src/study/sweep.h.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli/cli.h"
+#include "study/sweep.h"
+
+typedef struct {
+    anet_sweep_axis axes[ANET_SWEEP_MAX_AXES];
+    int n_axes, zip, quiet;
+    long samples, jobs;
+    const char *seed_key;
+    char *rest[ANET_MAX_SETS * 2 + 8]; /* the scene options */
+    int n_rest;
+    anet_cli_scene_opts scene;
+} options;
+
+/* The progress of the sweep: one line, updated on a terminal. */
+typedef struct {
+    int quiet, tty, total;
+    double t0;
+} progress;
+
+static int sweep_begin(void *ctx, const anet_sweep_plan *pl, anet_error *err)
+{
+    (void)err;
+    progress *p = ctx;
+    p->total = pl->runs - pl->done_before;
+    p->t0 = anet_cli_now();
+    if (!p->quiet)
+        fprintf(stderr,
+                "anet: sweep: %d point%s x %d sample%s = %d runs; %d done before, %d to run "
+                "(%.3g node-steps)\n",
+                pl->points, pl->points == 1 ? "" : "s", pl->samples, pl->samples == 1 ? "" : "s",
+                pl->runs, pl->done_before, p->total, pl->steps);
+    return ANET_OK;
+}
+
+static int sweep_end(void *ctx, const anet_sweep_item *r, int done, int failed, int running,
+                     anet_error *err)
+{
+    (void)err;
+    progress *p = ctx;
+    if (!r->ok)
+        fprintf(stderr, "%sanet: sweep: run %s failed: %s\n", p->tty ? "\r\033[K" : "", r->name,
+                r->why);
+    if (p->quiet)
+        return ANET_OK;
+    const int finished = done + failed;
+    const double elapsed = anet_cli_now() - p->t0;
+    const double eta = finished > 0 ? elapsed / finished * (p->total - finished) : NAN;
+    if (p->tty || finished == p->total ||
+        (10 * finished) / p->total != (10 * (finished - 1)) / p->total)
+        fprintf(stderr, "%ssweep: %d/%d runs done%s, %d running, %.0f s, ETA %.0f s%s",
+                p->tty ? "\r\033[K" : "", finished, p->total, failed > 0 ? " (some failed)" : "",
+                running, elapsed, eta, p->tty && finished < p->total ? "" : "\n");
+    return ANET_OK;
+}
+
+/* One of our options at argv[*i] into o (*used = 1), or not ours. */
+static int own_option(int argc, char **argv, int *i, options *o, int *used, anet_error *err)
+{
+    const char *v;
+    int missing = 0;
+    *used = 1;
+    if (strcmp(argv[*i], "--zip") == 0) {
+        o->zip = 1;
+    } else if ((v = anet_cli_option_value(argc, argv, i, "--vary", &missing)) != NULL) {
+        if (o->n_axes == ANET_SWEEP_MAX_AXES)
+            return anet_error_set(err, ANET_EUSAGE, "at most %d --vary keys", ANET_SWEEP_MAX_AXES);
+        return anet_sweep_axis_parse(v, &o->axes[o->n_axes++], err);
+    } else if ((v = anet_cli_option_value(argc, argv, i, "--samples", &missing)) != NULL) {
+        if (anet_cli_whole(v, 1, 100000, &o->samples) != 0)
+            return anet_error_set(err, ANET_EUSAGE, "--samples '%s': a whole number, 1 to 100000",
+                                  v);
+    } else if ((v = anet_cli_option_value(argc, argv, i, "--jobs", &missing)) != NULL) {
+        if (anet_cli_whole(v, 1, 4096, &o->jobs) != 0)
+            return anet_error_set(err, ANET_EUSAGE, "--jobs '%s': a whole number, 1 to 4096", v);
+    } else if ((v = anet_cli_option_value(argc, argv, i, "--seed-key", &missing)) != NULL) {
+        o->seed_key = v;
+    } else if (missing) {
+        return anet_error_set(err, ANET_EUSAGE, "%s needs a value", argv[*i]);
+    } else {
+        *used = 0;
+        if (strcmp(argv[*i], "--quiet") == 0)
+            o->quiet = 1; /* also a scene option */
+    }
+    return ANET_OK;
+}
+
+int anet_cmd_sweep(int argc, char **argv)
+{
+    anet_error err;
+    anet_error_reset(&err);
+    static options o; /* its axes own their values until the end */
+    memset(&o, 0, sizeof o);
+    o.samples = 1;
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    o.jobs = cores > 0 ? cores : 1;
+    int rc = ANET_OK;
+    for (int i = 2; i < argc && rc == ANET_OK; i++) {
+        int used;
+        if ((rc = own_option(argc, argv, &i, &o, &used, &err)) == ANET_OK && !used &&
+            o.n_rest < (int)(sizeof o.rest / sizeof o.rest[0]))
+            o.rest[o.n_rest++] = argv[i];
+    }
+    anet_scene *scene = NULL;
+    if (rc == ANET_OK &&
+        (scene = anet_cli_study_scene(o.n_rest, o.rest, "sweep", &o.scene, &err)) == NULL)
+        rc = err.status;
+    anet_scene_free(scene); /* checked here; each run loads its own */
+    if (rc == ANET_OK) {
+        progress p = {o.quiet, isatty(2), 0, 0.0};
+        anet_sweep_desc d = {o.scene.scene_path, o.scene.sets,  o.scene.n_sets, o.axes,
+                             o.n_axes,           o.zip,         (int)o.samples, o.seed_key,
+                             (int)o.jobs,        o.scene.outdir};
+        anet_sweep_observer obs = {&p, sweep_begin, NULL, sweep_end};
+        rc = anet_sweep_run(&d, &obs, &err);
+        if (rc == ANET_OK && !o.quiet)
+            fprintf(stderr, "anet: sweep: wrote %s/sweep.csv and %s/ensemble.csv\n", o.scene.outdir,
+                    o.scene.outdir);
+    }
+    for (int a = 0; a < o.n_axes; a++)
+        anet_sweep_axis_free(&o.axes[a]);
+    return rc == ANET_OK ? 0 : anet_cli_fail(&err);
+}

@@ -1,0 +1,923 @@
+/* Sweeps (sweep.h): the points, the worker processes, the records that
+ * make a sweep resumable, and the combined tables. */
+#include <ctype.h>
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gsl/gsl_cdf.h>
+
+#include "io/csv.h"
+#include "run/run.h"
+#include "sim/sim.h"
+#include "study/sweep.h"
+
+#define PATH 1400
+
+/* ---- axes ---------------------------------------------------------------- */
+
+void anet_sweep_axis_free(anet_sweep_axis *ax)
+{
+    for (int i = 0; ax->values != NULL && i < ax->n; i++)
+        free(ax->values[i]);
+    free(ax->values);
+    ax->values = NULL;
+    ax->n = 0;
+}
+
+static int add_value(anet_sweep_axis *ax, const char *v, size_t len, const char *spec,
+                     anet_error *err)
+{
+    if (ax->n == ANET_SWEEP_MAX_VALUES)
+        return anet_error_set(err, ANET_EUSAGE, "--vary '%s': more than %d values", spec,
+                              ANET_SWEEP_MAX_VALUES);
+    if (ax->n % 16 == 0) {
+        char **grown = realloc(ax->values, (size_t)(ax->n + 16) * sizeof *grown);
+        if (grown == NULL)
+            return anet_error_set(err, ANET_ENOMEM, "out of memory");
+        ax->values = grown;
+    }
+    char *copy = malloc(len + 1);
+    if (copy == NULL)
+        return anet_error_set(err, ANET_ENOMEM, "out of memory");
+    memcpy(copy, v, len);
+    copy[len] = '\0';
+    ax->values[ax->n++] = copy;
+    return ANET_OK;
+}
+
+/* FROM:TO:STEP, both ends included. */
+static int parse_range(const char *v, const char *spec, anet_sweep_axis *ax, anet_error *err)
+{
+    double x[3];
+    const char *p = v;
+    for (int i = 0; i < 3; i++) {
+        char *end = NULL;
+        errno = 0;
+        x[i] = strtod(p, &end);
+        while (end != NULL && isspace((unsigned char)*end))
+            end++;
+        if (end == p || errno != 0 || !isfinite(x[i]) || *end != (i < 2 ? ':' : '\0'))
+            return anet_error_set(err, ANET_EUSAGE,
+                                  "--vary '%s': a range is FROM:TO:STEP, three numbers (such as "
+                                  "0:1.2:0.1)",
+                                  spec);
+        p = end + 1;
+    }
+    const double from = x[0], to = x[1], step = x[2];
+    double span = (to - from) / step;
+    if (step == 0.0 || !(span > -1e-9))
+        return anet_error_set(err, ANET_EUSAGE,
+                              "--vary '%s': the range from %g to %g in steps of %g is empty", spec,
+                              from, to, step);
+    if (span + 1.0 > ANET_SWEEP_MAX_VALUES)
+        return anet_error_set(err, ANET_EUSAGE, "--vary '%s': more than %d values", spec,
+                              ANET_SWEEP_MAX_VALUES);
+    int n = (int)floor(span + 1e-9) + 1;
+    for (int k = 0; k < n; k++) {
+        char num[40];
+        int len = snprintf(num, sizeof num, "%.12g", from + k * step);
+        int rc = add_value(ax, num, (size_t)len, spec, err);
+        if (rc != ANET_OK)
+            return rc;
+    }
+    return ANET_OK;
+}
+
+/* V1,V2,...: commas inside quotes or brackets belong to the value. */
+static int parse_list(const char *v, const char *spec, anet_sweep_axis *ax, anet_error *err)
+{
+    const char *p = v;
+    for (;;) {
+        int depth = 0, quoted = 0;
+        const char *q = p;
+        for (; *q != '\0' && (quoted || depth > 0 || *q != ','); q++) {
+            if (*q == '"')
+                quoted = !quoted;
+            else if (!quoted && (*q == '[' || *q == '(' || *q == '{'))
+                depth++;
+            else if (!quoted && (*q == ']' || *q == ')' || *q == '}'))
+                depth--;
+        }
+        const char *b = p, *e = q;
+        while (b < e && isspace((unsigned char)*b))
+            b++;
+        while (e > b && isspace((unsigned char)e[-1]))
+            e--;
+        if (b == e)
+            return anet_error_set(err, ANET_EUSAGE, "--vary '%s': an empty value", spec);
+        int rc = add_value(ax, b, (size_t)(e - b), spec, err);
+        if (rc != ANET_OK)
+            return rc;
+        if (*q == '\0')
+            return ANET_OK;
+        p = q + 1;
+    }
+}
+
+int anet_sweep_axis_parse(const char *spec, anet_sweep_axis *ax, anet_error *err)
+{
+    memset(ax, 0, sizeof *ax);
+    const char *k;
+    size_t len;
+    if (anet_scene_set_key(spec, &k, &len) != ANET_OK)
+        return anet_error_set(err, ANET_EUSAGE,
+                              "--vary '%s': expected KEY=VALUES (a list V1,V2,... or a range "
+                              "FROM:TO:STEP)",
+                              spec);
+    if (len >= sizeof ax->key)
+        return anet_error_set(err, ANET_EUSAGE, "--vary '%s': the key is too long", spec);
+    memcpy(ax->key, k, len);
+    ax->key[len] = '\0';
+    const char *v = strchr(spec, '=') + 1;
+    while (isspace((unsigned char)*v))
+        v++;
+    int range = strchr(v, ':') != NULL && strpbrk(v, ",\"[({") == NULL;
+    int rc = range ? parse_range(v, spec, ax, err) : parse_list(v, spec, ax, err);
+    if (rc != ANET_OK)
+        anet_sweep_axis_free(ax);
+    return rc;
+}
+
+/* ---- the sweep's plan ---------------------------------------------------- */
+
+typedef struct {
+    int point, sample;
+    double cost; /* node-steps */
+    uint64_t seed;
+    char name[32];
+    int done;
+} run_info;
+
+typedef struct {
+    const anet_sweep_desc *d;
+    const char *seed_key;
+    int points, runs;
+    run_info *run;
+    const char **sets; /* scratch: the sets of one run */
+    int extra_summary; /* the scene has no summary output: the sweep adds one */
+    char summary[ANET_PATH_MAX];
+} sweep;
+
+/* The axis value of point p on axis a. */
+static const char *value_of(const sweep *sw, int p, int a)
+{
+    const anet_sweep_axis *ax = sw->d->axes;
+    if (sw->d->zip)
+        return ax[a].values[p];
+    int stride = 1;
+    for (int b = sw->d->n_axes - 1; b > a; b--)
+        stride *= ax[b].n;
+    return ax[a].values[(p / stride) % ax[a].n];
+}
+
+/* The --set items of run r (seed_set: its buffer) into sw->sets; their count. */
+static int sets_of(const sweep *sw, int r, char (*axis_sets)[600], char *seed_set, size_t n)
+{
+    const anet_sweep_desc *d = sw->d;
+    int k = 0;
+    for (int i = 0; i < d->n_sets; i++)
+        sw->sets[k++] = d->sets[i];
+    if (sw->extra_summary)
+        sw->sets[k++] = "outputs.summary.file=\"summary.csv\"";
+    int p = r >= 0 ? sw->run[r].point : -1 - r;
+    for (int a = 0; a < d->n_axes; a++) {
+        snprintf(axis_sets[a], 600, "%s=%s", d->axes[a].key, value_of(sw, p, a));
+        sw->sets[k++] = axis_sets[a];
+    }
+    if (r >= 0 && seed_set != NULL) {
+        snprintf(seed_set, n, "%s=%llu", sw->seed_key, (unsigned long long)sw->run[r].seed);
+        sw->sets[k++] = seed_set;
+    }
+    return k;
+}
+
+/* Node-steps of a scene's protocol (its cost, as far as the order of the
+ * runs needs it). */
+static double cost_of(const anet_scene *s)
+{
+    double *forces = NULL, steps = 0.0;
+    int *stage_of = NULL, n = 0;
+    if (anet_scene_forces(s, &forces, &stage_of, &n) == ANET_OK)
+        for (int k = 0; k < n; k++)
+            steps += fmax(1.0, round(s->stages[stage_of[k]].time / s->dynamics.dt));
+    free(forces);
+    free(stage_of);
+    return steps * s->network.rows * s->network.cols;
+}
+
+/* An output that names an absolute path: every run would write it. */
+static const char *absolute_output(const anet_scene *s)
+{
+    const anet_scene_outputs *o = &s->outputs;
+    if (o->observables.enabled && o->observables.file[0] == '/')
+        return "outputs.observables.file";
+    if (o->summary.enabled && o->summary.file[0] == '/')
+        return "outputs.summary.file";
+    if (o->state.enabled && o->state.file[0] == '/')
+        return "outputs.state.file";
+    if (o->movie.enabled && o->movie.file[0] == '/')
+        return "outputs.movie.file";
+    for (int i = 0; i < s->n_snapshots; i++)
+        if (s->snapshots[i].file[0] == '/')
+            return "outputs.snapshot.[i].file";
+    for (int i = 0; i < s->n_heatmaps; i++)
+        if (s->heatmaps[i].file[0] == '/')
+            return "outputs.heatmap.[i].file";
+    return NULL;
+}
+
+/* Checks every point's scene, and makes the runs (seeds, costs, names). */
+static int plan(sweep *sw, anet_error *err)
+{
+    const anet_sweep_desc *d = sw->d;
+    char axis_sets[ANET_SWEEP_MAX_AXES][600];
+    for (int p = 0; p < sw->points; p++) {
+        int k = sets_of(sw, -1 - p, axis_sets, NULL, 0);
+        anet_scene *s = anet_scene_load(d->scene_path, sw->sets, k, err);
+        if (s == NULL) {
+            char text[sizeof err->text], where[400] = "";
+            snprintf(text, sizeof text, "%s", err->text);
+            for (int a = 0, at = 0; a < d->n_axes && at < (int)sizeof where; a++)
+                at += snprintf(where + at, sizeof where - (size_t)at, "%s%s", a > 0 ? ", " : "",
+                               axis_sets[a]);
+            anet_error_reset(err);
+            return anet_error_set(err, ANET_EINPUT, "sweep point %d (%s): %s", p, where, text);
+        }
+        const char *abs = absolute_output(s);
+        uint64_t seed = 0;
+        anet_scene_seed(s, sw->seed_key, &seed);
+        double cost = cost_of(s);
+        if (p == 0)
+            snprintf(sw->summary, sizeof sw->summary, "%s", s->outputs.summary.file);
+        anet_scene_free(s);
+        if (abs != NULL)
+            return anet_error_set(err, ANET_EINPUT,
+                                  "sweep point %d: %s is an absolute path: every run of a sweep "
+                                  "writes into its own folder, so its outputs must be relative",
+                                  p, abs);
+        for (int smp = 0; smp < d->samples; smp++) {
+            run_info *r = &sw->run[p * d->samples + smp];
+            r->point = p;
+            r->sample = smp;
+            r->cost = cost;
+            r->seed = seed + (uint64_t)smp;
+            snprintf(r->name, sizeof r->name, "p%04d-s%03d", p, smp);
+        }
+    }
+    return ANET_OK;
+}
+
+/* ---- the folder: manifest, records --------------------------------------- */
+
+/* The sweep's identity: what makes its runs what they are. */
+static int manifest_text(const sweep *sw, char **text, anet_error *err)
+{
+    const anet_sweep_desc *d = sw->d;
+    size_t n = 0;
+    FILE *f = open_memstream(text, &n);
+    if (f == NULL)
+        return anet_error_set(err, ANET_ENOMEM, "out of memory");
+    fprintf(f,
+            "# anet sweep: the sweep of this folder (anet sweep refuses another here)\n"
+            "samples = %d\nseed_key = %s\nzip = %d\n",
+            d->samples, sw->seed_key, d->zip);
+    for (int a = 0; a < d->n_axes; a++) {
+        fprintf(f, "vary = %s:", d->axes[a].key);
+        for (int i = 0; i < d->axes[a].n; i++)
+            fprintf(f, " %s%s", d->axes[a].values[i], i + 1 < d->axes[a].n ? " |" : "");
+        fprintf(f, "\n");
+    }
+    fprintf(f, "# the scene with the user's --set, resolved:\n");
+    anet_scene *base = anet_scene_load(d->scene_path, d->sets, d->n_sets, err);
+    int rc = base != NULL ? anet_scene_write(base, f) : err->status;
+    anet_scene_free(base);
+    if (fclose(f) != 0 && rc == ANET_OK)
+        rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
+    return rc;
+}
+
+/* The whole file at path into *text (NULL if it does not exist). */
+static int read_all(const char *path, char **text, anet_error *err)
+{
+    *text = NULL;
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        return errno == ENOENT
+                   ? ANET_OK
+                   : anet_error_set(err, ANET_EIO, "%s: cannot read: %s", path, strerror(errno));
+    size_t cap = 4096, n = 0;
+    char *buf = malloc(cap);
+    for (size_t got; buf != NULL && (got = fread(buf + n, 1, cap - n - 1, f)) > 0;) {
+        n += got;
+        if (n + 1 == cap) {
+            char *grown = realloc(buf, cap *= 2);
+            if (grown == NULL)
+                free(buf);
+            buf = grown;
+        }
+    }
+    fclose(f);
+    if (buf == NULL)
+        return anet_error_set(err, ANET_ENOMEM, "out of memory");
+    buf[n] = '\0';
+    *text = buf;
+    return ANET_OK;
+}
+
+static int write_all(const char *path, const char *text, anet_error *err)
+{
+    anet_atomic a;
+    int rc = anet_atomic_open(&a, path, err);
+    if (rc != ANET_OK)
+        return rc;
+    fputs(text, a.f);
+    return anet_atomic_commit(&a, err);
+}
+
+static int exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+/* The folder is this sweep's: a new or empty one (the manifest written),
+ * or one whose manifest is this sweep's. */
+static int claim(const sweep *sw, anet_error *err)
+{
+    const char *dir = sw->d->outdir;
+    char path[PATH], *want = NULL, *have = NULL;
+    int rc = anet_mkdirs(dir, err);
+    if (rc == ANET_OK)
+        rc = manifest_text(sw, &want, err);
+    snprintf(path, sizeof path, "%s/sweep.manifest", dir);
+    if (rc == ANET_OK)
+        rc = read_all(path, &have, err);
+    if (rc == ANET_OK && have == NULL) {
+        DIR *dp = opendir(dir);
+        int other = 0;
+        for (struct dirent *e; dp != NULL && (e = readdir(dp)) != NULL;)
+            other |= strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
+        if (dp != NULL)
+            closedir(dp);
+        if (other)
+            rc = anet_error_set(err, ANET_EINPUT,
+                                "%s: not empty and not a sweep's folder (no sweep.manifest): "
+                                "give a new or empty folder",
+                                dir);
+        else
+            rc = write_all(path, want, err);
+    } else if (rc == ANET_OK && strcmp(have, want) != 0) {
+        rc = anet_error_set(err, ANET_EINPUT,
+                            "%s holds another sweep (its sweep.manifest differs: the scene, the "
+                            "varied keys and values, the samples or the seed key changed); give "
+                            "a new folder, or the same scene and options to resume it",
+                            dir);
+    }
+    free(want);
+    free(have);
+    return rc;
+}
+
+/* Removes path and everything below it (a run's folder, to start again). */
+static void remove_tree(const char *path)
+{
+    DIR *dp = opendir(path);
+    if (dp == NULL) {
+        remove(path);
+        return;
+    }
+    for (struct dirent *e; (e = readdir(dp)) != NULL;) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        char sub[PATH];
+        snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
+        remove_tree(sub);
+    }
+    closedir(dp);
+    rmdir(path);
+}
+
+/* ---- one run, in its own process ------------------------------------------ */
+
+/* s in single quotes for a shell, into out (capacity n) at *k. */
+static void quoted(char *out, size_t n, size_t *k, const char *s)
+{
+    *k += (size_t)snprintf(out + *k, *k < n ? n - *k : 0, " '");
+    for (; *s != '\0' && *k + 5 < n; s++)
+        if (*s == '\'')
+            *k += (size_t)snprintf(out + *k, n - *k, "'\\''");
+        else
+            out[(*k)++] = *s;
+    *k += (size_t)snprintf(out + *k, *k < n ? n - *k : 0, "'");
+}
+
+/* The child: runs r into dir (its outputs, its log), then _exits with the
+ * run's exit code. Never returns. */
+static void child(sweep *sw, int r, const char *dir, pid_t parent)
+{
+    prctl(PR_SET_PDEATHSIG, SIGKILL); /* dies with the sweep */
+    if (getppid() != parent)
+        _exit(127);
+    char log[PATH + 16];
+    snprintf(log, sizeof log, "%s/log", dir);
+    int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0)
+        _exit(4);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    close(fd);
+    char axis_sets[ANET_SWEEP_MAX_AXES][600], seed[200], cmd[8192];
+    int n = sets_of(sw, r, axis_sets, seed, sizeof seed);
+    size_t k = (size_t)snprintf(cmd, sizeof cmd, "anet run");
+    if (sw->d->scene_path != NULL)
+        quoted(cmd, sizeof cmd, &k, sw->d->scene_path);
+    for (int i = 0; i < n; i++) {
+        k += (size_t)snprintf(cmd + k, k < sizeof cmd ? sizeof cmd - k : 0, " --set");
+        quoted(cmd, sizeof cmd, &k, sw->sets[i]);
+    }
+    k += (size_t)snprintf(cmd + k, k < sizeof cmd ? sizeof cmd - k : 0, " -o");
+    quoted(cmd, sizeof cmd, &k, dir);
+    dprintf(2, "# %s\n", cmd);
+    anet_error err;
+    anet_error_reset(&err);
+    anet_sim *sim = NULL;
+    anet_scene *scene = anet_scene_load(sw->d->scene_path, sw->sets, n, &err);
+    if (scene != NULL)
+        sim = anet_sim_alloc(scene, &err);
+    int rc = sim != NULL ? ANET_OK : err.status;
+    if (rc == ANET_OK) {
+        anet_run_desc desc = {dir, cmd, NULL, NULL, NULL};
+        rc = anet_run_scene(scene, sim, &desc, &err);
+    }
+    if (rc != ANET_OK)
+        dprintf(2, "anet: %s\n", err.text[0] ? err.text : anet_status_message(rc));
+    _exit(anet_status_exit_code(rc));
+}
+
+/* The last line of the run's log: its error. */
+static void last_line(const char *dir, char *why, size_t n)
+{
+    char path[PATH + 16], *text = NULL;
+    anet_error scratch;
+    snprintf(path, sizeof path, "%s/log", dir);
+    snprintf(why, n, "no log");
+    if (read_all(path, &text, &scratch) != ANET_OK || text == NULL)
+        return;
+    size_t len = strlen(text);
+    while (len > 0 && text[len - 1] == '\n')
+        text[--len] = '\0';
+    const char *nl = strrchr(text, '\n');
+    snprintf(why, n, "%s", nl != NULL ? nl + 1 : text);
+    free(text);
+}
+
+/* ---- the workers ------------------------------------------------------------ */
+
+typedef struct {
+    pid_t pid;
+    int run;
+    double t0;
+} worker;
+
+/* A run to do and its cost: the costliest first, then in index order. */
+typedef struct {
+    double cost;
+    int run;
+} todo;
+
+static int costliest_first(const void *a, const void *b)
+{
+    const todo *x = a, *y = b;
+    if (x->cost != y->cost)
+        return x->cost < y->cost ? 1 : -1;
+    return (x->run > y->run) - (x->run < y->run);
+}
+
+/* A finished worker's record: done, or failed with the reason. */
+static int record(sweep *sw, int r, int status, const char *dir, char *why, size_t n,
+                  anet_error *err)
+{
+    char path[PATH + 16];
+    int ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (ok) {
+        snprintf(path, sizeof path, "%s/done", dir);
+        sw->run[r].done = 1;
+        return write_all(path, "done\n", err);
+    }
+    if (WIFSIGNALED(status))
+        snprintf(why, n, "stopped by signal %d", WTERMSIG(status));
+    else
+        last_line(dir, why, n);
+    snprintf(path, sizeof path, "%s/failed", dir);
+    char text[700];
+    snprintf(text, sizeof text, "%s\n", why);
+    return write_all(path, text, err);
+}
+
+/* Runs the runs not done, jobs at a time, the costliest first. */
+static int work(sweep *sw, const anet_sweep_observer *obs, int *failed, anet_error *err)
+{
+    const int jobs = sw->d->jobs > 0 ? sw->d->jobs : 1;
+    todo *order = malloc((size_t)sw->runs * sizeof *order);
+    worker *w = calloc((size_t)jobs, sizeof *w);
+    if (order == NULL || w == NULL) {
+        free(order);
+        free(w);
+        return anet_error_set(err, ANET_ENOMEM, "out of memory");
+    }
+    int n_todo = 0, done = 0, running = 0, rc = ANET_OK;
+    for (int r = 0; r < sw->runs; r++)
+        if (!sw->run[r].done)
+            order[n_todo++] = (todo){sw->run[r].cost, r};
+    qsort(order, (size_t)n_todo, sizeof *order, costliest_first);
+    fflush(NULL);
+    pid_t parent = getpid();
+    for (int next = 0; rc == ANET_OK && (next < n_todo || running > 0);) {
+        while (rc == ANET_OK && next < n_todo && running < jobs) {
+            int r = order[next++].run, slot = 0;
+            while (w[slot].pid != 0)
+                slot++;
+            char dir[PATH];
+            snprintf(dir, sizeof dir, "%s/runs/%s", sw->d->outdir, sw->run[r].name);
+            remove_tree(dir);
+            if ((rc = anet_mkdirs(dir, err)) != ANET_OK)
+                break;
+            pid_t pid = fork();
+            if (pid < 0) {
+                rc = anet_error_set(err, ANET_EIO, "cannot start a run: %s", strerror(errno));
+                break;
+            }
+            if (pid == 0)
+                child(sw, r, dir, parent);
+            w[slot] = (worker){pid, r, anet_study_wall_now()};
+            running++;
+            anet_sweep_item info = {
+                r, sw->run[r].point, sw->run[r].sample, sw->run[r].name, 0, NULL, 0.0};
+            if (obs->run_start != NULL)
+                rc = obs->run_start(obs->ctx, &info, running, err);
+        }
+        if (running == 0)
+            break;
+        int status = 0;
+        pid_t pid = waitpid(-1, &status, 0);
+        if (pid < 0) {
+            if (errno == EINTR)
+                continue;
+            rc = anet_error_set(err, ANET_EIO, "waiting for a run: %s", strerror(errno));
+            break;
+        }
+        int slot = 0;
+        while (slot < jobs && w[slot].pid != pid)
+            slot++;
+        if (slot == jobs)
+            continue;
+        const int r = w[slot].run;
+        w[slot].pid = 0;
+        running--;
+        char dir[PATH], why[600] = "";
+        snprintf(dir, sizeof dir, "%s/runs/%s", sw->d->outdir, sw->run[r].name);
+        int rc_rec = record(sw, r, status, dir, why, sizeof why, err);
+        if (sw->run[r].done)
+            done++;
+        else
+            (*failed)++;
+        anet_sweep_item info = {r,
+                                sw->run[r].point,
+                                sw->run[r].sample,
+                                sw->run[r].name,
+                                sw->run[r].done,
+                                why,
+                                anet_study_wall_now() - w[slot].t0};
+        if (rc_rec != ANET_OK)
+            rc = rc_rec;
+        else if (obs->run_end != NULL)
+            rc = obs->run_end(obs->ctx, &info, done, *failed, running, err);
+    }
+    /* a failure of the sweep itself: the runs still going are not waited for */
+    for (int s = 0; s < jobs; s++)
+        if (w[s].pid != 0) {
+            kill(w[s].pid, SIGKILL);
+            waitpid(w[s].pid, NULL, 0);
+        }
+    free(order);
+    free(w);
+    return rc;
+}
+
+/* ---- the combined tables ------------------------------------------------------ */
+
+/* One run's summary: its header and rows, as text and as numbers. */
+typedef struct {
+    char *header;
+    int n_rows, n_cols;
+    char **row;  /* n_rows lines, without the newline */
+    double *num; /* n_rows x n_cols */
+} summary;
+
+static void summary_free(summary *t)
+{
+    for (int i = 0; t->row != NULL && i < t->n_rows; i++)
+        free(t->row[i]);
+    free(t->row);
+    free(t->num);
+    free(t->header);
+    memset(t, 0, sizeof *t);
+}
+
+static int summary_read(const char *path, summary *t, anet_error *err)
+{
+    memset(t, 0, sizeof *t);
+    char *text = NULL;
+    int rc = read_all(path, &text, err);
+    if (rc != ANET_OK)
+        return rc;
+    if (text == NULL)
+        return anet_error_set(err, ANET_EIO, "%s: missing (the run is marked done)", path);
+    int lines = 0;
+    for (const char *c = text; *c != '\0'; c++)
+        lines += *c == '\n';
+    char *save = NULL, *line = strtok_r(text, "\n", &save);
+    if (line == NULL) {
+        free(text);
+        return anet_error_set(err, ANET_EIO, "%s: empty", path);
+    }
+    t->header = strdup(line);
+    t->n_cols = 1;
+    for (const char *c = line; *c != '\0'; c++)
+        t->n_cols += *c == ',';
+    t->row = calloc((size_t)lines + 1, sizeof *t->row);
+    t->num = calloc(((size_t)lines + 1) * (size_t)t->n_cols, sizeof *t->num);
+    if (t->header == NULL || t->row == NULL || t->num == NULL)
+        rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
+    while (rc == ANET_OK && (line = strtok_r(NULL, "\n", &save)) != NULL) {
+        double *v = t->num + (size_t)t->n_rows * (size_t)t->n_cols;
+        const char *c = line;
+        for (int j = 0; j < t->n_cols; j++) {
+            char *end = NULL;
+            v[j] = strtod(c, &end);
+            if (end == c)
+                v[j] = NAN;
+            c = strchr(c, ',');
+            if (c == NULL)
+                break;
+            c++;
+        }
+        if ((t->row[t->n_rows++] = strdup(line)) == NULL)
+            rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
+    }
+    free(text);
+    if (rc != ANET_OK)
+        summary_free(t);
+    return rc;
+}
+
+/* v for a CSV field: quoted when it holds a comma, a quote or a space. */
+static void csv_field(FILE *f, const char *v)
+{
+    if (strpbrk(v, ",\" \t") == NULL) {
+        fputs(v, f);
+        return;
+    }
+    fputc('"', f);
+    for (; *v != '\0'; v++) {
+        if (*v == '"')
+            fputc('"', f);
+        fputc(*v, f);
+    }
+    fputc('"', f);
+}
+
+/* Mean, standard deviation and the 95 % half-width of x[0..n-1]
+ * (Student's t with n - 1 degrees of freedom); NAN where undefined. */
+static void moments(const double *x, int n, double *mean, double *sd, double *half)
+{
+    int same = n > 0;
+    for (int i = 1; i < n && same; i++)
+        same = x[i] == x[0];
+    if (same) { /* exactly: a constant column (the force, the times) */
+        *mean = x[0];
+        *sd = *half = n > 1 ? 0.0 : NAN;
+        return;
+    }
+    double s = 0.0, ss = 0.0;
+    for (int i = 0; i < n; i++)
+        s += x[i];
+    *mean = n > 0 ? s / n : NAN;
+    for (int i = 0; i < n; i++)
+        ss += (x[i] - *mean) * (x[i] - *mean);
+    *sd = n > 1 ? sqrt(ss / (n - 1)) : NAN;
+    *half = n > 1 ? gsl_cdf_tdist_Pinv(0.975, n - 1) * *sd / sqrt((double)n) : NAN;
+}
+
+static void number(FILE *f, double x)
+{
+    if (isfinite(x))
+        fprintf(f, ",%.12g", x);
+    else
+        fputc(',', f);
+}
+
+/* The ensemble rows of point p from its samples' summaries t[0..n-1]. */
+static void ensemble_rows(FILE *f, const sweep *sw, int p, const summary *t, int n)
+{
+    double *x = malloc((size_t)(n > 0 ? n : 1) * sizeof *x);
+    for (int j = 0; x != NULL && n > 0 && j < t[0].n_rows; j++) {
+        fprintf(f, "%d", p);
+        for (int a = 0; a < sw->d->n_axes; a++) {
+            fputc(',', f);
+            csv_field(f, value_of(sw, p, a));
+        }
+        int m = 0; /* the samples with this row */
+        for (int i = 0; i < n; i++)
+            m += j < t[i].n_rows;
+        fprintf(f, ",%.12g,%d", t[0].num[(size_t)j * t[0].n_cols], m);
+        for (int c = 1; c < t[0].n_cols; c++) {
+            int k = 0;
+            for (int i = 0; i < n; i++)
+                if (j < t[i].n_rows && c < t[i].n_cols)
+                    x[k++] = t[i].num[(size_t)j * t[i].n_cols + c];
+            double mean, sd, half;
+            moments(x, k, &mean, &sd, &half);
+            number(f, mean);
+            number(f, sd);
+            number(f, half);
+        }
+        fputc('\n', f);
+    }
+    free(x);
+}
+
+/* The header of ensemble.csv from the summary's: stage, samples, then
+ * COLUMN_mean, COLUMN_sd, COLUMN_ci95 of every other column. */
+static void ensemble_header(FILE *f, const sweep *sw, const char *header)
+{
+    fprintf(f, "point");
+    for (int a = 0; a < sw->d->n_axes; a++)
+        fprintf(f, ",%s", sw->d->axes[a].key);
+    const char *c = strchr(header, ',');
+    int first = (int)(c != NULL ? (size_t)(c - header) : strlen(header));
+    fprintf(f, ",%.*s,samples", first, header);
+    while (c != NULL) {
+        const char *b = c + 1;
+        c = strchr(b, ',');
+        int len = (int)(c != NULL ? (size_t)(c - b) : strlen(b));
+        fprintf(f, ",%.*s_mean,%.*s_sd,%.*s_ci95", len, b, len, b, len, b);
+    }
+    fputc('\n', f);
+}
+
+/* sweep.csv and ensemble.csv from the done runs, in their order. */
+static int combine(const sweep *sw, anet_error *err)
+{
+    const anet_sweep_desc *d = sw->d;
+    char path[PATH], epath[PATH];
+    snprintf(path, sizeof path, "%s/sweep.csv", d->outdir);
+    snprintf(epath, sizeof epath, "%s/ensemble.csv", d->outdir);
+    summary *t = calloc((size_t)d->samples, sizeof *t);
+    anet_atomic a, e;
+    memset(&a, 0, sizeof a);
+    memset(&e, 0, sizeof e);
+    int rc = t == NULL ? anet_error_set(err, ANET_ENOMEM, "out of memory") : ANET_OK;
+    if (rc == ANET_OK && (rc = anet_atomic_open(&a, path, err)) == ANET_OK)
+        rc = anet_atomic_open(&e, epath, err);
+    char *header = NULL;
+    for (int p = 0; rc == ANET_OK && p < sw->points; p++) {
+        int n = 0;
+        for (int s = 0; rc == ANET_OK && s < d->samples; s++) {
+            const run_info *r = &sw->run[p * d->samples + s];
+            if (!r->done)
+                continue;
+            char sp[PATH];
+            snprintf(sp, sizeof sp, "%s/runs/%s/%s", d->outdir, r->name, sw->summary);
+            if ((rc = summary_read(sp, &t[n], err)) != ANET_OK)
+                break;
+            if (header == NULL) {
+                header = strdup(t[n].header);
+                fprintf(a.f, "point,sample");
+                for (int ax = 0; ax < d->n_axes; ax++)
+                    fprintf(a.f, ",%s", d->axes[ax].key);
+                fprintf(a.f, ",%s,%s\n", sw->seed_key, t[n].header);
+                ensemble_header(e.f, sw, t[n].header);
+            } else if (strcmp(header, t[n].header) != 0) {
+                rc = anet_error_set(err, ANET_EIO, "%s: its columns differ from the first run's",
+                                    sp);
+                break;
+            }
+            for (int j = 0; j < t[n].n_rows; j++) {
+                fprintf(a.f, "%d,%d", p, s);
+                for (int ax = 0; ax < d->n_axes; ax++) {
+                    fputc(',', a.f);
+                    csv_field(a.f, value_of(sw, p, ax));
+                }
+                fprintf(a.f, ",%llu,%s\n", (unsigned long long)r->seed, t[n].row[j]);
+            }
+            n++;
+        }
+        if (rc == ANET_OK)
+            ensemble_rows(e.f, sw, p, t, n);
+        for (int i = 0; i < n; i++)
+            summary_free(&t[i]);
+    }
+    free(header);
+    free(t);
+    if (rc == ANET_OK && (ferror(a.f) || ferror(e.f)))
+        rc = anet_error_set(err, ANET_EIO, "%s: cannot write", path);
+    if (rc == ANET_OK && (rc = anet_atomic_commit(&a, err)) == ANET_OK)
+        rc = anet_atomic_commit(&e, err);
+    anet_atomic_abort(&a);
+    anet_atomic_abort(&e);
+    return rc;
+}
+
+/* ---- the sweep -------------------------------------------------------------- */
+
+/* The description's own checks, before anything is read or written. */
+static int check_desc(const anet_sweep_desc *d, const char *seed_key, int *points, anet_error *err)
+{
+    if (d->n_axes > ANET_SWEEP_MAX_AXES)
+        return anet_error_set(err, ANET_EUSAGE, "at most %d --vary keys", ANET_SWEEP_MAX_AXES);
+    if (d->samples < 1)
+        return anet_error_set(err, ANET_EUSAGE, "--samples %d: at least 1", d->samples);
+    if (!anet_scene_key_is_seed(seed_key))
+        return anet_error_set(err, ANET_EUSAGE,
+                              "--seed-key %s: not a seed key (activity.seed, "
+                              "activity.pattern_seed, network.seed or network.jitter_seed)",
+                              seed_key);
+    double n = d->n_axes > 0 ? (d->zip ? d->axes[0].n : 1) : 1;
+    for (int a = 0; a < d->n_axes; a++) {
+        for (int b = 0; b < a; b++)
+            if (strcmp(d->axes[a].key, d->axes[b].key) == 0)
+                return anet_error_set(err, ANET_EUSAGE, "--vary %s: given twice", d->axes[a].key);
+        if (d->zip && d->axes[a].n != d->axes[0].n)
+            return anet_error_set(err, ANET_EUSAGE,
+                                  "--zip: --vary %s has %d values and --vary %s %d: zipped keys "
+                                  "need as many values each",
+                                  d->axes[a].key, d->axes[a].n, d->axes[0].key, d->axes[0].n);
+        if (!d->zip)
+            n *= d->axes[a].n;
+    }
+    if (n * d->samples > ANET_SWEEP_MAX_RUNS)
+        return anet_error_set(err, ANET_EUSAGE, "%.0f runs: at most %d in one sweep",
+                              n * d->samples, ANET_SWEEP_MAX_RUNS);
+    *points = (int)n;
+    return ANET_OK;
+}
+
+int anet_sweep_run(const anet_sweep_desc *d, const anet_sweep_observer *obs, anet_error *err)
+{
+    sweep sw = {.d = d, .seed_key = d->seed_key != NULL ? d->seed_key : "activity.seed"};
+    int rc = check_desc(d, sw.seed_key, &sw.points, err);
+    if (rc != ANET_OK)
+        return rc;
+    sw.runs = sw.points * d->samples;
+    sw.run = calloc((size_t)sw.runs, sizeof *sw.run);
+    sw.sets = malloc((size_t)(d->n_sets + d->n_axes + 2) * sizeof *sw.sets);
+    if (sw.run == NULL || sw.sets == NULL) {
+        rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
+        goto done;
+    }
+    anet_scene *base = anet_scene_load(d->scene_path, d->sets, d->n_sets, err);
+    if (base == NULL) {
+        rc = err->status;
+        goto done;
+    }
+    sw.extra_summary = !base->outputs.summary.enabled;
+    anet_scene_free(base);
+    if ((rc = plan(&sw, err)) != ANET_OK || (rc = claim(&sw, err)) != ANET_OK)
+        goto done;
+    anet_sweep_plan pl = {sw.points, d->samples, sw.runs, 0, 0.0};
+    for (int r = 0; r < sw.runs; r++) {
+        char path[PATH];
+        snprintf(path, sizeof path, "%s/runs/%s/done", d->outdir, sw.run[r].name);
+        sw.run[r].done = exists(path);
+        pl.done_before += sw.run[r].done;
+        if (!sw.run[r].done)
+            pl.steps += sw.run[r].cost;
+    }
+    if (obs->begin != NULL && (rc = obs->begin(obs->ctx, &pl, err)) != ANET_OK)
+        goto done;
+    int failed = 0;
+    if ((rc = work(&sw, obs, &failed, err)) != ANET_OK || (rc = combine(&sw, err)) != ANET_OK)
+        goto done;
+    if (failed > 0)
+        rc = anet_error_set(err, ANET_ENUMERIC,
+                            "%d of %d runs failed (each has its reason in %s/runs/NAME/failed "
+                            "and its log); sweep.csv and ensemble.csv hold the others; run the "
+                            "sweep again to retry them",
+                            failed, sw.runs, d->outdir);
+done:
+    free(sw.run);
+    free(sw.sets);
+    return rc;
+}

@@ -1,0 +1,124 @@
+#!/bin/sh
+# sweep_check.sh ANET WORKDIR: anet sweep on the tiny sheet (12 x 12, T = 35)
+# over two forces x 3 samples:
+# - every run's summary.csv equals a single `anet run` of the scene with the
+#   same keys set (byte for byte), and sweep.csv holds those rows;
+# - ensemble.csv's mean, sd and 95 % half-width of rg_mean recomputed with
+#   awk from sweep.csv (t = 4.303 for 2 degrees of freedom);
+# - --jobs 1 and --jobs 2 give the same files, byte for byte;
+# - a sweep killed (SIGKILL) while it runs and started again gives the same
+#   sweep.csv and ensemble.csv, and skips the runs it had done;
+# - bad input: an unknown key, an empty range, a seed key that is not a
+#   seed, a folder holding another sweep: exit 2, a message naming the
+#   fault, nothing written.
+set -u
+anet=$1; work="$2/sweep dir"
+here=$(cd "$(dirname "$0")" && pwd)
+scene=$here/tiny.scene
+fail() { echo "sweep_check.sh: $*" >&2; exit 1; }
+rm -rf "$work"
+mkdir -p "$work"
+
+"$anet" sweep "$scene" -o "$work/j2" --vary activity.force=1,2 --samples 3 --jobs 2 --quiet \
+    || fail "the sweep failed"
+[ -f "$work/j2/sweep.csv" ] && [ -f "$work/j2/ensemble.csv" ] || fail "no sweep.csv / ensemble.csv"
+# 2 points x 3 samples x 4 force values (the scene's protocol) + the header
+[ "$(wc -l < "$work/j2/sweep.csv")" = 25 ] || fail "sweep.csv has $(wc -l < "$work/j2/sweep.csv") lines, expected 25"
+[ "$(wc -l < "$work/j2/ensemble.csv")" = 9 ] || fail "ensemble.csv has $(wc -l < "$work/j2/ensemble.csv") lines, expected 9"
+
+# each run against the same run made alone (sample s: activity.seed = 1 + s)
+for p in 0 1; do for s in 0 1 2; do
+    f=$((p + 1)); seed=$((1 + s)); run=$(printf 'p%04d-s%03d' $p $s)
+    "$anet" run "$scene" -o "$work/alone" --quiet --set activity.force=$f --set activity.seed=$seed \
+        || fail "anet run of $run failed"
+    cmp -s "$work/alone/summary.csv" "$work/j2/runs/$run/summary.csv" \
+        || fail "$run: its summary.csv differs from anet run --set activity.force=$f --set activity.seed=$seed"
+    cmp -s "$work/alone/state.csv" "$work/j2/runs/$run/state.csv" || fail "$run: state.csv differs"
+    [ -f "$work/j2/runs/$run/done" ] || fail "$run: no done record"
+    # sweep.csv's rows of the run are its summary's, after point,sample,force,seed
+    tail -n +2 "$work/alone/summary.csv" | sed "s/^/$p,$s,$f,$seed,/" > "$work/want.csv"
+    awk -F, -v p=$p -v s=$s 'NR > 1 && $1 == p && $2 == s' "$work/j2/sweep.csv" > "$work/got.csv"
+    cmp -s "$work/want.csv" "$work/got.csv" || fail "sweep.csv's rows of $run are not its summary's"
+    # the log's first line is the command that repeats the run
+    head -n 1 "$work/j2/runs/$run/log" | grep -q "^# anet run .*--set 'activity.force=$f' --set 'activity.seed=$seed' -o" \
+        || fail "$run: the log does not start with its anet run command: $(head -n 1 "$work/j2/runs/$run/log")"
+done; done
+
+# ensemble.csv against awk: rg_mean (column 9 of sweep.csv) over the samples
+# of each point and force value (the force values of a point differ)
+head -n 1 "$work/j2/ensemble.csv" | grep -q '^point,activity.force,stage,samples,force_mean,force_sd,force_ci95,' \
+    || fail "ensemble.csv header: $(head -n 1 "$work/j2/ensemble.csv")"
+col=$(head -n 1 "$work/j2/ensemble.csv" | tr , '\n' | grep -n '^rg_mean_mean$' | cut -d: -f1)
+[ -n "$col" ] || fail "ensemble.csv has no rg_mean_mean"
+awk -F, -v col="$col" '
+    FNR == 1 { next }
+    FILENAME ~ /sweep.csv$/ { k = $1 "," $6; n[k]++; x[k, n[k]] = $9; next }
+    {   k = $1 "," $5; m = 0; for (i = 1; i <= n[k]; i++) m += x[k, i]; m /= n[k]
+        s = 0; for (i = 1; i <= n[k]; i++) s += (x[k, i] - m)^2; sd = sqrt(s / (n[k] - 1))
+        h = 4.303 * sd / sqrt(n[k])
+        d1 = $col - m; d2 = $(col + 1) - sd; d3 = $(col + 2) - h
+        if ($4 != 3 || d1 * d1 > 1e-20 || d2 * d2 > 1e-20 || (d3 / h)^2 > 1e-6) {
+            printf "point %s stage row (force %s): mean %s sd %s ci %s, awk %g %g %g\n", $1, $5,
+                   $col, $(col + 1), $(col + 2), m, sd, h; bad = 1 }
+        rows++ }
+    END { exit bad || rows != 8 }' "$work/j2/sweep.csv" "$work/j2/ensemble.csv" \
+    || fail "ensemble.csv's rg_mean does not match the samples in sweep.csv"
+
+# --jobs 1 into the same folder name (each run's log and resolved.scene name
+# it): the same files
+mv "$work/j2" "$work/j2.kept"
+"$anet" sweep "$scene" -o "$work/j2" --vary activity.force=1,2 --samples 3 --jobs 1 --quiet \
+    || fail "the sweep with --jobs 1 failed"
+diff -r "$work/j2" "$work/j2.kept" > "$work/jobs.diff" || fail "--jobs 1 and --jobs 2 differ: $(head -n 5 "$work/jobs.diff")"
+
+# killed (SIGKILL) once its first run is done, then started again: the
+# same results (runs 5 times longer, so that most are still to do)
+long="protocol.[0].time=100.0"
+"$anet" sweep "$scene" -o "$work/whole" --set "$long" --vary activity.force=1,2 --samples 3 \
+    --jobs 2 --quiet || fail "the longer sweep failed"
+"$anet" sweep "$scene" -o "$work/k" --set "$long" --vary activity.force=1,2 --samples 3 \
+    --jobs 2 --quiet 2> /dev/null &
+pid=$!
+i=0
+while [ "$(ls "$work"/k/runs/*/done 2> /dev/null | wc -l)" -lt 1 ] && [ $i -lt 600 ]; do
+    sleep 0.05; i=$((i + 1))
+done
+kill -9 $pid 2> /dev/null
+wait $pid 2> /dev/null
+before=$(ls "$work"/k/runs/*/done 2> /dev/null | wc -l)
+[ "$before" -lt 6 ] || fail "the sweep ended before it could be killed"
+out=$("$anet" sweep "$scene" -o "$work/k" --set "$long" --vary activity.force=1,2 --samples 3 \
+    --jobs 2 2>&1) || fail "the resumed sweep failed: $out"
+printf '%s\n' "$out" | grep -q "$before done before" || fail "the resumed sweep did not skip the $before done runs: $out"
+cmp -s "$work/k/sweep.csv" "$work/whole/sweep.csv" || fail "the resumed sweep.csv differs"
+cmp -s "$work/k/ensemble.csv" "$work/whole/ensemble.csv" || fail "the resumed ensemble.csv differs"
+echo "killed after $before of 6 runs; resumed: the same sweep.csv and ensemble.csv"
+
+# bad input: exit 2, the fault named, nothing written
+bad() { # NAME REGEX ARGS...
+    name=$1; regex=$2; shift 2
+    out=$("$anet" sweep "$scene" -o "$work/bad-$name" "$@" 2>&1); rc=$?
+    [ $rc = 2 ] || fail "$name: exit $rc, expected 2: $out"
+    printf '%s\n' "$out" | grep -Eq -e "$regex" || fail "$name: message: $out"
+    [ ! -e "$work/bad-$name" ] || fail "$name: wrote $work/bad-$name"
+}
+bad unknown_key "sweep point 0 \\(activity.forc=1\\): --set 'activity.forc=1': activity.forc: unknown key \\(did you mean 'activity.force'" \
+    --vary activity.forc=1,2
+bad empty_range "--vary 'activity.force=2:1:0.5': the range from 2 to 1 in steps of 0.5 is empty" \
+    --vary activity.force=2:1:0.5
+bad not_a_seed "--seed-key activity.force: not a seed key" --vary activity.force=1 --seed-key activity.force
+bad empty_value "--vary 'activity.force=1,,2': an empty value" --vary activity.force=1,,2
+bad no_values "--vary 'activity.force': expected KEY=VALUES" --vary activity.force
+bad twice "--vary activity.force: given twice" --vary activity.force=1 --vary activity.force=2
+bad zip_lengths "--zip: --vary activity.phi has 3 values and --vary activity.force 2" \
+    --vary activity.force=1,2 --vary activity.phi=0.1,0.2,0.3 --zip
+out=$("$anet" sweep "$scene" -o "$work/j2" --vary activity.force=1,3 --samples 3 2>&1); rc=$?
+[ $rc = 2 ] || fail "another sweep into a sweep's folder: exit $rc"
+printf '%s\n' "$out" | grep -q "holds another sweep" || fail "another sweep's folder: $out"
+diff -r "$work/j2" "$work/j2.kept" > /dev/null || fail "the refused sweep changed the folder"
+mkdir -p "$work/other" && echo x > "$work/other/notes.txt"
+out=$("$anet" sweep "$scene" -o "$work/other" --vary activity.force=1 2>&1); rc=$?
+[ $rc = 2 ] && printf '%s\n' "$out" | grep -q "not empty and not a sweep's folder" \
+    || fail "a folder of other files: exit $rc: $out"
+[ "$(ls "$work/other")" = notes.txt ] || fail "the refused sweep wrote into a folder of other files"
+echo "sweep_check.sh: all checks passed"
