@@ -1,3 +1,9 @@
+/* anet info [SCENE] [--set KEY=VALUE]...
+ *
+ * The scene's network built, not run, and printed as `key: value` lines:
+ * the sheet, the method and its stability limits, the run's length, what
+ * the run computes, and a warning when dt is beyond the method's limit.
+ */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -78,33 +84,35 @@ static void fold_prediction(const anet_sim *sim, double fmax, double lam, double
         printf("rkc_stages_folded: growing as 1 / sqrt(L) of the shortest ON bond (bare law)\n");
 }
 
-int anet_cmd_info(int argc, char **argv)
+/* The sheet's stiffness in the worst case (every active link ON at the
+ * largest force of the protocol). */
+typedef struct {
+    double fmax;  /* the protocol's largest force */
+    double lam;   /* lambda_max, the springs and the ON links */
+    double lam_s; /* lambda_max of the springs alone */
+    double rho;   /* the bound rkc sizes its stages by */
+} stiffness;
+
+/* The scene's run checked (anet_run_validate) and its stiffness into s:
+ * ANET_OK, or the failure with err set. */
+static int measure(const anet_scene *scene, const anet_sim *sim, stiffness *s, anet_error *err)
 {
-    anet_error err;
-    anet_error_reset(&err);
-    anet_cli_scene_opts o;
-    if (anet_cli_parse_scene_opts(argc - 2, argv + 2, 0, &o, &err) != ANET_OK)
-        return anet_cli_fail(&err);
-    anet_scene *scene;
-    anet_sim *sim;
-    if (anet_cli_build(o.scene_path, o.sets, o.n_sets, &scene, &sim, &err) != ANET_OK)
-        return anet_cli_fail(&err);
-    int rc = anet_run_validate(scene, sim, &err);
     const anet_lattice *lat = sim->lat;
-    double f = scene->activity.force;
-    /* worst case: every active link ON at the largest force of the protocol */
-    double lam = 0.0, lam_s = 0.0, rho = 0.0, fmax = 0.0;
+    *s = (stiffness){0};
+    int rc = anet_run_validate(scene, sim, err);
     if (rc == ANET_OK)
-        rc = anet_sim_lambda_worst(sim, 1e-8, &lam, &fmax, &err);
+        rc = anet_sim_lambda_worst(sim, 1e-8, &s->lam, &s->fmax, err);
     if (rc == ANET_OK)
-        rc = anet_hessian_lambda_max(lat, sim->x, sim->y, NULL, 0.0, 2000, 1e-8, &lam_s);
-    if (rc == ANET_OK && (rho = rkc_bound(sim, fmax)) < 0.0)
-        rc = anet_error_set(&err, ANET_ENOMEM, "out of memory");
-    if (rc != ANET_OK) {
-        anet_cli_release(scene, sim);
-        return anet_cli_fail(&err);
-    }
-    const anet_scene_outputs *out = &scene->outputs;
+        rc = anet_hessian_lambda_max(lat, sim->x, sim->y, NULL, 0.0, 2000, 1e-8, &s->lam_s);
+    if (rc == ANET_OK && (s->rho = rkc_bound(sim, s->fmax)) < 0.0)
+        rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
+    return rc;
+}
+
+/* The sheet, its active links and the force on them. */
+static void print_sheet(const anet_scene *scene, const anet_sim *sim, const stiffness *s)
+{
+    const anet_lattice *lat = sim->lat;
     printf("scene: %s\n", scene->source);
     printf("nodes: %d\n", lat->n_nodes);
     printf("bonds: %d\n", lat->n_bonds);
@@ -119,59 +127,71 @@ int anet_cmd_info(int argc, char **argv)
     printf("phi: %.6g\n", lat->n_bonds > 0 ? (double)sim->n_links / lat->n_bonds : 0.0);
     printf("active_nodes: %d\n", sim->n_active_nodes);
     printf("passive_nodes: %d\n", lat->n_nodes - sim->n_active_nodes);
-    printf("force: %.6g\n", f);
-    printf("force_max: %.6g\n", fmax);
+    printf("force: %.6g\n", scene->activity.force);
+    printf("force_max: %.6g\n", s->fmax);
     printf("switching: %s\n", anet_scene_switching_name(scene->activity.switching));
-    printf("method: %s\n", anet_stepper_type_of(sim->stepper)->name);
+}
+
+/* The method, its step and the stability limits, folding's included. */
+static void print_method(const anet_sim *sim, const stiffness *s)
+{
+    const char *name = anet_stepper_type_of(sim->stepper)->name;
+    printf("method: %s\n", name);
     if (sim->auto_reason[0] != '\0')
-        printf("method_auto: picked %s at dt = %g because %s\n",
-               anet_stepper_type_of(sim->stepper)->name, sim->dt, sim->auto_reason);
+        printf("method_auto: picked %s at dt = %g because %s\n", name, sim->dt, sim->auto_reason);
     printf("dt: %.6g\n", sim->dt);
-    printf("lambda_max: %.10g\n", lam);
-    printf("lambda_max_springs: %.10g\n", lam_s);
-    printf("dt_max_euler: %.6g\n", ANET_STABILITY_EULER / lam);
-    printf("dt_max_heun: %.6g\n", ANET_STABILITY_HEUN / lam);
-    printf("dt_max_rk4: %.6g\n", ANET_STABILITY_RK4 / lam);
-    fold_prediction(sim, fmax, lam, lam_s);
+    printf("lambda_max: %.10g\n", s->lam);
+    printf("lambda_max_springs: %.10g\n", s->lam_s);
+    printf("dt_max_euler: %.6g\n", ANET_STABILITY_EULER / s->lam);
+    printf("dt_max_heun: %.6g\n", ANET_STABILITY_HEUN / s->lam);
+    printf("dt_max_rk4: %.6g\n", ANET_STABILITY_RK4 / s->lam);
+    fold_prediction(sim, s->fmax, s->lam, s->lam_s);
+}
+
+/* The run's length: its force values, steps, end time and force
+ * evaluations (rkc's from its stages at the start). */
+static void print_run(const anet_sim *sim, const stiffness *s)
+{
+    const anet_stepper_type *mt = anet_stepper_type_of(sim->stepper);
     printf("force_values: %d\n", sim->n_segments);
     printf("steps: %lld\n", (long long)sim->total_steps);
     printf("t_end: %.10g\n", sim->total_steps * sim->dt);
-    int evals = anet_stepper_type_of(sim->stepper)->force_evals;
-    if (strcmp(anet_stepper_type_of(sim->stepper)->name, "rkc") == 0) {
+    int evals = mt->force_evals;
+    if (strcmp(mt->name, "rkc") == 0) {
         /* its stages at the start (they follow the sheet as it deforms) */
-        evals = anet_rkc_stages(sim->dt * rho);
-        printf("rkc_spectral_bound: %.6g\n", rho);
+        evals = anet_rkc_stages(sim->dt * s->rho);
+        printf("rkc_spectral_bound: %.6g\n", s->rho);
         printf("rkc_stages: %d\n", evals);
     }
     if (evals > 0)
         printf("force_evaluations: %lld\n", (long long)sim->total_steps * evals);
     else
         printf("force_evaluations: varies (the method chooses its own steps or iterations)\n");
-    if (out->observables.enabled)
-        printf("computes: %s: rg, rg_a, rg_p, energy, n_on every %g (%lld rows)\n",
-               out->observables.file, out->observables.every,
-               (long long)(sim->total_steps * sim->dt / out->observables.every) + 1);
-    if (out->summary.enabled)
-        printf("computes: %s: one row per force value (%d), rg/energy sampled every %g from "
-               "average_from, d_pl at the end\n",
-               out->summary.file, sim->n_segments, out->summary.every);
-    if (out->state.enabled)
-        printf("computes: %s: positions, sigma_mean and link states at %d time(s)\n",
-               out->state.file, out->state.n_at);
-    static const char *const shows[] = {"the links", "the stress on the network",
-                                        "the stress on the network with the links"};
-    if (out->movie.enabled) {
-        const anet_scene_movie *mv = &out->movie;
-        long frames = (long)anet_images_movie_frames(scene, sim);
-        int w = mv->pic.width & ~1, h = mv->pic.height & ~1;
-        printf("computes: %s: %ld frames of %d x %d showing %s (every %g from t = %g), %.1f s "
-               "at %d fps\n",
-               mv->file, frames, w, h, shows[mv->color], mv->every, mv->from,
-               (double)frames / mv->fps, mv->fps);
-        char note[256];
-        if (anet_images_movie_note(scene, note, sizeof note))
-            printf("note: %s\n", note);
-    }
+}
+
+static const char *const shows[] = {"the links", "the stress on the network",
+                                    "the stress on the network with the links"};
+
+/* The movie's line and its note, if the scene makes one. */
+static void print_movie(const anet_scene *scene, const anet_sim *sim)
+{
+    const anet_scene_movie *mv = &scene->outputs.movie;
+    if (!mv->enabled)
+        return;
+    long frames = (long)anet_images_movie_frames(scene, sim);
+    int w = mv->pic.width & ~1, h = mv->pic.height & ~1;
+    printf("computes: %s: %ld frames of %d x %d showing %s (every %g from t = %g), %.1f s "
+           "at %d fps\n",
+           mv->file, frames, w, h, shows[mv->color], mv->every, mv->from, (double)frames / mv->fps,
+           mv->fps);
+    char note[256];
+    if (anet_images_movie_note(scene, note, sizeof note))
+        printf("note: %s\n", note);
+}
+
+/* A line per snapshot and per heat map. */
+static void print_pictures(const anet_scene *scene, const anet_lattice *lat)
+{
     for (int i = 0; i < scene->n_snapshots; i++) {
         const anet_scene_snapshot *sn = &scene->snapshots[i];
         char at[64];
@@ -192,15 +212,61 @@ int anet_cmd_info(int argc, char **argv)
                    "px) at %s\n",
                    hm->file, lat->cols, lat->rows, hm->scale, at);
     }
+}
+
+/* A line per output the run writes, or one saying there is none. */
+static void print_outputs(const anet_scene *scene, const anet_sim *sim)
+{
+    const anet_scene_outputs *out = &scene->outputs;
+    if (out->observables.enabled)
+        printf("computes: %s: rg, rg_a, rg_p, energy, n_on every %g (%lld rows)\n",
+               out->observables.file, out->observables.every,
+               (long long)(sim->total_steps * sim->dt / out->observables.every) + 1);
+    if (out->summary.enabled)
+        printf("computes: %s: one row per force value (%d), rg/energy sampled every %g from "
+               "average_from, d_pl at the end\n",
+               out->summary.file, sim->n_segments, out->summary.every);
+    if (out->state.enabled)
+        printf("computes: %s: positions, sigma_mean and link states at %d time(s)\n",
+               out->state.file, out->state.n_at);
+    print_movie(scene, sim);
+    print_pictures(scene, sim->lat);
     if (!out->observables.enabled && !out->summary.enabled && !out->state.enabled &&
         scene->n_snapshots == 0 && !out->movie.enabled && scene->n_heatmaps == 0)
         printf("computes: nothing but the resolved scene (no outputs asked for)\n");
-    /* the method's own limit (rkc sizes its stages to any dt) */
+}
+
+/* The warning when dt is beyond the method's own limit (rkc sizes its
+ * stages to any dt). */
+static void print_warning(const anet_sim *sim, const stiffness *s)
+{
     const anet_stepper_type *mt = anet_stepper_type_of(sim->stepper);
-    if (mt->stability > 0.0 && sim->dt > mt->stability / lam)
+    if (mt->stability > 0.0 && sim->dt > mt->stability / s->lam)
         printf("warning: dt = %g exceeds the stability limit of %s, %.6g: `anet run` refuses it "
                "unless dynamics.allow_unstable = true\n",
-               sim->dt, mt->name, mt->stability / lam);
+               sim->dt, mt->name, mt->stability / s->lam);
+}
+
+int anet_cmd_info(int argc, char **argv)
+{
+    anet_error err;
+    anet_error_reset(&err);
+    anet_cli_scene_opts o;
+    if (anet_cli_parse_scene_opts(argc - 2, argv + 2, 0, &o, &err) != ANET_OK)
+        return anet_cli_fail(&err);
+    anet_scene *scene;
+    anet_sim *sim;
+    if (anet_cli_build(o.scene_path, o.sets, o.n_sets, &scene, &sim, &err) != ANET_OK)
+        return anet_cli_fail(&err);
+    stiffness s;
+    int rc = measure(scene, sim, &s, &err);
+    if (rc == ANET_OK) {
+        print_sheet(scene, sim, &s);
+        print_method(sim, &s);
+        print_run(sim, &s);
+        print_outputs(scene, sim);
+        print_warning(sim, &s);
+    }
     anet_cli_release(scene, sim);
-    return 0;
+    return rc == ANET_OK ? 0 : anet_cli_fail(&err);
 }
