@@ -58,6 +58,19 @@ static int parse_int(const char *opt, const char *v, long lo, long hi, long *out
     return ANET_OK;
 }
 
+/* anet_sim_advance up to step `to`: ANET_OK, or the status of the step
+ * that failed with err saying so (there is then nothing to time). */
+static int bench_advance(anet_sim *sim, int64_t to, anet_error *err)
+{
+    int rc = anet_sim_advance(sim, to);
+    if (rc != ANET_OK)
+        return anet_error_set(err, rc,
+                              "bench: %s at t = %.10g (step %lld): '%s' could not finish its step",
+                              anet_status_message(rc), sim->step * sim->dt, (long long)sim->step,
+                              anet_stepper_type_of(sim->stepper)->name);
+    return ANET_OK;
+}
+
 /* ---- anet bench --movie ---------------------------------------------- */
 
 #define MOVIE_FRAMES 300
@@ -206,10 +219,12 @@ static int movie_bench_setup(movie_bench *mb, anet_error *err)
 
     /* the frames' states: MOVIE_STRIDE steps apart after the warm-up */
     anet_sim *sim = mb->sim;
-    anet_sim_advance(sim, sim->step + MOVIE_WARMUP);
+    if (bench_advance(sim, sim->step + MOVIE_WARMUP, err) != ANET_OK)
+        return err->status;
     size_t n = (size_t)lat->n_nodes;
     for (int i = 0; i < MOVIE_FRAMES; i++) {
-        anet_sim_advance(sim, sim->step + MOVIE_STRIDE);
+        if (bench_advance(sim, sim->step + MOVIE_STRIDE, err) != ANET_OK)
+            return err->status;
         memcpy(mb->x + i * n, sim->x, n * sizeof *sim->x);
         memcpy(mb->y + i * n, sim->y, n * sizeof *sim->y);
         movie_categories(mb, mb->cat + (size_t)i * mb->n_links);
@@ -258,23 +273,22 @@ static int movie_time_encode(movie_bench *mb, int live, double *t, double *cpu, 
     anet_movie *m = anet_movie_open(mb->path, &mb->md, err);
     if (m == NULL)
         return err->status;
-    for (int i = 0; i < MOVIE_FRAMES; i++) {
+    int rc = ANET_OK;
+    for (int i = 0; i < MOVIE_FRAMES && rc == ANET_OK; i++) {
         const unsigned char *rgba = mb->frames[i];
-        if (live) {
-            anet_sim_advance(mb->sim, mb->sim->step + MOVIE_STRIDE);
+        if (live && (rc = bench_advance(mb->sim, mb->sim->step + MOVIE_STRIDE, err)) == ANET_OK) {
             movie_categories(mb, cat);
-            if (movie_draw(mb, mb->sim->x, mb->sim->y, cat, mb->rgba, err) != ANET_OK) {
-                anet_movie_abort(m);
-                return err->status;
-            }
+            rc = movie_draw(mb, mb->sim->x, mb->sim->y, cat, mb->rgba, err);
             rgba = mb->rgba;
         }
         double w0 = anet_cli_now();
-        if (anet_movie_frame(m, rgba, err) != ANET_OK) {
-            anet_movie_abort(m);
-            return err->status;
-        }
+        if (rc == ANET_OK)
+            rc = anet_movie_frame(m, rgba, err);
         waited += anet_cli_now() - w0;
+    }
+    if (rc != ANET_OK) {
+        anet_movie_abort(m);
+        return rc;
     }
     if (anet_movie_close(m, err) != ANET_OK)
         return err->status;
@@ -352,41 +366,53 @@ static int bench_movie(void)
 
 /* ---- anet bench ------------------------------------------------------- */
 
-int anet_cmd_bench(int argc, char **argv)
+typedef struct {
+    long steps, rows, cols;
+    const char *method;
+    int movie; /* --movie: the movie's figures instead */
+} options;
+
+/* The options into o: ANET_OK, or ANET_EUSAGE with err set. --movie is
+ * looked for first, as it takes no other option. */
+static int parse(int argc, char **argv, options *o, anet_error *err)
 {
-    anet_error err;
-    anet_error_reset(&err);
-    long steps = 20000, rows = 50, cols = 50;
-    const char *method = "heun";
+    *o = (options){.steps = 20000, .rows = 50, .cols = 50, .method = "heun"};
     for (int i = 2; i < argc; i++)
         if (strcmp(argv[i], "--movie") == 0) {
-            if (argc != 3) {
-                anet_error_set(&err, ANET_EUSAGE, "bench: --movie takes no other option");
-                return anet_cli_fail(&err);
-            }
-            return bench_movie();
+            if (argc != 3)
+                return anet_error_set(err, ANET_EUSAGE, "bench: --movie takes no other option");
+            o->movie = 1;
+            return ANET_OK;
         }
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int rc = ANET_OK;
         if (strcmp(a, "--steps") == 0)
-            rc = parse_int(a, v, 100, 100000000, &steps, &err);
+            rc = parse_int(a, v, 100, 100000000, &o->steps, err);
         else if (strcmp(a, "--rows") == 0)
-            rc = parse_int(a, v, 2, 10000, &rows, &err);
+            rc = parse_int(a, v, 2, 10000, &o->rows, err);
         else if (strcmp(a, "--cols") == 0)
-            rc = parse_int(a, v, 2, 10000, &cols, &err);
+            rc = parse_int(a, v, 2, 10000, &o->cols, err);
         else if (strcmp(a, "--method") == 0 && v != NULL)
-            method = v;
+            o->method = v;
         else
-            rc = anet_error_set(&err, ANET_EUSAGE, "bench: unknown option '%s'", a);
+            rc = anet_error_set(err, ANET_EUSAGE, "bench: unknown option '%s'", a);
         if (rc != ANET_OK)
-            return anet_cli_fail(&err);
+            return rc;
         i++;
     }
+    return ANET_OK;
+}
+
+/* The default scene made the bench's sheet: rows x cols, uniform activity
+ * at phi = 0.2 with telegraph switching, the method, one long force value.
+ * As anet_cli_build. */
+static int build_sheet(const options *o, anet_scene **scene, anet_sim **sim, anet_error *err)
+{
     char s_rows[64], s_cols[64], s_method[96];
-    snprintf(s_rows, sizeof s_rows, "network.rows=%ld", rows);
-    snprintf(s_cols, sizeof s_cols, "network.cols=%ld", cols);
-    snprintf(s_method, sizeof s_method, "dynamics.method=\"%s\"", method);
+    snprintf(s_rows, sizeof s_rows, "network.rows=%ld", o->rows);
+    snprintf(s_cols, sizeof s_cols, "network.cols=%ld", o->cols);
+    snprintf(s_method, sizeof s_method, "dynamics.method=\"%s\"", o->method);
     const char *sets[] = {s_rows,
                           s_cols,
                           s_method,
@@ -395,94 +421,166 @@ int anet_cmd_bench(int argc, char **argv)
                           "activity.switching=\"telegraph\"",
                           "activity.force=1.0",
                           "protocol=({time=1.0e9;})"};
-    anet_scene *scene;
-    anet_sim *sim;
-    if (anet_cli_build(NULL, sets, (int)(sizeof sets / sizeof *sets), &scene, &sim, &err) !=
-        ANET_OK)
-        return anet_cli_fail(&err);
-    const anet_lattice *lat = sim->lat;
-    anet_sim_advance(sim, steps / 10); /* warm up caches and the switching queue */
+    return anet_cli_build(NULL, sets, (int)(sizeof sets / sizeof *sets), scene, sim, err);
+}
 
-    double t_step[REPS], t_force[REPS], t_switch[REPS], t_ref[REPS], t_port[REPS];
+/* The times per step (seconds) of REPS repetitions, sorted by sort_times
+ * once all are taken. */
+typedef struct {
+    double step[REPS];  /* a step of the method */
+    double force[REPS]; /* a force evaluation */
+    double sw[REPS];    /* a step of telegraph switching */
+    double port[REPS];  /* a step of the method with the portable kernel */
+    double ref[REPS];   /* a force evaluation by the straightforward bond loop */
+    double evals;       /* force evaluations per step of the method */
+    long switches;      /* switches in the REPS runs of switching */
+} timings;
+
+/* The warm-up (caches, the switching queue), then the method's steps:
+ * their times and force evaluations. ANET_OK, or a step's failure with
+ * err set. */
+static int time_steps(anet_sim *sim, long steps, timings *t, anet_error *err)
+{
+    if (bench_advance(sim, steps / 10, err) != ANET_OK)
+        return err->status;
     long evals0 = anet_stepper_force_evals(sim->stepper);
     int64_t step0 = sim->step;
     for (int r = 0; r < REPS; r++) {
         double t0 = cpu_now();
-        anet_sim_advance(sim, sim->step + steps);
-        t_step[r] = (cpu_now() - t0) / steps;
+        int rc = bench_advance(sim, sim->step + steps, err);
+        t->step[r] = (cpu_now() - t0) / steps;
+        if (rc != ANET_OK)
+            return rc;
     }
-    double evals = (double)(anet_stepper_force_evals(sim->stepper) - evals0) / (sim->step - step0);
+    t->evals = (double)(anet_stepper_force_evals(sim->stepper) - evals0) / (sim->step - step0);
+    return ANET_OK;
+}
 
-    double *fx = malloc(lat->n_nodes * sizeof *fx), *fy = malloc(lat->n_nodes * sizeof *fy);
-    anet_switching_desc sd = {ANET_SWITCH_TELEGRAPH, sim->n_links, 0.5, 1.0, sim->dt, 99};
-    anet_switching *sw = anet_switching_alloc(&sd);
-    if (fx == NULL || fy == NULL || sw == NULL) {
-        free(fx);
-        free(fy);
-        anet_switching_free(sw);
-        anet_cli_release(scene, sim);
-        anet_error_set(&err, ANET_ENOMEM, "bench: out of memory");
-        return anet_cli_fail(&err);
-    }
-    long switches = 0;
+/* The force evaluation at the sheet's positions (into fx, fy), and the
+ * switching sw alone, interleaved. */
+static void time_forces(anet_sim *sim, anet_switching *sw, long steps, double *fx, double *fy,
+                        timings *t)
+{
+    t->switches = 0;
     for (int r = 0; r < REPS; r++) {
         double t0 = cpu_now();
         anet_forces_out o = {.fx = fx, .fy = fy};
         for (long k = 0; k < steps; k++)
             anet_forces_eval(anet_stepper_forces(sim->stepper), sim->x, sim->y, sim->fa, &o);
-        t_force[r] = (cpu_now() - t0) / steps;
+        t->force[r] = (cpu_now() - t0) / steps;
         t0 = cpu_now();
         for (long k = 0; k < steps; k++)
-            switches += anet_switching_advance(sw, sim->changed);
-        t_switch[r] = (cpu_now() - t0) / steps;
+            t->switches += anet_switching_advance(sw, sim->changed);
+        t->sw[r] = (cpu_now() - t0) / steps;
     }
-    anet_switching_free(sw);
-    /* the same step with the portable kernel, and the straightforward bond
-     * loop, in the same run: their ratios are what the machine's noise spares */
-    setenv("ANET_KERNEL", "portable", 1);
-    anet_stepper *port =
-        anet_stepper_alloc(anet_stepper_type_of(sim->stepper), lat, scene->activity.cutoff, NULL);
-    unsetenv("ANET_KERNEL");
-    for (int r = 0; port && r < REPS; r++) {
+}
+
+/* The same step with the portable kernel (port, on the sheet's positions)
+ * and the straightforward bond loop (into fx, fy), in the same run: their
+ * ratios are what the machine's noise spares. ANET_OK, or a step's failure
+ * with err set. */
+static int time_kernels(const anet_scene *scene, anet_sim *sim, anet_stepper *port, long steps,
+                        double *fx, double *fy, timings *t, anet_error *err)
+{
+    const anet_lattice *lat = sim->lat;
+    for (int r = 0; r < REPS; r++) {
         double t0 = cpu_now();
-        for (long k = 0; k < steps; k++)
-            anet_stepper_apply(port, sim->fa, sim->dt, sim->x, sim->y);
-        t_port[r] = (cpu_now() - t0) / steps;
+        int rc = ANET_OK;
+        for (long k = 0; k < steps && rc == ANET_OK; k++)
+            rc = anet_stepper_apply(port, sim->fa, sim->dt, sim->x, sim->y);
+        t->port[r] = (cpu_now() - t0) / steps;
+        if (rc != ANET_OK)
+            return anet_error_set(err, rc, "bench: %s in a step of '%s' with the portable kernel",
+                                  anet_status_message(rc), anet_stepper_type_of(port)->name);
         t0 = cpu_now();
         for (long k = 0; k < steps; k++)
             anet_forces_apply_reference(lat, sim->x, sim->y, sim->fa, scene->activity.cutoff, fx,
                                         fy);
-        t_ref[r] = (cpu_now() - t0) / steps;
+        t->ref[r] = (cpu_now() - t0) / steps;
     }
-    anet_stepper_free(port);
-    sort_times(t_port);
-    sort_times(t_ref);
-    sort_times(t_step);
-    sort_times(t_force);
-    sort_times(t_switch);
+    return ANET_OK;
+}
 
-    printf("sheet: %ld x %ld uniform, phi = %.4g (%d active links), telegraph switching\n", rows,
-           cols, (double)sim->n_links / lat->n_bonds, sim->n_links);
+/* Every timing of the bench on the sheet, sorted, into t: ANET_OK, or the
+ * failure (out of memory, a step that failed) with err set. */
+static int measure(const anet_scene *scene, anet_sim *sim, long steps, timings *t, anet_error *err)
+{
+    const anet_lattice *lat = sim->lat;
+    double *fx = malloc(lat->n_nodes * sizeof *fx), *fy = malloc(lat->n_nodes * sizeof *fy);
+    anet_switching_desc sd = {ANET_SWITCH_TELEGRAPH, sim->n_links, 0.5, 1.0, sim->dt, 99};
+    anet_switching *sw = anet_switching_alloc(&sd);
+    setenv("ANET_KERNEL", "portable", 1);
+    anet_stepper *port =
+        anet_stepper_alloc(anet_stepper_type_of(sim->stepper), lat, scene->activity.cutoff, NULL);
+    unsetenv("ANET_KERNEL");
+    int rc = ANET_OK;
+    if (fx == NULL || fy == NULL || sw == NULL || port == NULL) {
+        rc = anet_error_set(err, ANET_ENOMEM, "bench: out of memory");
+        goto fail;
+    }
+    if ((rc = time_steps(sim, steps, t, err)) != ANET_OK)
+        goto fail;
+    time_forces(sim, sw, steps, fx, fy, t);
+    if ((rc = time_kernels(scene, sim, port, steps, fx, fy, t, err)) != ANET_OK)
+        goto fail;
+    sort_times(t->port);
+    sort_times(t->ref);
+    sort_times(t->step);
+    sort_times(t->force);
+    sort_times(t->sw);
+fail:
+    anet_stepper_free(port);
+    anet_switching_free(sw);
+    free(fx);
+    free(fy);
+    return rc;
+}
+
+/* The sheet, the method and kernel, and the timings as `key: value`
+ * lines (docs/benchmarks.md). */
+static void print_timings(const options *o, const anet_sim *sim, const timings *t)
+{
+    const anet_lattice *lat = sim->lat;
+    const long steps = o->steps;
+    printf("sheet: %ld x %ld uniform, phi = %.4g (%d active links), telegraph switching\n", o->rows,
+           o->cols, (double)sim->n_links / lat->n_bonds, sim->n_links);
     printf("method: %s\n", anet_stepper_type_of(sim->stepper)->name);
     printf("nodes: %d\nbonds: %d\nslots: %d\n", lat->n_nodes, lat->n_bonds, lat->n_slots);
     printf("kernel: %s\n", anet_forces_kernel(anet_stepper_forces(sim->stepper)));
     printf("timing: thread CPU time, best of %d repetitions of %ld steps (median in "
            "brackets)\n",
            REPS, steps);
-    printf("us_per_step: %.3f\n", 1e6 * t_step[0]);
-    printf("us_per_step_median: %.3f\n", 1e6 * t_step[REPS / 2]);
-    printf("steps_per_second: %.0f\n", 1.0 / t_step[0]);
-    printf("force_evals_per_step: %.3g\n", evals);
-    printf("us_per_force_eval: %.3f (%.3f)\n", 1e6 * t_force[0], 1e6 * t_force[REPS / 2]);
-    printf("ns_per_slot_eval: %.3f\n", 1e9 * t_force[0] / lat->n_slots);
-    printf("us_per_switching_step: %.3f (%.3f)\n", 1e6 * t_switch[0], 1e6 * t_switch[REPS / 2]);
-    printf("us_per_step_portable_kernel: %.3f (%.3f)\n", 1e6 * t_port[0], 1e6 * t_port[REPS / 2]);
-    printf("us_per_force_eval_bond_loop: %.3f (%.3f)\n", 1e6 * t_ref[0], 1e6 * t_ref[REPS / 2]);
-    printf("speedup_step_vs_portable: %.2f\n", t_port[0] / t_step[0]);
-    printf("speedup_force_eval_vs_bond_loop: %.2f\n", t_ref[0] / t_force[0]);
-    printf("switches_per_step: %.3f\n", (double)switches / (REPS * steps));
-    free(fx);
-    free(fy);
+    printf("us_per_step: %.3f\n", 1e6 * t->step[0]);
+    printf("us_per_step_median: %.3f\n", 1e6 * t->step[REPS / 2]);
+    printf("steps_per_second: %.0f\n", 1.0 / t->step[0]);
+    printf("force_evals_per_step: %.3g\n", t->evals);
+    printf("us_per_force_eval: %.3f (%.3f)\n", 1e6 * t->force[0], 1e6 * t->force[REPS / 2]);
+    printf("ns_per_slot_eval: %.3f\n", 1e9 * t->force[0] / lat->n_slots);
+    printf("us_per_switching_step: %.3f (%.3f)\n", 1e6 * t->sw[0], 1e6 * t->sw[REPS / 2]);
+    printf("us_per_step_portable_kernel: %.3f (%.3f)\n", 1e6 * t->port[0], 1e6 * t->port[REPS / 2]);
+    printf("us_per_force_eval_bond_loop: %.3f (%.3f)\n", 1e6 * t->ref[0], 1e6 * t->ref[REPS / 2]);
+    printf("speedup_step_vs_portable: %.2f\n", t->port[0] / t->step[0]);
+    printf("speedup_force_eval_vs_bond_loop: %.2f\n", t->ref[0] / t->force[0]);
+    printf("switches_per_step: %.3f\n", (double)t->switches / (REPS * steps));
+}
+
+int anet_cmd_bench(int argc, char **argv)
+{
+    anet_error err;
+    anet_error_reset(&err);
+    options o;
+    if (parse(argc, argv, &o, &err) != ANET_OK)
+        return anet_cli_fail(&err);
+    if (o.movie)
+        return bench_movie();
+    anet_scene *scene;
+    anet_sim *sim;
+    if (build_sheet(&o, &scene, &sim, &err) != ANET_OK)
+        return anet_cli_fail(&err);
+    timings t;
+    int rc = measure(scene, sim, o.steps, &t, &err);
+    if (rc == ANET_OK)
+        print_timings(&o, sim, &t);
     anet_cli_release(scene, sim);
-    return 0;
+    return rc == ANET_OK ? 0 : anet_cli_fail(&err);
 }
