@@ -31,6 +31,8 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # EGL (libglvnd's libEGL, Debian libegl-dev) for the surfaceless backend.
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+# OpenMPI (Debian's libopenmpi-dev), optional: anet sweep under mpirun.
+find_package(MPI COMPONENTS C)
 
 # GLSL shaders embedded into the binary (cmake/embed_shaders.cmake), so
 # anet never reads shader files at run time.
@@ -97,6 +99,13 @@ add_library(anet_core STATIC
   src/study/sweep.c
 )
 target_include_directories(anet_core PUBLIC src)
+if(MPI_C_FOUND)
+  target_compile_definitions(anet_core PRIVATE ANET_HAVE_MPI=1)
+  target_link_libraries(anet_core PUBLIC MPI::MPI_C)
+  message(STATUS "anet: MPI found: anet sweep runs across ranks under mpirun")
+else()
+  message(STATUS "anet: no MPI (libopenmpi-dev): anet sweep runs on this machine only")
+endif()
 target_compile_definitions(anet_core PUBLIC _POSIX_C_SOURCE=200809L
   ANET_VERSION="${PROJECT_VERSION}")
 target_link_libraries(anet_core PUBLIC GSL::gsl PkgConfig::LIBCONFIG PNG::PNG m)

@@ -41,6 +41,8 @@ static int sweep_begin(void *ctx, const anet_sweep_plan *pl, anet_error *err)
                 "(%.3g node-steps)\n",
                 pl->points, pl->points == 1 ? "" : "s", pl->samples, pl->samples == 1 ? "" : "s",
                 pl->runs, pl->done_before, p->total, pl->steps);
+    if (!p->quiet && pl->ranks > 1)
+        fprintf(stderr, "anet: sweep: %d MPI ranks\n", pl->ranks);
     return ANET_OK;
 }
 
@@ -59,9 +61,9 @@ static int sweep_end(void *ctx, const anet_sweep_item *r, int done, int failed, 
     const double eta = finished > 0 ? elapsed / finished * (p->total - finished) : NAN;
     if (p->tty || finished == p->total ||
         (10 * finished) / p->total != (10 * (finished - 1)) / p->total)
-        fprintf(stderr, "%ssweep: %d/%d runs done%s, %d running, %.0f s, ETA %.0f s%s",
-                p->tty ? "\r\033[K" : "", finished, p->total, failed > 0 ? " (some failed)" : "",
-                running, elapsed, eta, p->tty && finished < p->total ? "" : "\n");
+        fprintf(stderr, "%ssweep: %d/%d runs ended (%d failed), %d running, %.0f s, ETA %.0f s%s",
+                p->tty ? "\r\033[K" : "", finished, p->total, failed, running, elapsed, eta,
+                p->tty && finished < p->total ? "" : "\n");
     return ANET_OK;
 }
 
@@ -103,8 +105,9 @@ int anet_cmd_sweep(int argc, char **argv)
     static options o; /* its axes own their values until the end */
     memset(&o, 0, sizeof o);
     o.samples = 1;
+    /* every core; under mpirun one run per rank, rank 0's included */
     long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    o.jobs = cores > 0 ? cores : 1;
+    o.jobs = anet_sweep_launched_ranks() > 1 ? 1 : cores > 0 ? cores : 1;
     int rc = ANET_OK;
     for (int i = 2; i < argc && rc == ANET_OK; i++) {
         int used;
@@ -119,11 +122,22 @@ int anet_cmd_sweep(int argc, char **argv)
     anet_scene_free(scene); /* checked here; each run loads its own */
     if (rc == ANET_OK) {
         progress p = {o.quiet, isatty(2), 0, 0.0};
-        anet_sweep_desc d = {o.scene.scene_path, o.scene.sets,  o.scene.n_sets, o.axes,
-                             o.n_axes,           o.zip,         (int)o.samples, o.seed_key,
-                             (int)o.jobs,        o.scene.outdir};
+        int rank = 0;
+        anet_sweep_desc d = {.scene_path = o.scene.scene_path,
+                             .sets = o.scene.sets,
+                             .n_sets = o.scene.n_sets,
+                             .axes = o.axes,
+                             .n_axes = o.n_axes,
+                             .zip = o.zip,
+                             .samples = (int)o.samples,
+                             .seed_key = o.seed_key,
+                             .jobs = (int)o.jobs,
+                             .outdir = o.scene.outdir,
+                             .rank = &rank};
         anet_sweep_observer obs = {&p, sweep_begin, NULL, sweep_end};
         rc = anet_sweep_run(&d, &obs, &err);
+        if (rank > 0) /* rank 0 reports */
+            return 0;
         if (rc == ANET_OK && !o.quiet)
             fprintf(stderr, "anet: sweep: wrote %s/sweep.csv and %s/ensemble.csv\n", o.scene.outdir,
                     o.scene.outdir);

@@ -13,6 +13,7 @@
 #include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <gsl/gsl_cdf.h>
@@ -484,9 +485,12 @@ static void last_line(const char *dir, char *why, size_t n)
 
 /* ---- the workers ------------------------------------------------------------ */
 
+/* A slot runs one run at a time: a local child process (pid), or an MPI
+ * rank (rank > 0) that forks its own. */
 typedef struct {
     pid_t pid;
-    int run;
+    int rank;
+    int run; /* the run it is on; -1: idle */
     double t0;
 } worker;
 
@@ -504,7 +508,7 @@ static int costliest_first(const void *a, const void *b)
     return (x->run > y->run) - (x->run < y->run);
 }
 
-/* A finished worker's record: done, or failed with the reason. */
+/* A finished run's record: done, or failed with the reason. */
 static int record(sweep *sw, int r, int status, const char *dir, char *why, size_t n,
                   anet_error *err)
 {
@@ -525,91 +529,197 @@ static int record(sweep *sw, int r, int status, const char *dir, char *why, size
     return write_all(path, text, err);
 }
 
-/* Runs the runs not done, jobs at a time, the costliest first. */
-static int work(sweep *sw, const anet_sweep_observer *obs, int *failed, anet_error *err)
+static void run_dir(const sweep *sw, int r, char *dir, size_t n)
 {
-    const int jobs = sw->d->jobs > 0 ? sw->d->jobs : 1;
+    snprintf(dir, n, "%s/runs/%s", sw->d->outdir, sw->run[r].name);
+}
+
+/* Runs r in a child process; its pid, or -1 with err set. */
+static pid_t fork_run(sweep *sw, int r, anet_error *err)
+{
+    char dir[PATH];
+    run_dir(sw, r, dir, sizeof dir);
+    fflush(NULL);
+    pid_t parent = getpid(), pid = fork();
+    if (pid < 0)
+        anet_error_set(err, ANET_EIO, "cannot start a run: %s", strerror(errno));
+    if (pid == 0)
+        child(sw, r, dir, parent);
+    return pid;
+}
+
+#ifdef ANET_HAVE_MPI
+#include <mpi.h>
+enum { TAG_RUN = 1, TAG_DONE = 2 };
+
+/* An MPI rank other than 0: runs what rank 0 sends (a run index; -1:
+ * stop), each in a child process, and sends back {run, wait status}. */
+static void remote_worker(sweep *sw)
+{
+    for (;;) {
+        int r = -1;
+        MPI_Recv(&r, 1, MPI_INT, 0, TAG_RUN, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        if (r < 0)
+            return;
+        anet_error scratch;
+        int msg[2] = {r, 127 << 8}, status = 0;
+        pid_t pid = fork_run(sw, r, &scratch);
+        while (pid > 0 && waitpid(pid, &status, 0) < 0 && errno == EINTR)
+            ;
+        if (pid > 0)
+            msg[1] = status;
+        MPI_Send(msg, 2, MPI_INT, 0, TAG_DONE, MPI_COMM_WORLD);
+    }
+}
+
+/* A result from a rank, if one has come: its slot and wait status. */
+static int remote_result(worker *w, int n, int *slot, int *status)
+{
+    int flag = 0;
+    MPI_Status st;
+    MPI_Iprobe(MPI_ANY_SOURCE, TAG_DONE, MPI_COMM_WORLD, &flag, &st);
+    if (!flag)
+        return 0;
+    int msg[2];
+    MPI_Recv(msg, 2, MPI_INT, st.MPI_SOURCE, TAG_DONE, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    for (*slot = 0; *slot < n && w[*slot].rank != st.MPI_SOURCE; ++*slot)
+        ;
+    *status = msg[1];
+    return *slot < n;
+}
+
+static void remote_send(int rank, int r)
+{
+    MPI_Send(&r, 1, MPI_INT, rank, TAG_RUN, MPI_COMM_WORLD);
+}
+#else
+static int remote_result(worker *w, int n, int *slot, int *status)
+{
+    (void)w;
+    (void)n;
+    (void)slot;
+    (void)status;
+    return 0;
+}
+
+static void remote_send(int rank, int r)
+{
+    (void)rank;
+    (void)r;
+}
+#endif
+
+/* Waits for a slot's run to end: its slot and wait status; 0 when none
+ * is running any more or waiting failed (err set). */
+static int wait_any(worker *w, int n, int remote, int *slot, int *status, anet_error *err)
+{
+    for (;;) {
+        int local = 0;
+        for (int s = 0; s < n; s++)
+            local += w[s].pid > 0;
+        pid_t pid = local > 0 ? waitpid(-1, status, remote ? WNOHANG : 0) : 0;
+        if (pid < 0 && errno != EINTR) {
+            anet_error_set(err, ANET_EIO, "waiting for a run: %s", strerror(errno));
+            return 0;
+        }
+        for (*slot = 0; pid > 0 && *slot < n; ++*slot)
+            if (w[*slot].pid == pid)
+                return 1;
+        if (remote && remote_result(w, n, slot, status))
+            return 1;
+        if (remote) {
+            struct timespec ts = {0, 2000000}; /* 2 ms: a run takes far longer */
+            nanosleep(&ts, NULL);
+        }
+    }
+}
+
+/* Runs the runs not done on the slots (local child processes, then the
+ * ranks), the costliest first; each run's end recorded as it comes. */
+static int work(sweep *sw, int n_ranks, const anet_sweep_observer *obs, int *failed,
+                anet_error *err)
+{
+    const int jobs = sw->d->jobs > 0 ? sw->d->jobs : 1, n = jobs + n_ranks - 1;
     todo *order = malloc((size_t)sw->runs * sizeof *order);
-    worker *w = calloc((size_t)jobs, sizeof *w);
+    worker *w = calloc((size_t)n, sizeof *w);
     if (order == NULL || w == NULL) {
         free(order);
         free(w);
         return anet_error_set(err, ANET_ENOMEM, "out of memory");
     }
+    for (int s = 0; s < n; s++)
+        w[s] = (worker){0, s < jobs ? 0 : s - jobs + 1, -1, 0.0};
     int n_todo = 0, done = 0, running = 0, rc = ANET_OK;
     for (int r = 0; r < sw->runs; r++)
         if (!sw->run[r].done)
             order[n_todo++] = (todo){sw->run[r].cost, r};
     qsort(order, (size_t)n_todo, sizeof *order, costliest_first);
-    fflush(NULL);
-    pid_t parent = getpid();
     for (int next = 0; rc == ANET_OK && (next < n_todo || running > 0);) {
-        while (rc == ANET_OK && next < n_todo && running < jobs) {
-            int r = order[next++].run, slot = 0;
-            while (w[slot].pid != 0)
-                slot++;
+        for (int s = 0; rc == ANET_OK && s < n && next < n_todo; s++) {
+            if (w[s].run >= 0)
+                continue;
+            int r = order[next++].run;
             char dir[PATH];
-            snprintf(dir, sizeof dir, "%s/runs/%s", sw->d->outdir, sw->run[r].name);
+            run_dir(sw, r, dir, sizeof dir);
             remove_tree(dir);
             if ((rc = anet_mkdirs(dir, err)) != ANET_OK)
                 break;
-            pid_t pid = fork();
-            if (pid < 0) {
-                rc = anet_error_set(err, ANET_EIO, "cannot start a run: %s", strerror(errno));
+            if (w[s].rank > 0)
+                remote_send(w[s].rank, r);
+            else if ((w[s].pid = fork_run(sw, r, err)) < 0)
+                rc = err->status;
+            if (rc != ANET_OK)
                 break;
-            }
-            if (pid == 0)
-                child(sw, r, dir, parent);
-            w[slot] = (worker){pid, r, anet_study_wall_now()};
+            w[s].run = r;
+            w[s].t0 = anet_study_wall_now();
             running++;
             anet_sweep_item info = {
                 r, sw->run[r].point, sw->run[r].sample, sw->run[r].name, 0, NULL, 0.0};
             if (obs->run_start != NULL)
                 rc = obs->run_start(obs->ctx, &info, running, err);
         }
-        if (running == 0)
-            break;
-        int status = 0;
-        pid_t pid = waitpid(-1, &status, 0);
-        if (pid < 0) {
-            if (errno == EINTR)
-                continue;
-            rc = anet_error_set(err, ANET_EIO, "waiting for a run: %s", strerror(errno));
+        int s, status = 0;
+        if (rc != ANET_OK || running == 0 || !wait_any(w, n, n_ranks > 1, &s, &status, err)) {
+            rc = rc != ANET_OK || running == 0 ? rc : err->status;
             break;
         }
-        int slot = 0;
-        while (slot < jobs && w[slot].pid != pid)
-            slot++;
-        if (slot == jobs)
-            continue;
-        const int r = w[slot].run;
-        w[slot].pid = 0;
+        const int r = w[s].run;
+        w[s].run = -1;
+        w[s].pid = 0;
         running--;
         char dir[PATH], why[600] = "";
-        snprintf(dir, sizeof dir, "%s/runs/%s", sw->d->outdir, sw->run[r].name);
-        int rc_rec = record(sw, r, status, dir, why, sizeof why, err);
-        if (sw->run[r].done)
-            done++;
-        else
-            (*failed)++;
+        run_dir(sw, r, dir, sizeof dir);
+        if ((rc = record(sw, r, status, dir, why, sizeof why, err)) != ANET_OK)
+            break;
+        sw->run[r].done ? done++ : (*failed)++;
         anet_sweep_item info = {r,
                                 sw->run[r].point,
                                 sw->run[r].sample,
                                 sw->run[r].name,
                                 sw->run[r].done,
                                 why,
-                                anet_study_wall_now() - w[slot].t0};
-        if (rc_rec != ANET_OK)
-            rc = rc_rec;
-        else if (obs->run_end != NULL)
+                                anet_study_wall_now() - w[s].t0};
+        if (obs->run_end != NULL)
             rc = obs->run_end(obs->ctx, &info, done, *failed, running, err);
     }
-    /* a failure of the sweep itself: the runs still going are not waited for */
-    for (int s = 0; s < jobs; s++)
-        if (w[s].pid != 0) {
+    /* the end, or a failure of the sweep itself: local runs still going are
+     * stopped; ranks finish theirs (their results are not recorded) */
+    int busy = 0;
+    for (int s = 0; s < n; s++) {
+        if (w[s].pid > 0) {
             kill(w[s].pid, SIGKILL);
             waitpid(w[s].pid, NULL, 0);
         }
+        busy += w[s].rank > 0 && w[s].run >= 0;
+    }
+    for (int slot, status; busy > 0;)
+        if (remote_result(w, n, &slot, &status)) {
+            w[slot].run = -1;
+            busy--;
+        }
+    for (int s = 0; s < n; s++)
+        if (w[s].rank > 0)
+            remote_send(w[s].rank, -1);
     free(order);
     free(w);
     return rc;
@@ -874,50 +984,130 @@ static int check_desc(const anet_sweep_desc *d, const char *seed_key, int *point
     return ANET_OK;
 }
 
-int anet_sweep_run(const anet_sweep_desc *d, const anet_sweep_observer *obs, anet_error *err)
+/* The number of MPI ranks this process was started with by mpirun (1:
+ * none), from the launcher's environment. */
+int anet_sweep_launched_ranks(void)
 {
-    sweep sw = {.d = d, .seed_key = d->seed_key != NULL ? d->seed_key : "activity.seed"};
-    int rc = check_desc(d, sw.seed_key, &sw.points, err);
-    if (rc != ANET_OK)
-        return rc;
-    sw.runs = sw.points * d->samples;
-    sw.run = calloc((size_t)sw.runs, sizeof *sw.run);
-    sw.sets = malloc((size_t)(d->n_sets + d->n_axes + 2) * sizeof *sw.sets);
-    if (sw.run == NULL || sw.sets == NULL) {
-        rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
-        goto done;
+    static const char *const vars[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"};
+    for (size_t i = 0; i < sizeof vars / sizeof *vars; i++) {
+        const char *v = getenv(vars[i]);
+        if (v != NULL && atoi(v) > 1)
+            return atoi(v);
     }
+    return 1;
+}
+
+/* The base scene's summary: whether the sweep adds one; then the plan. */
+static int prepare(sweep *sw, anet_error *err)
+{
+    const anet_sweep_desc *d = sw->d;
     anet_scene *base = anet_scene_load(d->scene_path, d->sets, d->n_sets, err);
-    if (base == NULL) {
-        rc = err->status;
-        goto done;
-    }
-    sw.extra_summary = !base->outputs.summary.enabled;
+    if (base == NULL)
+        return err->status;
+    sw->extra_summary = !base->outputs.summary.enabled;
     anet_scene_free(base);
-    if ((rc = plan(&sw, err)) != ANET_OK || (rc = claim(&sw, err)) != ANET_OK)
-        goto done;
-    anet_sweep_plan pl = {sw.points, d->samples, sw.runs, 0, 0.0};
-    for (int r = 0; r < sw.runs; r++) {
-        char path[PATH];
-        snprintf(path, sizeof path, "%s/runs/%s/done", d->outdir, sw.run[r].name);
-        sw.run[r].done = exists(path);
-        pl.done_before += sw.run[r].done;
-        if (!sw.run[r].done)
-            pl.steps += sw.run[r].cost;
+    return plan(sw, err);
+}
+
+/* Tells the other ranks whether the sweep goes ahead (rank 0), or hears it. */
+static int go_ahead(int n_ranks, int go)
+{
+#ifdef ANET_HAVE_MPI
+    if (n_ranks > 1)
+        MPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD);
+#else
+    (void)n_ranks;
+#endif
+    return go;
+}
+
+/* Rank 0's part, or the whole sweep without MPI: plans, claims the folder,
+ * lets the other ranks start, runs, combines. */
+static int lead(sweep *sw, int n_ranks, const anet_sweep_observer *obs, anet_error *err)
+{
+    const anet_sweep_desc *d = sw->d;
+    int rc = prepare(sw, err);
+    if (rc == ANET_OK)
+        rc = claim(sw, err);
+    if (!go_ahead(n_ranks, rc == ANET_OK))
+        return rc;
+    anet_sweep_plan pl = {sw->points, d->samples, sw->runs, 0, 0.0, n_ranks};
+    for (int r = 0; r < sw->runs; r++) {
+        char path[PATH + 16];
+        snprintf(path, sizeof path, "%s/runs/%s/done", d->outdir, sw->run[r].name);
+        sw->run[r].done = exists(path);
+        pl.done_before += sw->run[r].done;
+        if (!sw->run[r].done)
+            pl.steps += sw->run[r].cost;
     }
-    if (obs->begin != NULL && (rc = obs->begin(obs->ctx, &pl, err)) != ANET_OK)
-        goto done;
+    if (obs->begin != NULL && (rc = obs->begin(obs->ctx, &pl, err)) != ANET_OK) {
+        for (int k = 1; k < n_ranks; k++) /* the ranks wait for their first run */
+            remote_send(k, -1);
+        return rc;
+    }
     int failed = 0;
-    if ((rc = work(&sw, obs, &failed, err)) != ANET_OK || (rc = combine(&sw, err)) != ANET_OK)
-        goto done;
+    if ((rc = work(sw, n_ranks, obs, &failed, err)) != ANET_OK ||
+        (rc = combine(sw, err)) != ANET_OK)
+        return rc;
     if (failed > 0)
         rc = anet_error_set(err, ANET_ENUMERIC,
                             "%d of %d runs failed (each has its reason in %s/runs/NAME/failed "
                             "and its log); sweep.csv and ensemble.csv hold the others; run the "
                             "sweep again to retry them",
-                            failed, sw.runs, d->outdir);
-done:
+                            failed, sw->runs, d->outdir);
+    return rc;
+}
+
+int anet_sweep_run(const anet_sweep_desc *d, const anet_sweep_observer *obs, anet_error *err)
+{
+    sweep sw = {.d = d, .seed_key = d->seed_key != NULL ? d->seed_key : "activity.seed"};
+    int rank = 0, n_ranks = anet_sweep_launched_ranks();
+    if (d->rank != NULL)
+        *d->rank = 0;
+#ifdef ANET_HAVE_MPI
+    if (n_ranks > 1) {
+        setenv("OMPI_MCA_mpi_warn_on_fork", "0", 0); /* each run is a child process */
+        int inited = 0;
+        MPI_Initialized(&inited);
+        if (!inited)
+            MPI_Init(NULL, NULL);
+        MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+        MPI_Comm_size(MPI_COMM_WORLD, &n_ranks);
+        if (d->rank != NULL)
+            *d->rank = rank;
+    }
+#else
+    if (n_ranks > 1)
+        return anet_error_set(err, ANET_EUSAGE,
+                              "started by mpirun with %d ranks, but this anet was built without "
+                              "MPI (install libopenmpi-dev and build again; docs/sweeps.md)",
+                              n_ranks);
+#endif
+    int rc = check_desc(d, sw.seed_key, &sw.points, err);
+    if (rc == ANET_OK) {
+        sw.runs = sw.points * d->samples;
+        sw.run = calloc((size_t)sw.runs, sizeof *sw.run);
+        sw.sets = malloc((size_t)(d->n_sets + d->n_axes + 2) * sizeof *sw.sets);
+        if (sw.run == NULL || sw.sets == NULL)
+            rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
+    }
+    /* every rank finds the same description bad: none waits for another */
+    if (rc == ANET_OK && rank == 0) {
+        rc = lead(&sw, n_ranks, obs, err);
+    } else if (rc == ANET_OK) {
+#ifdef ANET_HAVE_MPI
+        anet_error scratch;
+        anet_error_reset(&scratch);
+        if (go_ahead(n_ranks, 0) && prepare(&sw, &scratch) == ANET_OK)
+            remote_worker(&sw);
+#endif
+        rc = ANET_OK; /* rank 0 reports */
+    }
+#ifdef ANET_HAVE_MPI
+    if (n_ranks > 1)
+        MPI_Finalize();
+#endif
     free(sw.run);
     free(sw.sets);
-    return rc;
+    return rank == 0 ? rc : ANET_OK;
 }

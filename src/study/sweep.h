@@ -11,12 +11,14 @@
  *
  * Runs go to `jobs` worker processes (fork: each run has the process to
  * itself, and dies with the sweep), the costliest first (steps times
- * nodes). A run is done when it ended well and its record DIR/runs/X/done
- * is written (atomically, after its outputs are complete); a sweep started
- * again into the same DIR skips done runs, runs the others again from the
- * start, and refuses a DIR whose sweep (DIR/sweep.manifest: the resolved
- * scene, the axes, the samples, the seed key) is not this one. A run that
- * fails is recorded (DIR/runs/X/failed, its log) and the others go on.
+ * nodes). Started by mpirun (and built with MPI), rank 0 plans and
+ * schedules, runs `jobs` of its own and hands runs to every other rank as
+ * it asks for one (each rank runs one at a time, in a child process); the
+ * folder must be shared by the ranks' machines. A run is done when it ended well and its record
+ * DIR/runs/X/done is written (atomically, after its outputs are complete); a sweep started again
+ * into the same DIR skips done runs, runs the others again from the start, and refuses a DIR whose
+ * sweep (DIR/sweep.manifest: the resolved scene, the axes, the samples, the seed key) is not this
+ * one. A run that fails is recorded (DIR/runs/X/failed, its log) and the others go on.
  *
  * At the end, from the done runs in their order: DIR/sweep.csv, a row per
  * run and stage (point, sample, the varied keys, the seed, then every
@@ -61,8 +63,10 @@ typedef struct {
     int zip;              /* 1: the axes' values taken together (equal lengths) */
     int samples;          /* >= 1 */
     const char *seed_key; /* NULL: "activity.seed" */
-    int jobs;             /* worker processes, >= 1 */
+    int jobs;             /* worker processes, >= 1 (under MPI: rank 0's own) */
     const char *outdir;   /* made if missing */
+    int *rank;            /* if not NULL: set to this process's MPI rank (0 without MPI);
+                             only rank 0 calls the observer and reports */
 } anet_sweep_desc;
 
 /* What the sweep is, known before its first run. */
@@ -70,6 +74,8 @@ typedef struct {
     int points, samples, runs; /* runs = points x samples */
     int done_before;           /* runs done by an earlier start, skipped */
     double steps;              /* node-steps of the runs to do (sum of steps x nodes) */
+    int ranks;                 /* MPI ranks (1: none); rank 0 schedules and runs its own jobs,
+                                  every other rank one run at a time */
 } anet_sweep_plan;
 
 /* One run as the observer sees it. */
@@ -89,6 +95,11 @@ typedef struct {
     int (*run_end)(void *ctx, const anet_sweep_item *r, int done, int failed, int running,
                    anet_error *err);
 } anet_sweep_observer;
+
+/* The number of MPI ranks this process was started with by mpirun (1:
+ * none), from the launcher's environment (OMPI_COMM_WORLD_SIZE, PMI_SIZE,
+ * PMIX_SIZE). */
+int anet_sweep_launched_ranks(void);
 
 /* Runs the sweep. ANET_OK when every run is done; ANET_EUSAGE for a bad
  * description (an axis key the scene does not have, a seed key that is not

@@ -173,3 +173,14 @@ anet_cli_test(sweep_bad_samples 2 "--samples '0': a whole number, 1 to 100000"
 anet_cli_test(sweep_bad_jobs 2 "--jobs 'two': a whole number, 1 to 4096"
   sweep tiny.scene --jobs two)
 anet_cli_test(sweep_vary_needs_value 2 "--vary needs a value" sweep tiny.scene --vary)
+# anet sweep under mpirun (built with OpenMPI: scripts/install-deps.sh --test
+# installs it, so CI always runs this)
+find_program(ANET_MPIRUN NAMES mpirun mpiexec)
+if(MPI_C_FOUND AND ANET_MPIRUN)
+  add_test(NAME cli_sweep_mpi
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_mpi_check.sh $<TARGET_FILE:anet>
+            ${ANET_MPIRUN} ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_mpi)
+else()
+  message(WARNING "anet: no MPI or no mpirun: the test cli_sweep_mpi is not built "
+                  "(scripts/install-deps.sh --test installs OpenMPI)")
+endif()
