@@ -1346,7 +1346,8 @@ static void test_set_errors(void **state)
                      "protocol.[5]:", "2 stages (use [2] to append one)", NULL);
     expect_set_error(NULL, "network.[0]=1", "network.[0]:", "only to protocol", NULL);
     expect_set_error(NULL, "network.[0]=1",
-                     "applies only to protocol, outputs.snapshot and outputs.heatmap", NULL);
+                     "applies only to protocol, sweep.vary, outputs.snapshot and outputs.heatmap",
+                     NULL);
     expect_set_error(NULL, "protocol.time=1", "did you mean 'protocol.[0].time'?", NULL);
     expect_set_error(NULL, "protocol.[0]=5", "protocol.[0]: expected a group", NULL);
     expect_set_error(NULL, "protocol.[0].average_from=3000",
@@ -1426,6 +1427,16 @@ static void assert_scene_equal(const anet_scene *a, const anet_scene *b)
         assert_true(x->time == y->time);
         assert_true(x->average_from == y->average_from);
     }
+    const anet_scene_sweep *wa = &a->sweep, *wb = &b->sweep;
+    assert_int_equal(wa->enabled, wb->enabled);
+    assert_int_equal(wa->n_vary, wb->n_vary);
+    for (int i = 0; i < wa->n_vary; i++) {
+        assert_string_equal(wa->vary[i].key, wb->vary[i].key);
+        assert_string_equal(wa->vary[i].values, wb->vary[i].values);
+    }
+    assert_int_equal(wa->samples, wb->samples);
+    assert_string_equal(wa->seed_key, wb->seed_key);
+    assert_int_equal(wa->zip, wb->zip);
     const anet_scene_series *sa[] = {&a->outputs.observables, &a->outputs.summary};
     const anet_scene_series *sb[] = {&b->outputs.observables, &b->outputs.summary};
     for (int i = 0; i < 2; i++) {
@@ -1511,6 +1522,10 @@ static void test_write_round_trip(void **state)
         "activity = { pattern = \"patches\"; phi = 0.3333333333333333; force = -0.1; p_on = 0.25;"
         " tau = 3; switching = \"frozen\"; seed = 0; pattern_seed = 2147483648; cutoff = 0; };\n"
         "dynamics = { method = \"euler\"; dt = 1e-7; check_every = 0.3; };\n"
+        "sweep = { vary = ( { key = \"activity.force\"; values = \"0:1.2:0.1\"; },\n"
+        "                   { key = \"activity.pattern\"; values = \"core, \\\"periphery\\\"\"; } "
+        ");\n"
+        "          samples = 30; seed_key = \"network.seed\"; zip = true; };\n"
         "protocol = (\n"
         "  { force = { from = 1.2; to = -1.2; step = 0.1; }; time = 123.456; },\n"
         "  { force = ( 0.1, 0.2, 1e-300, -4 ); average_from = 0; },\n"
@@ -1540,6 +1555,12 @@ static void test_write_round_trip(void **state)
     assert_true(a->outputs.movie.to == 2000.0);
     assert_int_equal(a->n_heatmaps, 2);
     assert_true(a->heatmaps[1].pic.range == 1e-300);
+    assert_true(a->sweep.enabled);
+    assert_int_equal(a->sweep.n_vary, 2);
+    assert_string_equal(a->sweep.vary[1].values, "core, \"periphery\"");
+    assert_int_equal(a->sweep.samples, 30);
+    assert_string_equal(a->sweep.seed_key, "network.seed");
+    assert_true(a->sweep.zip);
     anet_scene *b = round_trip(a);
     /* and again: writing is stable */
     anet_scene *c = round_trip(b);

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "cli/cli.h"
 #include "run/images.h"
@@ -15,6 +16,7 @@
 #include "sim/hessian.h"
 #include "sim/sim.h"
 #include "sim/stepper.h"
+#include "study/sweep.h"
 
 /* The bound rkc sizes its stages by, in the worst case (every active link
  * ON at fmax); -1 if out of memory. */
@@ -247,6 +249,60 @@ static void print_warning(const anet_sim *sim, const stiffness *s)
                sim->dt, mt->name, mt->stability / s->lam);
 }
 
+/* CPU microseconds per node and step of this sheet's method: 200 steps
+ * timed (the sim is not used after). */
+static double us_per_node_step(anet_sim *sim)
+{
+    struct timespec a, b;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &a);
+    int rc = anet_sim_advance(sim, sim->step + 200);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &b);
+    double s = (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec);
+    return rc == ANET_OK ? 1e6 * s / (200.0 * sim->lat->n_nodes) : NAN;
+}
+
+/* The scene's sweep group: its points, runs and cost (anet sweep). */
+static int print_sweep(const anet_cli_scene_opts *o, const anet_scene *scene, anet_sim *sim,
+                       anet_error *err)
+{
+    if (!scene->sweep.enabled)
+        return ANET_OK;
+    static anet_sweep_axis axes[ANET_SWEEP_MAX_AXES];
+    int n = 0;
+    int rc = anet_sweep_axes_of_scene(scene, axes, &n, err);
+    if (rc != ANET_OK)
+        return rc;
+    anet_sweep_desc d = {.scene_path = o->scene_path,
+                         .sets = o->sets,
+                         .n_sets = o->n_sets,
+                         .axes = axes,
+                         .n_axes = n,
+                         .zip = scene->sweep.zip,
+                         .samples = scene->sweep.samples,
+                         .seed_key = scene->sweep.seed_key,
+                         .jobs = 1};
+    anet_sweep_plan pl;
+    rc = anet_sweep_estimate(&d, &pl, err);
+    if (rc == ANET_OK) {
+        printf("sweep: %d point%s x %d sample%s = %d runs (anet sweep; seeds: %s + sample)\n",
+               pl.points, pl.points == 1 ? "" : "s", pl.samples, pl.samples == 1 ? "" : "s",
+               pl.runs, scene->sweep.seed_key);
+        for (int a = 0; a < n; a++)
+            printf("sweep_vary: %s: %d value%s (%s)%s\n", axes[a].key, axes[a].n,
+                   axes[a].n == 1 ? "" : "s", scene->sweep.vary[a].values,
+                   scene->sweep.zip ? ", zipped" : "");
+        const double us = us_per_node_step(sim);
+        printf("sweep_node_steps: %.4g\n", pl.steps);
+        printf("sweep_cpu_estimate: %.3g s of steps in all (%.3g us per node-step, timed here "
+               "on this sheet's first 200 steps), plus each run's set-up and outputs; divide by "
+               "the jobs or ranks\n",
+               pl.steps * us * 1e-6, us);
+    }
+    for (int a = 0; a < n; a++)
+        anet_sweep_axis_free(&axes[a]);
+    return rc;
+}
+
 int anet_cmd_info(int argc, char **argv)
 {
     anet_error err;
@@ -266,6 +322,7 @@ int anet_cmd_info(int argc, char **argv)
         print_run(sim, &s);
         print_outputs(scene, sim);
         print_warning(sim, &s);
+        rc = print_sweep(&o, scene, sim, &err);
     }
     anet_cli_release(scene, sim);
     return rc == ANET_OK ? 0 : anet_cli_fail(&err);

@@ -18,6 +18,7 @@ typedef struct {
     int n_axes, zip, quiet;
     long samples, jobs;
     const char *seed_key;
+    char scene_seed_key[ANET_NAME_MAX];
     char *rest[ANET_MAX_SETS * 2 + 8]; /* the scene options */
     int n_rest;
     anet_cli_scene_opts scene;
@@ -104,7 +105,6 @@ int anet_cmd_sweep(int argc, char **argv)
     anet_error_reset(&err);
     static options o; /* its axes own their values until the end */
     memset(&o, 0, sizeof o);
-    o.samples = 1;
     /* every core; under mpirun one run per rank, rank 0's included */
     long cores = sysconf(_SC_NPROCESSORS_ONLN);
     o.jobs = anet_sweep_launched_ranks() > 1 ? 1 : cores > 0 ? cores : 1;
@@ -119,6 +119,20 @@ int anet_cmd_sweep(int argc, char **argv)
     if (rc == ANET_OK &&
         (scene = anet_cli_study_scene(o.n_rest, o.rest, "sweep", &o.scene, &err)) == NULL)
         rc = err.status;
+    /* the scene's sweep group where the command line says nothing */
+    if (rc == ANET_OK && scene->sweep.enabled) {
+        if (o.n_axes == 0 &&
+            (rc = anet_sweep_axes_of_scene(scene, o.axes, &o.n_axes, &err)) == ANET_OK)
+            o.zip |= scene->sweep.zip;
+        if (o.samples == 0)
+            o.samples = scene->sweep.samples;
+        if (o.seed_key == NULL) {
+            snprintf(o.scene_seed_key, sizeof o.scene_seed_key, "%s", scene->sweep.seed_key);
+            o.seed_key = o.scene_seed_key;
+        }
+    }
+    if (o.samples == 0)
+        o.samples = 1;
     anet_scene_free(scene); /* checked here; each run loads its own */
     if (rc == ANET_OK) {
         progress p = {o.quiet, isatty(2), 0, 0.0};

@@ -208,6 +208,26 @@ typedef struct {
     int line;                 /* line of the item in its file (0 if not from a file; not written) */
 } anet_scene_heatmap;
 
+#define ANET_MAX_VARY 8
+
+/* One item of sweep.vary: a key and the values a sweep gives it. */
+typedef struct {
+    char key[128];              /* sweep.vary.[i].key: a key as --set names it (required) */
+    char values[ANET_DESC_MAX]; /* sweep.vary.[i].values: "V1,V2,..." or "FROM:TO:STEP" */
+    int line;                   /* line of the item in its file (0 if not from a file) */
+} anet_scene_vary;
+
+/* sweep: the experiment the scene is part of (anet sweep; `anet run`
+ * runs the scene as written, its base point). */
+typedef struct {
+    int enabled; /* the group is present */
+    int n_vary;
+    anet_scene_vary vary[ANET_MAX_VARY];
+    int samples;                  /* runs per point, >= 1 */
+    char seed_key[ANET_NAME_MAX]; /* the seed key the samples change */
+    int zip;                      /* boolean: the varied keys' values taken together */
+} anet_scene_sweep;
+
 typedef struct {
     char source[ANET_PATH_MAX]; /* file name the scene came from ("<default>" for the built-in) */
     anet_scene_network network;
@@ -221,6 +241,7 @@ typedef struct {
     anet_scene_snapshot snapshots[ANET_MAX_SNAPSHOTS];
     int n_heatmaps; /* outputs.heatmap: 0 when absent */
     anet_scene_heatmap heatmaps[ANET_MAX_HEATMAPS];
+    anet_scene_sweep sweep; /* sweep: enabled when present */
 } anet_scene;
 
 /* The built-in default scene as scene-file text (the active-core sheet of Mov1). */

@@ -22,6 +22,28 @@
     .in = IN_HEATMAP, .off = offsetof(anet_scene_heatmap, m),                                      \
     .size = sizeof(((anet_scene_heatmap *)0)->m)
 
+#define VY(m)                                                                                      \
+    .in = IN_VARY, .off = offsetof(anet_scene_vary, m), .size = sizeof(((anet_scene_vary *)0)->m)
+
+static int seed_key_check(const char *v, char *why, size_t n)
+{
+    if (anet_scene_key_is_seed(v))
+        return 0;
+    snprintf(why, n,
+             "'%.60s' is not a seed key: activity.seed, activity.pattern_seed, network.seed or "
+             "network.jitter_seed",
+             v);
+    return -1;
+}
+
+static int not_empty_check(const char *v, char *why, size_t n)
+{
+    if (v[strspn(v, " \t")] != '\0')
+        return 0;
+    snprintf(why, n, "empty");
+    return -1;
+}
+
 static int overlay_check(const char *v, char *why, size_t n)
 {
     return anet_overlay_check(v, NULL, why, n);
@@ -433,6 +455,61 @@ const key sc_schema[] = {
      .meaning = "start of the averaging window of each force value, counted from the start of "
                 "that value"},
 
+    {.path = "sweep",
+     .kind = K_OUTPUT,
+     SC(sweep.enabled),
+     .shown = "absent: none",
+     .meaning = "The sweep this scene is part of: `anet sweep SCENE` runs it (docs/sweeps.md); "
+                "`anet run` runs the scene as written, its base point."},
+    {.path = "sweep.vary",
+     .kind = K_LIST,
+     .items = IN_VARY,
+     .shown = "absent: no key varied",
+     .allowed = "at most 8 items",
+     .meaning = "The keys the sweep varies, one per item; several give their product (or, with "
+                "zip, their values taken together)."},
+    {.path = "sweep.vary.[]", .kind = K_ITEM, .meaning = "one varied key"},
+    {.path = "sweep.vary.[].key",
+     .kind = K_STRING,
+     VY(key),
+     .sdef = "",
+     .shown = "required",
+     .range = R_REQUIRED,
+     .check = not_empty_check,
+     .allowed = "a key as --set names it",
+     .meaning = "the key, such as \"activity.force\" or \"protocol.[0].time\""},
+    {.path = "sweep.vary.[].values",
+     .kind = K_STRING,
+     VY(values),
+     .sdef = "",
+     .shown = "required",
+     .range = R_REQUIRED,
+     .check = not_empty_check,
+     .allowed = "`\"V1,V2,...\"` or `\"FROM:TO:STEP\"`",
+     .meaning = "its values, as `anet sweep --vary KEY=VALUES` takes them: a list of scene-file "
+                "values (bare words for string keys) or a range of numbers, both ends included"},
+    {.path = "sweep.samples",
+     .kind = K_INT,
+     SC(sweep.samples),
+     .def = 1,
+     .range = R_LO | R_HI,
+     .lo = 1,
+     .hi = 100000,
+     .meaning = "runs of every point; sample s sets seed_key to the scene's seed + s"},
+    {.path = "sweep.seed_key",
+     .kind = K_STRING,
+     SC(sweep.seed_key),
+     .sdef = "activity.seed",
+     .check = seed_key_check,
+     .allowed = "a seed key",
+     .meaning = "the seed the samples change"},
+    {.path = "sweep.zip",
+     .kind = K_BOOL,
+     SC(sweep.zip),
+     .def = 0,
+     .meaning = "whether the varied keys' values are taken together (equal lengths) instead of "
+                "their product"},
+
     {.path = "outputs",
      .kind = K_GROUP,
      .shown = "absent: no output",
@@ -815,6 +892,15 @@ const list_desc sc_lists[N_IN] = {
                     .min = 0,
                     .max = ANET_MAX_HEATMAPS,
                     .n_default = 0},
+    [IN_VARY] = {.what = "sweep.vary",
+                 .noun = "varied key",
+                 .items_off = offsetof(anet_scene, sweep.vary),
+                 .count_off = offsetof(anet_scene, sweep.n_vary),
+                 .item_size = sizeof(anet_scene_vary),
+                 .line_off = offsetof(anet_scene_vary, line),
+                 .min = 0,
+                 .max = ANET_MAX_VARY,
+                 .n_default = 0},
 };
 
 int *sc_list_count(anet_scene *sc, const list_desc *l)

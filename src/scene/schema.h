@@ -50,7 +50,7 @@ typedef enum {
 
 /* Where a key's value lives: in the scene, or in the current item of one of
  * the lists (the index of its descriptor in `sc_lists`). */
-enum { IN_SCENE, IN_STAGE, IN_SNAPSHOT, IN_HEATMAP, N_IN };
+enum { IN_SCENE, IN_STAGE, IN_SNAPSHOT, IN_HEATMAP, IN_VARY, N_IN };
 
 enum {
     R_LO = 1u << 0,       /* value >= lo (or > lo with R_LO_OPEN) */

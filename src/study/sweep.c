@@ -997,6 +997,37 @@ int anet_sweep_launched_ranks(void)
     return 1;
 }
 
+/* The sweep of d, its runs not yet planned (free sw->run and sw->sets). */
+static int sweep_init(sweep *sw, const anet_sweep_desc *d, anet_error *err)
+{
+    *sw = (sweep){.d = d, .seed_key = d->seed_key != NULL ? d->seed_key : "activity.seed"};
+    int rc = check_desc(d, sw->seed_key, &sw->points, err);
+    if (rc != ANET_OK)
+        return rc;
+    sw->runs = sw->points * d->samples;
+    sw->run = calloc((size_t)sw->runs, sizeof *sw->run);
+    sw->sets = malloc((size_t)(d->n_sets + d->n_axes + 2) * sizeof *sw->sets);
+    if (sw->run == NULL || sw->sets == NULL)
+        return anet_error_set(err, ANET_ENOMEM, "out of memory");
+    return ANET_OK;
+}
+
+/* The plan of the sweep described, its runs' records read from the folder. */
+static int plan_of(sweep *sw, anet_sweep_plan *pl, int n_ranks)
+{
+    const anet_sweep_desc *d = sw->d;
+    *pl = (anet_sweep_plan){sw->points, d->samples, sw->runs, 0, 0.0, n_ranks};
+    for (int r = 0; r < sw->runs; r++) {
+        char path[PATH + 16];
+        snprintf(path, sizeof path, "%s/runs/%s/done", d->outdir, sw->run[r].name);
+        sw->run[r].done = d->outdir != NULL && exists(path);
+        pl->done_before += sw->run[r].done;
+        if (!sw->run[r].done)
+            pl->steps += sw->run[r].cost;
+    }
+    return ANET_OK;
+}
+
 /* The base scene's summary: whether the sweep adds one; then the plan. */
 static int prepare(sweep *sw, anet_error *err)
 {
@@ -1031,15 +1062,8 @@ static int lead(sweep *sw, int n_ranks, const anet_sweep_observer *obs, anet_err
         rc = claim(sw, err);
     if (!go_ahead(n_ranks, rc == ANET_OK))
         return rc;
-    anet_sweep_plan pl = {sw->points, d->samples, sw->runs, 0, 0.0, n_ranks};
-    for (int r = 0; r < sw->runs; r++) {
-        char path[PATH + 16];
-        snprintf(path, sizeof path, "%s/runs/%s/done", d->outdir, sw->run[r].name);
-        sw->run[r].done = exists(path);
-        pl.done_before += sw->run[r].done;
-        if (!sw->run[r].done)
-            pl.steps += sw->run[r].cost;
-    }
+    anet_sweep_plan pl;
+    plan_of(sw, &pl, n_ranks);
     if (obs->begin != NULL && (rc = obs->begin(obs->ctx, &pl, err)) != ANET_OK) {
         for (int k = 1; k < n_ranks; k++) /* the ranks wait for their first run */
             remote_send(k, -1);
@@ -1058,9 +1082,47 @@ static int lead(sweep *sw, int n_ranks, const anet_sweep_observer *obs, anet_err
     return rc;
 }
 
+int anet_sweep_axes_of_scene(const anet_scene *scene, anet_sweep_axis *axes, int *n,
+                             anet_error *err)
+{
+    *n = 0;
+    if (!scene->sweep.enabled)
+        return ANET_OK;
+    for (int i = 0; i < scene->sweep.n_vary && i < ANET_SWEEP_MAX_AXES; i++) {
+        const anet_scene_vary *v = &scene->sweep.vary[i];
+        char spec[sizeof v->key + sizeof v->values + 2];
+        snprintf(spec, sizeof spec, "%s=%s", v->key, v->values);
+        anet_error e;
+        anet_error_reset(&e);
+        int rc = anet_sweep_axis_parse(spec, &axes[i], &e);
+        if (rc != ANET_OK) {
+            for (int k = 0; k < i; k++)
+                anet_sweep_axis_free(&axes[k]);
+            /* the parser's message names --vary: name the scene's item instead */
+            const char *why = strstr(e.text, "': ");
+            return anet_error_set(err, rc == ANET_EUSAGE ? ANET_EINPUT : rc,
+                                  "%s:%d: sweep.vary.[%d]: %s=%s: %s", scene->source, v->line, i,
+                                  v->key, v->values, why != NULL ? why + 3 : e.text);
+        }
+        *n = i + 1;
+    }
+    return ANET_OK;
+}
+
+int anet_sweep_estimate(const anet_sweep_desc *d, anet_sweep_plan *pl, anet_error *err)
+{
+    sweep sw;
+    int rc = sweep_init(&sw, d, err);
+    if (rc == ANET_OK && (rc = prepare(&sw, err)) == ANET_OK)
+        plan_of(&sw, pl, 1);
+    free(sw.run);
+    free(sw.sets);
+    return rc;
+}
+
 int anet_sweep_run(const anet_sweep_desc *d, const anet_sweep_observer *obs, anet_error *err)
 {
-    sweep sw = {.d = d, .seed_key = d->seed_key != NULL ? d->seed_key : "activity.seed"};
+    sweep sw = {.d = d};
     int rank = 0, n_ranks = anet_sweep_launched_ranks();
     if (d->rank != NULL)
         *d->rank = 0;
@@ -1083,14 +1145,7 @@ int anet_sweep_run(const anet_sweep_desc *d, const anet_sweep_observer *obs, ane
                               "MPI (install libopenmpi-dev and build again; docs/sweeps.md)",
                               n_ranks);
 #endif
-    int rc = check_desc(d, sw.seed_key, &sw.points, err);
-    if (rc == ANET_OK) {
-        sw.runs = sw.points * d->samples;
-        sw.run = calloc((size_t)sw.runs, sizeof *sw.run);
-        sw.sets = malloc((size_t)(d->n_sets + d->n_axes + 2) * sizeof *sw.sets);
-        if (sw.run == NULL || sw.sets == NULL)
-            rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
-    }
+    int rc = sweep_init(&sw, d, err);
     /* every rank finds the same description bad: none waits for another */
     if (rc == ANET_OK && rank == 0) {
         rc = lead(&sw, n_ranks, obs, err);

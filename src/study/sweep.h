@@ -96,6 +96,21 @@ typedef struct {
                    anet_error *err);
 } anet_sweep_observer;
 
+/* The scene's sweep group (scene.h, anet_scene_sweep) into axes[0..*n-1]
+ * (capacity ANET_SWEEP_MAX_AXES; free each with anet_sweep_axis_free).
+ * ANET_OK (*n = 0 without the group), or ANET_EINPUT naming the item's
+ * file and line and the fault of its values. */
+int anet_sweep_axes_of_scene(const anet_scene *scene, anet_sweep_axis *axes, int *n,
+                             anet_error *err);
+
+/* What anet_sweep_run would do, without running or writing anything: the
+ * points, the runs, the runs already done in d->outdir (none if it is
+ * NULL) and the node-steps
+ * of the others (every point's scene checked as anet_sweep_run checks
+ * them). ANET_OK, or the error anet_sweep_run would give before its first
+ * run. */
+int anet_sweep_estimate(const anet_sweep_desc *d, anet_sweep_plan *plan, anet_error *err);
+
 /* The number of MPI ranks this process was started with by mpirun (1:
  * none), from the launcher's environment (OMPI_COMM_WORLD_SIZE, PMI_SIZE,
  * PMIX_SIZE). */

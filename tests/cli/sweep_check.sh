@@ -72,8 +72,8 @@ mv "$work/j2" "$work/j2.kept"
 diff -r "$work/j2" "$work/j2.kept" > "$work/jobs.diff" || fail "--jobs 1 and --jobs 2 differ: $(head -n 5 "$work/jobs.diff")"
 
 # killed (SIGKILL) once its first run is done, then started again: the
-# same results (runs 5 times longer, so that most are still to do)
-long="protocol.[0].time=100.0"
+# same results (runs 50 times longer, so that most are still to do)
+long="protocol.[0].time=1000.0"
 "$anet" sweep "$scene" -o "$work/whole" --set "$long" --vary activity.force=1,2 --samples 3 \
     --jobs 2 --quiet || fail "the longer sweep failed"
 "$anet" sweep "$scene" -o "$work/k" --set "$long" --vary activity.force=1,2 --samples 3 \
@@ -93,6 +93,22 @@ printf '%s\n' "$out" | grep -q "$before done before" || fail "the resumed sweep 
 cmp -s "$work/k/sweep.csv" "$work/whole/sweep.csv" || fail "the resumed sweep.csv differs"
 cmp -s "$work/k/ensemble.csv" "$work/whole/ensemble.csv" || fail "the resumed ensemble.csv differs"
 echo "killed after $before of 6 runs; resumed: the same sweep.csv and ensemble.csv"
+
+# the same sweep described in the scene's own sweep group: the same tables
+cp "$scene" "$work/grouped.scene"
+cat >> "$work/grouped.scene" <<'END'
+sweep = { vary = ( { key = "activity.force"; values = "1,2"; } ); samples = 3; };
+END
+"$anet" sweep "$work/grouped.scene" -o "$work/g" --quiet || fail "the scene's sweep group failed"
+cmp -s "$work/g/sweep.csv" "$work/j2/sweep.csv" || fail "the scene's sweep group gives another sweep.csv"
+cmp -s "$work/g/ensemble.csv" "$work/j2/ensemble.csv" || fail "the scene's sweep group gives another ensemble.csv"
+"$anet" info "$work/grouped.scene" > "$work/info.txt" || fail "anet info of the grouped scene failed"
+grep -q '^sweep: 2 points x 3 samples = 6 runs' "$work/info.txt" || fail "anet info: $(grep sweep "$work/info.txt")"
+grep -q '^sweep_cpu_estimate: ' "$work/info.txt" || fail "anet info gives no sweep_cpu_estimate"
+# --vary on the command line replaces the scene's
+"$anet" sweep "$work/grouped.scene" -o "$work/g2" --quiet --vary activity.force=1 --samples 2 \
+    || fail "--vary over the scene's sweep group failed"
+[ "$(wc -l < "$work/g2/sweep.csv")" = 9 ] || fail "--vary and --samples do not replace the scene's"
 
 # bad input: exit 2, the fault named, nothing written
 bad() { # NAME REGEX ARGS...
