@@ -17,8 +17,8 @@ typedef struct {
     anet_sweep_axis axes[ANET_SWEEP_MAX_AXES];
     int n_axes, zip, quiet;
     long samples, jobs;
-    const char *seed_key;
-    char scene_seed_key[ANET_NAME_MAX];
+    const char *seed_key, *shape_from;
+    char scene_seed_key[ANET_NAME_MAX], scene_shape_from[ANET_DESC_MAX];
     char *rest[ANET_MAX_SETS * 2 + 8]; /* the scene options */
     int n_rest;
     anet_cli_scene_opts scene;
@@ -89,6 +89,8 @@ static int own_option(int argc, char **argv, int *i, options *o, int *used, anet
             return anet_error_set(err, ANET_EUSAGE, "--jobs '%s': a whole number, 1 to 4096", v);
     } else if ((v = anet_cli_option_value(argc, argv, i, "--seed-key", &missing)) != NULL) {
         o->seed_key = v;
+    } else if ((v = anet_cli_option_value(argc, argv, i, "--shape-from", &missing)) != NULL) {
+        o->shape_from = v;
     } else if (missing) {
         return anet_error_set(err, ANET_EUSAGE, "%s needs a value", argv[*i]);
     } else {
@@ -130,6 +132,10 @@ int anet_cmd_sweep(int argc, char **argv)
             snprintf(o.scene_seed_key, sizeof o.scene_seed_key, "%s", scene->sweep.seed_key);
             o.seed_key = o.scene_seed_key;
         }
+        if (o.shape_from == NULL && scene->sweep.shape_from[0] != '\0') {
+            snprintf(o.scene_shape_from, sizeof o.scene_shape_from, "%s", scene->sweep.shape_from);
+            o.shape_from = o.scene_shape_from;
+        }
     }
     if (o.samples == 0)
         o.samples = 1;
@@ -147,7 +153,8 @@ int anet_cmd_sweep(int argc, char **argv)
                              .seed_key = o.seed_key,
                              .jobs = (int)o.jobs,
                              .outdir = o.scene.outdir,
-                             .rank = &rank};
+                             .rank = &rank,
+                             .shape_from = o.shape_from};
         anet_sweep_observer obs = {&p, sweep_begin, NULL, sweep_end};
         rc = anet_sweep_run(&d, &obs, &err);
         if (rank > 0) /* rank 0 reports */

@@ -468,7 +468,8 @@ static const char limits_help[] =
 
 static const char sweep_help[] =
     "usage: anet sweep [SCENE] [-o DIR] [--set KEY=VALUE]... [--vary KEY=VALUES]...\n"
-    "                  [--zip] [--samples N] [--seed-key KEY] [--jobs N] [--quiet]\n"
+    "                  [--zip] [--samples N] [--seed-key KEY] [--shape-from KEY=VALUE]\n"
+    "                  [--jobs N] [--quiet]\n"
     "\n"
     "Runs SCENE at every point of the varied keys, each point --samples times, on\n"
     "--jobs worker processes (default: every core), the costliest runs first. VALUES\n"
@@ -490,7 +491,11 @@ static const char sweep_help[] =
     "Writes DIR/sweep.csv (a row per run and stage: point, sample, the varied keys,\n"
     "the seed, then the run's summary.csv columns) and DIR/ensemble.csv (a row per\n"
     "point and stage: the samples, and the mean, standard deviation and 95 %\n"
-    "interval half-width of every summary column). docs/sweeps.md.\n"
+    "interval half-width of every summary column). With outputs.state, the ensemble\n"
+    "shape: each point's mean shape over its samples (their last state) in\n"
+    "DIR/shapes/pPPPP.csv, each run's deviation O from it in DIR/shape.csv (from\n"
+    "another point's with --shape-from KEY=VALUE, e.g. network.keep=1.0) and O's\n"
+    "mean and interval on the point's last row of ensemble.csv. docs/sweeps.md.\n"
     "\n"
     "exit: 0 done, 2 bad command line or scene (nothing written), 3 some runs failed,\n"
     "4 an output could not be written.\n";

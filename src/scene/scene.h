@@ -223,9 +223,10 @@ typedef struct {
     int enabled; /* the group is present */
     int n_vary;
     anet_scene_vary vary[ANET_MAX_VARY];
-    int samples;                  /* runs per point, >= 1 */
-    char seed_key[ANET_NAME_MAX]; /* the seed key the samples change */
-    int zip;                      /* boolean: the varied keys' values taken together */
+    int samples;                    /* runs per point, >= 1 */
+    char seed_key[ANET_NAME_MAX];   /* the seed key the samples change */
+    int zip;                        /* boolean: the varied keys' values taken together */
+    char shape_from[ANET_DESC_MAX]; /* "KEY=VALUE": O from that point's mean shape; "": own */
 } anet_scene_sweep;
 
 typedef struct {

@@ -509,6 +509,14 @@ const key sc_schema[] = {
      .def = 0,
      .meaning = "whether the varied keys' values are taken together (equal lengths) instead of "
                 "their product"},
+    {.path = "sweep.shape_from",
+     .kind = K_STRING,
+     SC(sweep.shape_from),
+     .sdef = "",
+     .shown = "`\"\"` (each point's own)",
+     .allowed = "`\"KEY=VALUE\"` of a varied key",
+     .meaning = "the point whose mean shape each sample's deviation O is measured from: the "
+                "point with the same values but KEY at VALUE (defects: \"network.keep=1.0\")"},
 
     {.path = "outputs",
      .kind = K_GROUP,

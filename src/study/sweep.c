@@ -158,6 +158,7 @@ typedef struct {
     uint64_t seed;
     char name[32];
     int done;
+    double o; /* its deviation O from the reference mean shape; NAN: none */
 } run_info;
 
 typedef struct {
@@ -168,6 +169,9 @@ typedef struct {
     const char **sets; /* scratch: the sets of one run */
     int extra_summary; /* the scene has no summary output: the sweep adds one */
     char summary[ANET_PATH_MAX];
+    char state[ANET_PATH_MAX]; /* the runs' state file ("": none, no shapes) */
+    int shape_axis;            /* shape_from: its axis and value index; -1: none */
+    int shape_value;
 } sweep;
 
 /* The axis value of point p on axis a. */
@@ -259,8 +263,11 @@ static int plan(sweep *sw, anet_error *err)
         uint64_t seed = 0;
         anet_scene_seed(s, sw->seed_key, &seed);
         double cost = cost_of(s);
-        if (p == 0)
+        if (p == 0) {
             snprintf(sw->summary, sizeof sw->summary, "%s", s->outputs.summary.file);
+            snprintf(sw->state, sizeof sw->state, "%s",
+                     s->outputs.state.enabled ? s->outputs.state.file : "");
+        }
         anet_scene_free(s);
         if (abs != NULL)
             return anet_error_set(err, ANET_EINPUT,
@@ -291,8 +298,8 @@ static int manifest_text(const sweep *sw, char **text, anet_error *err)
         return anet_error_set(err, ANET_ENOMEM, "out of memory");
     fprintf(f,
             "# anet sweep: the sweep of this folder (anet sweep refuses another here)\n"
-            "samples = %d\nseed_key = %s\nzip = %d\n",
-            d->samples, sw->seed_key, d->zip);
+            "samples = %d\nseed_key = %s\nzip = %d\nshape_from = %s\n",
+            d->samples, sw->seed_key, d->zip, d->shape_from != NULL ? d->shape_from : "-");
     for (int a = 0; a < d->n_axes; a++) {
         fprintf(f, "vary = %s:", d->axes[a].key);
         for (int i = 0; i < d->axes[a].n; i++)
@@ -838,7 +845,8 @@ static void number(FILE *f, double x)
         fputc(',', f);
 }
 
-/* The ensemble rows of point p from its samples' summaries t[0..n-1]. */
+/* The ensemble rows of point p from its samples' summaries t[0..n-1];
+ * the last one with O's mean, sd and half-width when there are shapes. */
 static void ensemble_rows(FILE *f, const sweep *sw, int p, const summary *t, int n)
 {
     double *x = malloc((size_t)(n > 0 ? n : 1) * sizeof *x);
@@ -859,6 +867,20 @@ static void ensemble_rows(FILE *f, const sweep *sw, int p, const summary *t, int
                     x[k++] = t[i].num[(size_t)j * t[i].n_cols + c];
             double mean, sd, half;
             moments(x, k, &mean, &sd, &half);
+            number(f, mean);
+            number(f, sd);
+            number(f, half);
+        }
+        if (sw->state[0] != '\0') {
+            int k = 0;
+            for (int smp = 0; j + 1 == t[0].n_rows && smp < sw->d->samples; smp++) {
+                const run_info *r = &sw->run[p * sw->d->samples + smp];
+                if (r->done && isfinite(r->o))
+                    x[k++] = r->o;
+            }
+            double mean = NAN, sd = NAN, half = NAN;
+            if (k > 0)
+                moments(x, k, &mean, &sd, &half);
             number(f, mean);
             number(f, sd);
             number(f, half);
@@ -884,7 +906,215 @@ static void ensemble_header(FILE *f, const sweep *sw, const char *header)
         int len = (int)(c != NULL ? (size_t)(c - b) : strlen(b));
         fprintf(f, ",%.*s_mean,%.*s_sd,%.*s_ci95", len, b, len, b, len, b);
     }
+    if (sw->state[0] != '\0')
+        fprintf(f, ",o_mean,o_sd,o_ci95");
     fputc('\n', f);
+}
+
+/* ---- the ensemble shape -------------------------------------------------------- */
+
+/* One shape: n nodes' positions and lattice places. */
+typedef struct {
+    int n;
+    double *x, *y;
+    int *i, *j;
+} shape;
+
+static void shape_free(shape *sh)
+{
+    free(sh->x);
+    free(sh->y);
+    free(sh->i);
+    free(sh->j);
+    memset(sh, 0, sizeof *sh);
+}
+
+/* The column of name in a CSV header line; -1 if none. */
+static int column_of(const char *header, const char *name)
+{
+    size_t len = strlen(name);
+    int c = 0;
+    for (const char *p = header; p != NULL; c++) {
+        if (strncmp(p, name, len) == 0 && (p[len] == ',' || p[len] == '\0'))
+            return c;
+        p = strchr(p, ',');
+        if (p != NULL)
+            p++;
+    }
+    return -1;
+}
+
+/* The last state a run wrote (the rows of the largest t in its state
+ * file) into sh. */
+static int last_state(const char *path, shape *sh, anet_error *err)
+{
+    summary t;
+    memset(sh, 0, sizeof *sh);
+    int rc = summary_read(path, &t, err);
+    if (rc != ANET_OK)
+        return rc;
+    const int ct = column_of(t.header, "t"), cn = column_of(t.header, "node"),
+              ci = column_of(t.header, "i"), cj = column_of(t.header, "j"),
+              cx = column_of(t.header, "x"), cy = column_of(t.header, "y");
+    if (ct < 0 || cn < 0 || ci < 0 || cj < 0 || cx < 0 || cy < 0 || t.n_rows == 0) {
+        summary_free(&t);
+        return anet_error_set(err, ANET_EIO, "%s: not a state file with t, node, i, j, x, y", path);
+    }
+    double last = -INFINITY;
+    for (int r = 0; r < t.n_rows; r++)
+        last = fmax(last, t.num[(size_t)r * t.n_cols + ct]);
+    for (int r = 0; r < t.n_rows; r++) {
+        const double *v = t.num + (size_t)r * t.n_cols;
+        if (v[ct] == last && v[cn] >= sh->n)
+            sh->n = (int)v[cn] + 1;
+    }
+    sh->x = calloc((size_t)sh->n + 1, sizeof *sh->x);
+    sh->y = calloc((size_t)sh->n + 1, sizeof *sh->y);
+    sh->i = calloc((size_t)sh->n + 1, sizeof *sh->i);
+    sh->j = calloc((size_t)sh->n + 1, sizeof *sh->j);
+    if (!sh->x || !sh->y || !sh->i || !sh->j)
+        rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
+    for (int r = 0; rc == ANET_OK && r < t.n_rows; r++) {
+        const double *v = t.num + (size_t)r * t.n_cols;
+        if (v[ct] != last)
+            continue;
+        int k = (int)v[cn];
+        sh->x[k] = v[cx];
+        sh->y[k] = v[cy];
+        sh->i[k] = (int)v[ci];
+        sh->j[k] = (int)v[cj];
+    }
+    summary_free(&t);
+    if (rc != ANET_OK)
+        shape_free(sh);
+    return rc;
+}
+
+static void state_path(const sweep *sw, int r, char *path, size_t n)
+{
+    snprintf(path, n, "%s/runs/%s/%s", sw->d->outdir, sw->run[r].name, sw->state);
+}
+
+/* The point whose mean shape point p's samples are measured against: p,
+ * or with shape_from the point with the same values but that axis's. */
+static int reference_point(const sweep *sw, int p)
+{
+    if (sw->shape_axis < 0)
+        return p;
+    if (sw->d->zip)
+        return sw->shape_value;
+    int stride = 1;
+    for (int b = sw->d->n_axes - 1; b > sw->shape_axis; b--)
+        stride *= sw->d->axes[b].n;
+    int here = (p / stride) % sw->d->axes[sw->shape_axis].n;
+    return p + (sw->shape_value - here) * stride;
+}
+
+/* The mean shape of every point over its done samples (DIR/shapes/
+ * pPPPP.csv), each done run's O from its reference's (DIR/shape.csv).
+ * Nothing without a state output. */
+static int shapes(sweep *sw, anet_error *err)
+{
+    const anet_sweep_desc *d = sw->d;
+    for (int r = 0; r < sw->runs; r++)
+        sw->run[r].o = NAN;
+    if (sw->state[0] == '\0')
+        return ANET_OK;
+    shape *mean = calloc((size_t)sw->points, sizeof *mean);
+    int *count = calloc((size_t)sw->points, sizeof *count);
+    int rc =
+        mean != NULL && count != NULL ? ANET_OK : anet_error_set(err, ANET_ENOMEM, "out of memory");
+    char path[PATH + ANET_PATH_MAX], dir[PATH];
+    snprintf(dir, sizeof dir, "%s/shapes", d->outdir);
+    if (rc == ANET_OK)
+        rc = anet_mkdirs(dir, err);
+    for (int r = 0; rc == ANET_OK && r < sw->runs; r++) {
+        const run_info *ri = &sw->run[r];
+        if (!ri->done)
+            continue;
+        shape one;
+        state_path(sw, r, path, sizeof path);
+        if ((rc = last_state(path, &one, err)) != ANET_OK)
+            break;
+        shape *m = &mean[ri->point];
+        if (count[ri->point]++ == 0) {
+            *m = one;
+            continue;
+        }
+        if (one.n != m->n)
+            rc = anet_error_set(err, ANET_EIO, "%s: %d nodes, the point's first sample %d", path,
+                                one.n, m->n);
+        for (int k = 0; rc == ANET_OK && k < m->n; k++) {
+            m->x[k] += one.x[k];
+            m->y[k] += one.y[k];
+        }
+        shape_free(&one);
+    }
+    for (int p = 0; rc == ANET_OK && p < sw->points; p++) {
+        if (count[p] == 0)
+            continue;
+        for (int k = 0; k < mean[p].n; k++) {
+            mean[p].x[k] /= count[p];
+            mean[p].y[k] /= count[p];
+        }
+        anet_atomic a;
+        snprintf(path, sizeof path, "%s/p%04d.csv", dir, p);
+        if ((rc = anet_atomic_open(&a, path, err)) != ANET_OK)
+            break;
+        fprintf(a.f, "node,i,j,x,y,samples\n");
+        for (int k = 0; k < mean[p].n; k++)
+            fprintf(a.f, "%d,%d,%d,%.12g,%.12g,%d\n", k, mean[p].i[k], mean[p].j[k], mean[p].x[k],
+                    mean[p].y[k], count[p]);
+        rc = anet_atomic_commit(&a, err);
+    }
+    /* O of each done run from its reference's mean shape */
+    anet_atomic a;
+    memset(&a, 0, sizeof a);
+    snprintf(path, sizeof path, "%s/shape.csv", d->outdir);
+    if (rc == ANET_OK && (rc = anet_atomic_open(&a, path, err)) == ANET_OK) {
+        fprintf(a.f, "point,sample");
+        for (int ax = 0; ax < d->n_axes; ax++)
+            fprintf(a.f, ",%s", d->axes[ax].key);
+        fprintf(a.f, ",%s,reference_point,o\n", sw->seed_key);
+    }
+    for (int r = 0; rc == ANET_OK && r < sw->runs; r++) {
+        run_info *ri = &sw->run[r];
+        const int q = reference_point(sw, ri->point);
+        if (!ri->done || count[q] == 0)
+            continue;
+        shape one;
+        state_path(sw, r, path, sizeof path);
+        if ((rc = last_state(path, &one, err)) != ANET_OK)
+            break;
+        if (one.n != mean[q].n) {
+            rc = anet_error_set(err, ANET_EINPUT,
+                                "the shape of %s has %d nodes, its reference point %d's %d: "
+                                "--shape-from needs sheets of one size",
+                                ri->name, one.n, q, mean[q].n);
+        } else {
+            double s2 = 0.0;
+            for (int k = 0; k < one.n; k++) {
+                double dx = one.x[k] - mean[q].x[k], dy = one.y[k] - mean[q].y[k];
+                s2 += dx * dx + dy * dy;
+            }
+            ri->o = sqrt(s2 / one.n);
+            fprintf(a.f, "%d,%d", ri->point, ri->sample);
+            for (int ax = 0; ax < d->n_axes; ax++) {
+                fputc(',', a.f);
+                csv_field(a.f, value_of(sw, ri->point, ax));
+            }
+            fprintf(a.f, ",%llu,%d,%.12g\n", (unsigned long long)ri->seed, q, ri->o);
+        }
+        shape_free(&one);
+    }
+    if (rc == ANET_OK)
+        rc = anet_atomic_commit(&a, err);
+    anet_atomic_abort(&a);
+    for (int p = 0; mean != NULL && p < sw->points; p++)
+        shape_free(&mean[p]);
+    free(mean);
+    free(count);
+    return rc;
 }
 
 /* sweep.csv and ensemble.csv from the done runs, in their order. */
@@ -952,6 +1182,42 @@ static int combine(const sweep *sw, anet_error *err)
 
 /* ---- the sweep -------------------------------------------------------------- */
 
+/* shape_from's axis and value index into sw. */
+static int shape_from(sweep *sw, anet_error *err)
+{
+    const anet_sweep_desc *d = sw->d;
+    sw->shape_axis = sw->shape_value = -1;
+    if (d->shape_from == NULL)
+        return ANET_OK;
+    const char *k;
+    size_t len;
+    if (anet_scene_set_key(d->shape_from, &k, &len) != ANET_OK)
+        return anet_error_set(err, ANET_EUSAGE, "--shape-from '%s': expected KEY=VALUE",
+                              d->shape_from);
+    const char *v = strchr(d->shape_from, '=') + 1;
+    while (isspace((unsigned char)*v))
+        v++;
+    char *end = NULL;
+    const double num = strtod(v, &end);
+    const int numeric = end != v && *end == '\0';
+    for (int a = 0; a < d->n_axes; a++) {
+        if (strlen(d->axes[a].key) != len || strncmp(d->axes[a].key, k, len) != 0)
+            continue;
+        for (int i = 0; i < d->axes[a].n; i++) {
+            const char *w = d->axes[a].values[i];
+            if (strcmp(w, v) == 0 || (numeric && strtod(w, NULL) == num)) {
+                sw->shape_axis = a;
+                sw->shape_value = i;
+                return ANET_OK;
+            }
+        }
+        return anet_error_set(err, ANET_EUSAGE, "--shape-from '%s': %.*s has no value %s",
+                              d->shape_from, (int)len, k, v);
+    }
+    return anet_error_set(err, ANET_EUSAGE, "--shape-from '%s': %.*s is not a varied key",
+                          d->shape_from, (int)len, k);
+}
+
 /* The description's own checks, before anything is read or written. */
 static int check_desc(const anet_sweep_desc *d, const char *seed_key, int *points, anet_error *err)
 {
@@ -1002,6 +1268,8 @@ static int sweep_init(sweep *sw, const anet_sweep_desc *d, anet_error *err)
 {
     *sw = (sweep){.d = d, .seed_key = d->seed_key != NULL ? d->seed_key : "activity.seed"};
     int rc = check_desc(d, sw->seed_key, &sw->points, err);
+    if (rc == ANET_OK)
+        rc = shape_from(sw, err);
     if (rc != ANET_OK)
         return rc;
     sw->runs = sw->points * d->samples;
@@ -1071,7 +1339,7 @@ static int lead(sweep *sw, int n_ranks, const anet_sweep_observer *obs, anet_err
     }
     int failed = 0;
     if ((rc = work(sw, n_ranks, obs, &failed, err)) != ANET_OK ||
-        (rc = combine(sw, err)) != ANET_OK)
+        (rc = shapes(sw, err)) != ANET_OK || (rc = combine(sw, err)) != ANET_OK)
         return rc;
     if (failed > 0)
         rc = anet_error_set(err, ANET_ENUMERIC,

@@ -25,7 +25,13 @@
  * column of the run's summary.csv), and DIR/ensemble.csv, a row per point
  * and stage: the number of samples, then for each summary column its mean,
  * standard deviation and the half-width of its 95 % interval (Student's t,
- * GSL's quantile). Results do not depend on the number of jobs.
+ * GSL's quantile). With a state output, the ensemble shape: each point's
+ * mean shape over its samples (the last state each run wrote) into
+ * DIR/shapes/pPPPP.csv, and each run's deviation O = sqrt(mean over nodes
+ * of |r - r_mean|^2) from its point's mean shape (or, with shape_from,
+ * another point's) into DIR/shape.csv, O's mean, sd and half-width on the
+ * point's last row of ensemble.csv. Results do not depend on the number
+ * of jobs.
  */
 #ifndef ANET_STUDY_SWEEP_H
 #define ANET_STUDY_SWEEP_H
@@ -60,13 +66,15 @@ typedef struct {
     int n_sets;
     const anet_sweep_axis *axes;
     int n_axes;
-    int zip;              /* 1: the axes' values taken together (equal lengths) */
-    int samples;          /* >= 1 */
-    const char *seed_key; /* NULL: "activity.seed" */
-    int jobs;             /* worker processes, >= 1 (under MPI: rank 0's own) */
-    const char *outdir;   /* made if missing */
-    int *rank;            /* if not NULL: set to this process's MPI rank (0 without MPI);
-                             only rank 0 calls the observer and reports */
+    int zip;                /* 1: the axes' values taken together (equal lengths) */
+    int samples;            /* >= 1 */
+    const char *seed_key;   /* NULL: "activity.seed" */
+    int jobs;               /* worker processes, >= 1 (under MPI: rank 0's own) */
+    const char *outdir;     /* made if missing */
+    int *rank;              /* if not NULL: set to this process's MPI rank (0 without MPI);
+                               only rank 0 calls the observer and reports */
+    const char *shape_from; /* "KEY=VALUE": measure O from the mean shape of the point with
+                               that axis at that value; NULL: each point's own */
 } anet_sweep_desc;
 
 /* What the sweep is, known before its first run. */

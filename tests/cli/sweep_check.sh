@@ -8,6 +8,8 @@
 # - --jobs 1 and --jobs 2 give the same files, byte for byte;
 # - a sweep killed (SIGKILL) while it runs and started again gives the same
 #   sweep.csv and ensemble.csv, and skips the runs it had done;
+# - the ensemble shape: O of each sample from a point's mean shape
+#   recomputed with awk from the runs' state.csv;
 # - bad input: an unknown key, an empty range, a seed key that is not a
 #   seed, a folder holding another sweep: exit 2, a message naming the
 #   fault, nothing written.
@@ -110,6 +112,33 @@ grep -q '^sweep_cpu_estimate: ' "$work/info.txt" || fail "anet info gives no swe
     || fail "--vary over the scene's sweep group failed"
 [ "$(wc -l < "$work/g2/sweep.csv")" = 9 ] || fail "--vary and --samples do not replace the scene's"
 
+# the ensemble shape: O of every sample of keep = 1 and keep = 0.97 from
+# the mean shape of keep = 1 (--shape-from), recomputed with awk from the
+# runs' last states
+"$anet" sweep "$scene" -o "$work/shape" --quiet --vary network.keep=1.0,0.97 --samples 3 \
+    --shape-from network.keep=1 || fail "the sweep with --shape-from failed"
+[ -f "$work/shape/shapes/p0000.csv" ] && [ -f "$work/shape/shapes/p0001.csv" ] || fail "no mean shapes"
+for f in "$work"/shape/runs/*/state.csv; do
+    run=$(basename "$(dirname "$f")")
+    awk -F, -v run="$run" 'NR > 1 { if ($1 > last) last = $1; t[NR] = $1; row[NR] = $2 "," $5 "," $6 }
+        END { for (k in t) if (t[k] == last) print run "," row[k] }' "$f"
+done > "$work/last.csv"
+awk -F, -v want="$work/shape/shape.csv" '
+    { split($1, pr, "-"); p = substr(pr[1], 2) + 0; x[$1, $2] = $3; y[$1, $2] = $4; n[$1]++
+      if (p == 0) { mx[$2] += $3; my[$2] += $4; if ($2 == 0) m++ } }
+    END {
+        while ((getline line < want) > 0) {
+            if (line ~ /^point/) continue
+            split(line, f, ","); run = sprintf("p%04d-s%03d", f[1], f[2]); s = 0
+            for (k = 0; k < n[run]; k++) { dx = x[run, k] - mx[k] / m; dy = y[run, k] - my[k] / m; s += dx * dx + dy * dy }
+            o = sqrt(s / n[run]); d = o - f[6]
+            if (d * d > 1e-18 || f[5] != 0) { print run ": O " f[6] ", awk " o; bad = 1 }
+            rows++
+        }
+        exit bad || rows != 6 }' "$work/last.csv" || fail "shape.csv's O does not match the runs' states"
+last_row=$(tail -n 1 "$work/shape/ensemble.csv")
+[ -n "$(printf '%s' "$last_row" | awk -F, '{ print $(NF-2) }')" ] || fail "ensemble.csv: no o_mean on the last row"
+
 # bad input: exit 2, the fault named, nothing written
 bad() { # NAME REGEX ARGS...
     name=$1; regex=$2; shift 2
@@ -126,6 +155,10 @@ bad not_a_seed "--seed-key activity.force: not a seed key" --vary activity.force
 bad empty_value "--vary 'activity.force=1,,2': an empty value" --vary activity.force=1,,2
 bad no_values "--vary 'activity.force': expected KEY=VALUES" --vary activity.force
 bad twice "--vary activity.force: given twice" --vary activity.force=1 --vary activity.force=2
+bad shape_key "--shape-from 'network.keep=1': network.keep is not a varied key" \
+    --vary activity.force=1 --shape-from network.keep=1
+bad shape_value "--shape-from 'activity.force=3': activity.force has no value 3" \
+    --vary activity.force=1,2 --shape-from activity.force=3
 bad zip_lengths "--zip: --vary activity.phi has 3 values and --vary activity.force 2" \
     --vary activity.force=1,2 --vary activity.phi=0.1,0.2,0.3 --zip
 out=$("$anet" sweep "$scene" -o "$work/j2" --vary activity.force=1,3 --samples 3 2>&1); rc=$?
