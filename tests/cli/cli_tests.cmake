@@ -184,3 +184,19 @@ else()
   message(WARNING "anet: no MPI or no mpirun: the test cli_sweep_mpi is not built "
                   "(scripts/install-deps.sh --test installs OpenMPI)")
 endif()
+# the study's scenes carry their sweeps: quick versions of two of them
+anet_cli_test(sweep_scene_defects 0 "4 points x 2 samples = 8 runs.*wrote .*ensemble.csv"
+  sweep ${PROJECT_SOURCE_DIR}/scenes/defects_core.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_defects
+  --set network.rows=12 --set network.cols=12 --set "protocol.[0].time=20.0"
+  --set "protocol.[0].average_from=18.0" --samples 2 --jobs 2)
+anet_cli_test(sweep_scene_core 0 "3 points x 1 sample = 3 runs.*wrote .*ensemble.csv"
+  sweep ${PROJECT_SOURCE_DIR}/scenes/sweep_core.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_core
+  --set network.rows=12 --set network.cols=12 --set "protocol.[0].time=20.0"
+  --set "protocol.[0].average_from=18.0" --vary "protocol.[0].force=0.5,1,3" --samples 1)
+# each starts from an empty folder (a changed scene is another sweep)
+foreach(t defects core)
+  add_test(NAME cli_sweep_scene_${t}_clean
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_${t})
+  set_tests_properties(cli_sweep_scene_${t}_clean PROPERTIES FIXTURES_SETUP sweep_scene_${t})
+  set_tests_properties(cli_sweep_scene_${t} PROPERTIES FIXTURES_REQUIRED sweep_scene_${t})
+endforeach()
