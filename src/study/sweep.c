@@ -21,6 +21,7 @@
 #include "io/csv.h"
 #include "run/run.h"
 #include "sim/sim.h"
+#include "study/charts.h"
 #include "study/sweep.h"
 
 #define PATH 1400
@@ -172,6 +173,7 @@ typedef struct {
     char state[ANET_PATH_MAX]; /* the runs' state file ("": none, no shapes) */
     int shape_axis;            /* shape_from: its axis and value index; -1: none */
     int shape_value;
+    double *rg, *rg_ci; /* per point: rg_mean's mean and half-width at its last row (charts) */
 } sweep;
 
 /* The axis value of point p on axis a. */
@@ -734,6 +736,21 @@ static int work(sweep *sw, int n_ranks, const anet_sweep_observer *obs, int *fai
 
 /* ---- the combined tables ------------------------------------------------------ */
 
+/* The column of name in a CSV header line; -1 if none. */
+static int column_of(const char *header, const char *name)
+{
+    size_t len = strlen(name);
+    int c = 0;
+    for (const char *p = header; p != NULL; c++) {
+        if (strncmp(p, name, len) == 0 && (p[len] == ',' || p[len] == '\0'))
+            return c;
+        p = strchr(p, ',');
+        if (p != NULL)
+            p++;
+    }
+    return -1;
+}
+
 /* One run's summary: its header and rows, as text and as numbers. */
 typedef struct {
     char *header;
@@ -849,6 +866,7 @@ static void number(FILE *f, double x)
  * the last one with O's mean, sd and half-width when there are shapes. */
 static void ensemble_rows(FILE *f, const sweep *sw, int p, const summary *t, int n)
 {
+    const int rg_col = column_of(t[0].header, "rg_mean");
     double *x = malloc((size_t)(n > 0 ? n : 1) * sizeof *x);
     for (int j = 0; x != NULL && n > 0 && j < t[0].n_rows; j++) {
         fprintf(f, "%d", p);
@@ -870,6 +888,10 @@ static void ensemble_rows(FILE *f, const sweep *sw, int p, const summary *t, int
             number(f, mean);
             number(f, sd);
             number(f, half);
+            if (c == rg_col && j + 1 == t[0].n_rows && sw->rg != NULL) {
+                sw->rg[p] = mean;
+                sw->rg_ci[p] = half;
+            }
         }
         if (sw->state[0] != '\0') {
             int k = 0;
@@ -927,21 +949,6 @@ static void shape_free(shape *sh)
     free(sh->i);
     free(sh->j);
     memset(sh, 0, sizeof *sh);
-}
-
-/* The column of name in a CSV header line; -1 if none. */
-static int column_of(const char *header, const char *name)
-{
-    size_t len = strlen(name);
-    int c = 0;
-    for (const char *p = header; p != NULL; c++) {
-        if (strncmp(p, name, len) == 0 && (p[len] == ',' || p[len] == '\0'))
-            return c;
-        p = strchr(p, ',');
-        if (p != NULL)
-            p++;
-    }
-    return -1;
 }
 
 /* The last state a run wrote (the rows of the largest t in its state
@@ -1180,6 +1187,139 @@ static int combine(const sweep *sw, anet_error *err)
     return rc;
 }
 
+/* ---- the charts ---------------------------------------------------------------- */
+
+/* Whether every value of axis a is a number (then the x axis is numeric). */
+static int numeric_axis(const anet_sweep_axis *ax)
+{
+    for (int i = 0; i < ax->n; i++) {
+        char *end = NULL;
+        strtod(ax->values[i], &end);
+        if (end == ax->values[i] || *end != '\0')
+            return 0;
+    }
+    return 1;
+}
+
+/* The index of point p's value on axis a. */
+static int index_of(const sweep *sw, int p, int a)
+{
+    if (sw->d->zip)
+        return p;
+    int stride = 1;
+    for (int b = sw->d->n_axes - 1; b > a; b--)
+        stride *= sw->d->axes[b].n;
+    return (p / stride) % sw->d->axes[a].n;
+}
+
+typedef struct {
+    const sweep *sw;
+    const char *title;
+    int axis;
+} sweep_charts;
+
+/* The curves of the chart of axis a: the first point of each (its value on
+ * a the first), at most 24. */
+static int curves_of(const sweep *sw, int a, int *first)
+{
+    int n = 0;
+    for (int p = 0; p < sw->points && n < 24; p++)
+        if (index_of(sw, p, a) == 0 && !(sw->d->zip && p > 0))
+            first[n++] = p;
+    return n;
+}
+
+/* The point of curve `first` at value i of axis a. */
+static int point_at(const sweep *sw, int first, int a, int i)
+{
+    if (sw->d->zip)
+        return i;
+    int stride = 1;
+    for (int b = sw->d->n_axes - 1; b > a; b--)
+        stride *= sw->d->axes[b].n;
+    return first + i * stride;
+}
+
+/* The chart of one axis: Rg's mean with its 95 % interval against its
+ * values, a curve per combination of the other axes' values (one data
+ * block of sweep_A.csv each). */
+static void sweep_chart(FILE *f, int chart, const void *ctx)
+{
+    (void)chart;
+    const sweep_charts *c = ctx;
+    const sweep *sw = c->sw;
+    const anet_sweep_desc *d = sw->d;
+    const int a = c->axis;
+    const anet_sweep_axis *ax = &d->axes[a];
+    fprintf(f,
+            "set title \"%s: Rg against %s\"\nset xlabel '%s'\n"
+            "set ylabel 'Rg (b), mean over the samples, 95%% interval'\n"
+            "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n"
+            "set datafile separator whitespace\n",
+            c->title, ax->key, ax->key);
+    if (!numeric_axis(ax)) {
+        fprintf(f, "set xtics (");
+        for (int i = 0; i < ax->n; i++)
+            fprintf(f, "%s\"%s\" %d", i > 0 ? ", " : "", ax->values[i], i);
+        fprintf(f, ")\n");
+    }
+    int first[24], n = curves_of(sw, a, first);
+    fprintf(f, "plot ");
+    for (int k = 0; k < n; k++) {
+        char title[600] = "Rg";
+        size_t kt = 0;
+        for (int b = 0; b < d->n_axes && !d->zip; b++)
+            if (b != a)
+                kt += (size_t)snprintf(title + kt, kt < sizeof title ? sizeof title - kt : 0,
+                                       "%s%s = %s", kt > 0 ? ", " : "", d->axes[b].key,
+                                       value_of(sw, first[k], b));
+        fprintf(f, "%s'sweep_%d.csv' index %d using 1:2:3 with yerrorlines lw 2 pt %d title \"%s\"",
+                k > 0 ? ", \\\n     " : "", a, k, 5 + k, title);
+    }
+    fprintf(f, "\n");
+}
+
+/* A chart per varied key: DIR/sweep_A.csv (a block per curve: x, rg,
+ * rg_ci95) and sweep_A.png, .svg with sweep_A.gp. */
+static int charts(const sweep *sw, anet_error *err)
+{
+    const anet_sweep_desc *d = sw->d;
+    char title[160];
+    snprintf(title, sizeof title, "%d points x %d samples", sw->points, d->samples);
+    int rc = ANET_OK;
+    for (int a = 0; rc == ANET_OK && a < d->n_axes; a++) {
+        char base[32], path[PATH + 40];
+        snprintf(base, sizeof base, "sweep_%d", a);
+        snprintf(path, sizeof path, "%s/%s.csv", d->outdir, base);
+        anet_atomic at;
+        if ((rc = anet_atomic_open(&at, path, err)) != ANET_OK)
+            break;
+        const int numeric = numeric_axis(&d->axes[a]);
+        int first[24], n = curves_of(sw, a, first);
+        for (int k = 0; k < n; k++) {
+            fprintf(at.f, "# %s rg rg_ci95 (curve %d)\n", d->axes[a].key, k);
+            for (int i = 0; i < d->axes[a].n; i++) {
+                int p = point_at(sw, first[k], a, i);
+                if (!isfinite(sw->rg[p]))
+                    continue;
+                if (numeric)
+                    fprintf(at.f, "%s %.12g %.12g\n", d->axes[a].values[i], sw->rg[p],
+                            isfinite(sw->rg_ci[p]) ? sw->rg_ci[p] : 0.0);
+                else
+                    fprintf(at.f, "%d %.12g %.12g\n", i, sw->rg[p],
+                            isfinite(sw->rg_ci[p]) ? sw->rg_ci[p] : 0.0);
+            }
+            fprintf(at.f, "\n\n");
+        }
+        if ((rc = anet_atomic_commit(&at, err)) != ANET_OK)
+            break;
+        const char *names[1] = {base};
+        sweep_charts ctx = {sw, title, a};
+        rc = anet_study_charts(d->outdir, base, names, 1, sweep_chart, &ctx, err);
+    }
+    return rc;
+}
+
 /* ---- the sweep -------------------------------------------------------------- */
 
 /* shape_from's axis and value index into sw. */
@@ -1338,8 +1478,15 @@ static int lead(sweep *sw, int n_ranks, const anet_sweep_observer *obs, anet_err
         return rc;
     }
     int failed = 0;
+    sw->rg = malloc((size_t)sw->points * sizeof *sw->rg);
+    sw->rg_ci = malloc((size_t)sw->points * sizeof *sw->rg_ci);
+    if (sw->rg == NULL || sw->rg_ci == NULL)
+        return anet_error_set(err, ANET_ENOMEM, "out of memory");
+    for (int p = 0; p < sw->points; p++)
+        sw->rg[p] = sw->rg_ci[p] = NAN;
     if ((rc = work(sw, n_ranks, obs, &failed, err)) != ANET_OK ||
-        (rc = shapes(sw, err)) != ANET_OK || (rc = combine(sw, err)) != ANET_OK)
+        (rc = shapes(sw, err)) != ANET_OK || (rc = combine(sw, err)) != ANET_OK ||
+        (rc = charts(sw, err)) != ANET_OK)
         return rc;
     if (failed > 0)
         rc = anet_error_set(err, ANET_ENUMERIC,
@@ -1432,5 +1579,7 @@ int anet_sweep_run(const anet_sweep_desc *d, const anet_sweep_observer *obs, ane
 #endif
     free(sw.run);
     free(sw.sets);
+    free(sw.rg);
+    free(sw.rg_ci);
     return rank == 0 ? rc : ANET_OK;
 }

@@ -66,6 +66,17 @@ awk -F, -v col="$col" '
     END { exit bad || rows != 8 }' "$work/j2/sweep.csv" "$work/j2/ensemble.csv" \
     || fail "ensemble.csv's rg_mean does not match the samples in sweep.csv"
 
+# the chart of Rg against the force: its data are ensemble.csv's rg_mean
+# mean and half-width at each point's last force value; the PNG decodes
+for f in sweep_0.png sweep_0.svg sweep_0.gp sweep_0.csv; do
+    [ -s "$work/j2/$f" ] || fail "no $f"
+done
+"$anet" compare "$work/j2/sweep_0.png" "$work/j2/sweep_0.png" > /dev/null || fail "sweep_0.png is not a readable PNG"
+awk -F, -v col="$col" 'NR > 1 { last[$1] = $2 " " $col " " $(col + 2) } END { for (p = 0; p < 2; p++) print last[p] }' \
+    "$work/j2/ensemble.csv" > "$work/want.txt"
+grep -v '^#' "$work/j2/sweep_0.csv" | grep -v '^$' > "$work/got.txt"
+cmp -s "$work/want.txt" "$work/got.txt" || fail "sweep_0.csv: $(cat "$work/got.txt"), ensemble.csv: $(cat "$work/want.txt")"
+
 # --jobs 1 into the same folder name (each run's log and resolved.scene name
 # it): the same files
 mv "$work/j2" "$work/j2.kept"
