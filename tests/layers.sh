@@ -15,7 +15,7 @@ allowed() {
     render) echo "core render" ;;
     compare) echo "core io compare" ;;
     run) echo "core scene sim io render run" ;;
-    study) echo "core scene sim io run study" ;;
+    study) echo "core scene sim io render run study" ;;
     cli) echo "core scene sim io render compare run study cli" ;;
     *) echo "" ;;
     esac

@@ -19,6 +19,9 @@
 #include <gsl/gsl_cdf.h>
 
 #include "io/csv.h"
+#include "io/png.h"
+#include "render/render.h"
+#include "run/images.h"
 #include "run/run.h"
 #include "sim/sim.h"
 #include "study/charts.h"
@@ -1017,6 +1020,80 @@ static int reference_point(const sweep *sw, int p)
     return p + (sw->shape_value - here) * stride;
 }
 
+/* The picture of point p's mean shape (its links grey) with one of its
+ * samples over it (passive links blue, active red): DIR/shapes/pPPPP.png. */
+static int shape_picture(sweep *sw, int p, const shape *mean, const shape *one, const char *path,
+                         anet_error *err)
+{
+    char axis_sets[ANET_SWEEP_MAX_AXES][600];
+    int k = sets_of(sw, -1 - p, axis_sets, NULL, 0);
+    anet_scene *scene = anet_scene_load(sw->d->scene_path, sw->sets, k, err);
+    anet_sim *sim = scene != NULL ? anet_sim_alloc(scene, err) : NULL;
+    const int n = mean->n, size = 720;
+    const anet_lattice *lat = sim != NULL ? sim->lat : NULL;
+    double *x = NULL, *y = NULL;
+    int *a = NULL, *b = NULL, n_links = 0, rc = sim != NULL ? ANET_OK : err->status;
+    unsigned char *cat = NULL, *rgba = NULL;
+    anet_renderer *r = NULL;
+    if (rc != ANET_OK)
+        goto done;
+    if (lat->n_nodes != n) {
+        rc = anet_error_set(err, ANET_EIO, "%s: %d nodes in the state, %d in the sheet", path, n,
+                            lat->n_nodes);
+        goto done;
+    }
+    x = malloc(2 * (size_t)n * sizeof *x);
+    y = malloc(2 * (size_t)n * sizeof *y);
+    a = malloc(2 * (size_t)lat->n_slots * sizeof *a);
+    b = malloc(2 * (size_t)lat->n_slots * sizeof *b);
+    cat = malloc(2 * (size_t)lat->n_slots);
+    rgba = malloc((size_t)size * size * 4);
+    if (!x || !y || !a || !b || !cat || !rgba) {
+        rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
+        goto done;
+    }
+    for (int i = 0; i < n; i++) {
+        x[i] = mean->x[i];
+        y[i] = mean->y[i];
+        x[n + i] = one->x[i];
+        y[n + i] = one->y[i];
+    }
+    for (int layer = 0; layer < 2; layer++)
+        for (int sl = 0; sl < lat->n_slots; sl++) {
+            if (!lat->slot_kept[sl])
+                continue;
+            a[n_links] = lat->slot_a[sl] + layer * n;
+            b[n_links] = lat->slot_b[sl] + layer * n;
+            cat[n_links++] = layer == 0             ? ANET_LINK_ACTIVE_OFF
+                             : sim->slot_active[sl] ? ANET_LINK_ACTIVE_ON
+                                                    : ANET_LINK_PASSIVE;
+        }
+    anet_render_desc desc = {.width = size, .height = size, .link_width = 1.5f};
+    static const anet_scene_picture defaults; /* the scene's colours */
+    anet_images_colors(&defaults, &desc);
+    for (int c = 0; c < 3; c++)
+        desc.active_off[c] = 0.72f; /* the mean shape: grey */
+    anet_draw_list dl = {
+        .n_nodes = 2 * n, .x = x, .y = y, .n_links = n_links, .a = a, .b = b, .category = cat};
+    if ((r = anet_renderer_alloc(&desc, err)) == NULL) {
+        rc = err->status;
+        goto done;
+    }
+    if ((rc = anet_renderer_draw(r, &dl, rgba, err)) == ANET_OK)
+        rc = anet_png_write(path, rgba, size, size, size * 4, 4, NULL, 0, err);
+done:
+    anet_renderer_free(r);
+    free(x);
+    free(y);
+    free(a);
+    free(b);
+    free(cat);
+    free(rgba);
+    anet_sim_free(sim);
+    anet_scene_free(scene);
+    return rc;
+}
+
 /* The mean shape of every point over its done samples (DIR/shapes/
  * pPPPP.csv), each done run's O from its reference's (DIR/shape.csv).
  * Nothing without a state output. */
@@ -1072,7 +1149,19 @@ static int shapes(sweep *sw, anet_error *err)
         for (int k = 0; k < mean[p].n; k++)
             fprintf(a.f, "%d,%d,%d,%.12g,%.12g,%d\n", k, mean[p].i[k], mean[p].j[k], mean[p].x[k],
                     mean[p].y[k], count[p]);
-        rc = anet_atomic_commit(&a, err);
+        if ((rc = anet_atomic_commit(&a, err)) != ANET_OK)
+            break;
+        /* the picture: the mean shape and the point's first done sample */
+        int first = p * d->samples;
+        while (!sw->run[first].done)
+            first++;
+        shape one;
+        state_path(sw, first, path, sizeof path);
+        if ((rc = last_state(path, &one, err)) != ANET_OK)
+            break;
+        snprintf(path, sizeof path, "%s/p%04d.png", dir, p);
+        rc = shape_picture(sw, p, &mean[p], &one, path, err);
+        shape_free(&one);
     }
     /* O of each done run from its reference's mean shape */
     anet_atomic a;

@@ -129,6 +129,10 @@ grep -q '^sweep_cpu_estimate: ' "$work/info.txt" || fail "anet info gives no swe
 "$anet" sweep "$scene" -o "$work/shape" --quiet --vary network.keep=1.0,0.97 --samples 3 \
     --shape-from network.keep=1 || fail "the sweep with --shape-from failed"
 [ -f "$work/shape/shapes/p0000.csv" ] && [ -f "$work/shape/shapes/p0001.csv" ] || fail "no mean shapes"
+for p in 0 1; do
+    "$anet" compare "$work/shape/shapes/p000$p.png" "$work/shape/shapes/p000$p.png" > /dev/null \
+        || fail "shapes/p000$p.png (the mean shape and a sample) is not a readable PNG"
+done
 for f in "$work"/shape/runs/*/state.csv; do
     run=$(basename "$(dirname "$f")")
     awk -F, -v run="$run" 'NR > 1 { if ($1 > last) last = $1; t[NR] = $1; row[NR] = $2 "," $5 "," $6 }
