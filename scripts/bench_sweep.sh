@@ -3,7 +3,8 @@
 # Eight runs of the test sheet at 30 x 30 (T = 500, 50000 heun steps each) as
 # one `anet run` after another, as a sweep with --jobs 1 and 2, and under
 # mpirun with 1 and 2 ranks; then the cost a sweep adds to each run: eight
-# runs of one step each. Prints wall-clock seconds and ratios.
+# runs of one step each, and the sweep's own part of 200 such runs. Prints
+# wall-clock seconds and ratios.
 set -eu
 anet=${1:-./build/anet}
 scene=$(cd "$(dirname "$0")/.." && pwd)/tests/cli/tiny.scene
@@ -46,3 +47,8 @@ if [ -n "$mpi" ]; then
 fi
 printf 'eight runs of one step: per run %.1f ms in a sweep (--jobs 1), %.1f ms as anet run\n' \
     "$(echo "1000 * $short_s / 8" | bc -l)" "$(echo "1000 * $short_alone / 8" | bc -l)"
+# the scheduler's own part: 200 runs of one step, no state output (so no
+# ensemble shape), as the sweep reports it (its time minus the runs')
+grep -v 'state ' "$scene" > "$work/nostate.scene"
+"$anet" sweep "$work/nostate.scene" -o "$work/own" --set "$short" --samples 200 --jobs 1 2>&1 |
+    sed -n 's/.*the sweep.s own part: /the sweep'"'"'s own part, 200 runs of one step: /p'

@@ -28,6 +28,8 @@ typedef struct {
 typedef struct {
     int quiet, tty, total;
     double t0;
+    double run_wall; /* the runs' own wall-clock time, summed */
+    int jobs;
 } progress;
 
 static int sweep_begin(void *ctx, const anet_sweep_plan *pl, anet_error *err)
@@ -52,6 +54,7 @@ static int sweep_end(void *ctx, const anet_sweep_item *r, int done, int failed, 
 {
     (void)err;
     progress *p = ctx;
+    p->run_wall += r->wall;
     if (!r->ok)
         fprintf(stderr, "%sanet: sweep: run %s failed: %s\n", p->tty ? "\r\033[K" : "", r->name,
                 r->why);
@@ -141,7 +144,7 @@ int anet_cmd_sweep(int argc, char **argv)
         o.samples = 1;
     anet_scene_free(scene); /* checked here; each run loads its own */
     if (rc == ANET_OK) {
-        progress p = {o.quiet, isatty(2), 0, 0.0};
+        progress p = {o.quiet, isatty(2), 0, 0.0, 0.0, (int)o.jobs};
         int rank = 0;
         anet_sweep_desc d = {.scene_path = o.scene.scene_path,
                              .sets = o.scene.sets,
@@ -159,9 +162,17 @@ int anet_cmd_sweep(int argc, char **argv)
         rc = anet_sweep_run(&d, &obs, &err);
         if (rank > 0) /* rank 0 reports */
             return 0;
-        if (rc == ANET_OK && !o.quiet)
+        if (rc == ANET_OK && !o.quiet) {
+            const double wall = anet_cli_now() - p.t0;
             fprintf(stderr, "anet: sweep: wrote %s/sweep.csv and %s/ensemble.csv\n", o.scene.outdir,
                     o.scene.outdir);
+            if (p.total > 0)
+                fprintf(stderr,
+                        "anet: sweep: %d runs in %.3f s, %.3f s in the runs themselves (fork to "
+                        "exit); the sweep's own part: %.2f ms a run (at %d job%s)\n",
+                        p.total, wall, p.run_wall, 1e3 * (wall - p.run_wall / p.jobs) / p.total,
+                        p.jobs, p.jobs == 1 ? "" : "s");
+        }
     }
     for (int a = 0; a < o.n_axes; a++)
         anet_sweep_axis_free(&o.axes[a]);

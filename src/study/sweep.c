@@ -1023,7 +1023,7 @@ static int reference_point(const sweep *sw, int p)
 /* The picture of point p's mean shape (its links grey) with one of its
  * samples over it (passive links blue, active red): DIR/shapes/pPPPP.png. */
 static int shape_picture(sweep *sw, int p, const shape *mean, const shape *one, const char *path,
-                         anet_error *err)
+                         anet_renderer **r, anet_error *err)
 {
     char axis_sets[ANET_SWEEP_MAX_AXES][600];
     int k = sets_of(sw, -1 - p, axis_sets, NULL, 0);
@@ -1034,7 +1034,6 @@ static int shape_picture(sweep *sw, int p, const shape *mean, const shape *one, 
     double *x = NULL, *y = NULL;
     int *a = NULL, *b = NULL, n_links = 0, rc = sim != NULL ? ANET_OK : err->status;
     unsigned char *cat = NULL, *rgba = NULL;
-    anet_renderer *r = NULL;
     if (rc != ANET_OK)
         goto done;
     if (lat->n_nodes != n) {
@@ -1075,14 +1074,16 @@ static int shape_picture(sweep *sw, int p, const shape *mean, const shape *one, 
         desc.active_off[c] = 0.72f; /* the mean shape: grey */
     anet_draw_list dl = {
         .n_nodes = 2 * n, .x = x, .y = y, .n_links = n_links, .a = a, .b = b, .category = cat};
-    if ((r = anet_renderer_alloc(&desc, err)) == NULL) {
+    /* one renderer (one GL context) for every point's picture */
+    if (*r == NULL && (*r = anet_renderer_alloc(&desc, err)) == NULL) {
         rc = err->status;
         goto done;
     }
-    if ((rc = anet_renderer_draw(r, &dl, rgba, err)) == ANET_OK)
+    static const double fit[4] = {0.0, 0.0, 0.0, 0.0}; /* this picture's nodes */
+    if ((rc = anet_renderer_set_view(*r, fit, err)) == ANET_OK &&
+        (rc = anet_renderer_draw(*r, &dl, rgba, err)) == ANET_OK)
         rc = anet_png_write(path, rgba, size, size, size * 4, 4, NULL, 0, err);
 done:
-    anet_renderer_free(r);
     free(x);
     free(y);
     free(a);
@@ -1106,6 +1107,7 @@ static int shapes(sweep *sw, anet_error *err)
         return ANET_OK;
     shape *mean = calloc((size_t)sw->points, sizeof *mean);
     int *count = calloc((size_t)sw->points, sizeof *count);
+    anet_renderer *renderer = NULL;
     int rc =
         mean != NULL && count != NULL ? ANET_OK : anet_error_set(err, ANET_ENOMEM, "out of memory");
     char path[PATH + ANET_PATH_MAX], dir[PATH];
@@ -1160,7 +1162,7 @@ static int shapes(sweep *sw, anet_error *err)
         if ((rc = last_state(path, &one, err)) != ANET_OK)
             break;
         snprintf(path, sizeof path, "%s/p%04d.png", dir, p);
-        rc = shape_picture(sw, p, &mean[p], &one, path, err);
+        rc = shape_picture(sw, p, &mean[p], &one, path, &renderer, err);
         shape_free(&one);
     }
     /* O of each done run from its reference's mean shape */
@@ -1206,6 +1208,7 @@ static int shapes(sweep *sw, anet_error *err)
     if (rc == ANET_OK)
         rc = anet_atomic_commit(&a, err);
     anet_atomic_abort(&a);
+    anet_renderer_free(renderer);
     for (int p = 0; mean != NULL && p < sw->points; p++)
         shape_free(&mean[p]);
     free(mean);
