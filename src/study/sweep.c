@@ -475,6 +475,8 @@ static void child(sweep *sw, int r, const char *dir, pid_t parent)
     }
     if (rc != ANET_OK)
         dprintf(2, "anet: %s\n", err.text[0] ? err.text : anet_status_message(rc));
+    anet_sim_free(sim); /* not needed before _exit, but keeps leak checkers quiet */
+    anet_scene_free(scene);
     _exit(anet_status_exit_code(rc));
 }
 
@@ -1310,14 +1312,22 @@ typedef struct {
     int axis;
 } sweep_charts;
 
-/* The curves of the chart of axis a: the first point of each (its value on
- * a the first), at most 24. */
+static int point_at(const sweep *sw, int first, int a, int i);
+
+/* The curves of the chart of axis a that have a value: the first point of
+ * each (its value on a the first), at most 24. */
 static int curves_of(const sweep *sw, int a, int *first)
 {
     int n = 0;
-    for (int p = 0; p < sw->points && n < 24; p++)
-        if (index_of(sw, p, a) == 0 && !(sw->d->zip && p > 0))
+    for (int p = 0; p < sw->points && n < 24; p++) {
+        if (index_of(sw, p, a) != 0 || (sw->d->zip && p > 0))
+            continue;
+        int any = 0;
+        for (int i = 0; i < sw->d->axes[a].n && !any; i++)
+            any = isfinite(sw->rg[point_at(sw, p, a, i)]);
+        if (any)
             first[n++] = p;
+    }
     return n;
 }
 
@@ -1388,6 +1398,10 @@ static int charts(const sweep *sw, anet_error *err)
             break;
         const int numeric = numeric_axis(&d->axes[a]);
         int first[24], n = curves_of(sw, a, first);
+        if (n == 0) { /* no point has a value: no chart */
+            anet_atomic_abort(&at);
+            continue;
+        }
         for (int k = 0; k < n; k++) {
             fprintf(at.f, "# %s rg rg_ci95 (curve %d)\n", d->axes[a].key, k);
             for (int i = 0; i < d->axes[a].n; i++) {

@@ -107,6 +107,13 @@ cmp -s "$work/k/sweep.csv" "$work/whole/sweep.csv" || fail "the resumed sweep.cs
 cmp -s "$work/k/ensemble.csv" "$work/whole/ensemble.csv" || fail "the resumed ensemble.csv differs"
 echo "killed after $before of 6 runs; resumed: the same sweep.csv and ensemble.csv"
 
+# the costliest runs first: with one job, the run of 40 time units ends
+# before the run of 1 that comes before it in the grid
+"$anet" sweep "$scene" -o "$work/order" --quiet --set 'outputs.state.at=("end")' \
+    --vary 'protocol.[0].time=1.0,40.0' --jobs 1 || fail "the sweep of two lengths failed"
+[ "$work/order/runs/p0000-s000/done" -nt "$work/order/runs/p0001-s000/done" ] \
+    || fail "the costlier run (p0001) did not run first"
+
 # the same sweep described in the scene's own sweep group: the same tables
 cp "$scene" "$work/grouped.scene"
 cat >> "$work/grouped.scene" <<'END'
