@@ -110,7 +110,8 @@ echo "killed after $before of 6 runs; resumed: the same sweep.csv and ensemble.c
 # the costliest runs first: with one job, the run of 40 time units ends
 # before the run of 1 that comes before it in the grid
 "$anet" sweep "$scene" -o "$work/order" --quiet --set 'outputs.state.at=("end")' \
-    --vary 'protocol.[0].time=1.0,40.0' --jobs 1 || fail "the sweep of two lengths failed"
+    --set 'protocol=({ time = 1.0; })' --vary 'protocol.[0].time=1.0,40.0' --jobs 1 \
+    || fail "the sweep of two lengths failed"
 [ "$work/order/runs/p0000-s000/done" -nt "$work/order/runs/p0001-s000/done" ] \
     || fail "the costlier run (p0001) did not run first"
 
