@@ -2,7 +2,7 @@
  *
  * The telegraph implementation draws geometric dwell lengths instead of one
  * random number per link per step. These tests check that the resulting
- * chain has exactly the statistics of the study's per-step law (MODEL.md,
+ * chain has exactly the statistics of the study's per-step law (docs/model.md,
  * "Switching (telegraph process)"): per step dt an OFF link stays OFF with
  * probability (1-P) + P e^{-dt/tau}, an ON link stays ON with probability
  * P + (1-P) e^{-dt/tau}, and at step 0 each link is ON with probability P.
@@ -55,7 +55,7 @@ static const law LAWS[] = {
 };
 #define N_LAWS ((int)(sizeof LAWS / sizeof LAWS[0]))
 
-/* ---- the law, from MODEL.md's stay probabilities -------------------- */
+/* ---- the law, from docs/model.md's stay probabilities -------------------- */
 
 static double stay_prob(const law *L, int state)
 {

@@ -56,7 +56,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Rest length b of every bond (MODEL.md: b = 1). */
+/* Rest length b of every bond (docs/model.md: b = 1). */
 #define REST_LENGTH 1.0
 
 /* Seed of the start vector: fixed, so the result is deterministic. */

@@ -512,11 +512,11 @@ typedef struct {
 typedef struct {
     double cost;
     int run;
-} todo;
+} pending;
 
 static int costliest_first(const void *a, const void *b)
 {
-    const todo *x = a, *y = b;
+    const pending *x = a, *y = b;
     if (x->cost != y->cost)
         return x->cost < y->cost ? 1 : -1;
     return (x->run > y->run) - (x->run < y->run);
@@ -654,7 +654,7 @@ static int work(sweep *sw, int n_ranks, const anet_sweep_observer *obs, int *fai
                 anet_error *err)
 {
     const int jobs = sw->d->jobs > 0 ? sw->d->jobs : 1, n = jobs + n_ranks - 1;
-    todo *order = malloc((size_t)sw->runs * sizeof *order);
+    pending *order = malloc((size_t)sw->runs * sizeof *order);
     worker *w = calloc((size_t)n, sizeof *w);
     if (order == NULL || w == NULL) {
         free(order);
@@ -663,13 +663,13 @@ static int work(sweep *sw, int n_ranks, const anet_sweep_observer *obs, int *fai
     }
     for (int s = 0; s < n; s++)
         w[s] = (worker){0, s < jobs ? 0 : s - jobs + 1, -1, 0.0};
-    int n_todo = 0, done = 0, running = 0, rc = ANET_OK;
+    int n_pending = 0, done = 0, running = 0, rc = ANET_OK;
     for (int r = 0; r < sw->runs; r++)
         if (!sw->run[r].done)
-            order[n_todo++] = (todo){sw->run[r].cost, r};
-    qsort(order, (size_t)n_todo, sizeof *order, costliest_first);
-    for (int next = 0; rc == ANET_OK && (next < n_todo || running > 0);) {
-        for (int s = 0; rc == ANET_OK && s < n && next < n_todo; s++) {
+            order[n_pending++] = (pending){sw->run[r].cost, r};
+    qsort(order, (size_t)n_pending, sizeof *order, costliest_first);
+    for (int next = 0; rc == ANET_OK && (next < n_pending || running > 0);) {
+        for (int s = 0; rc == ANET_OK && s < n && next < n_pending; s++) {
             if (w[s].run >= 0)
                 continue;
             int r = order[next++].run;
