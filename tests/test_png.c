@@ -568,6 +568,21 @@ static void test_read_corrupt(void **state)
     fix_crc(bad, ihdr, ihdr_len);
     write_bytes(path, bad, n);
     expect_read_error(path, ANET_EINPUT, NULL);
+    /* just over our cap (16384 x 16384 took 3.2 GB and 33 s to compare), and
+     * a header within libpng's limits: refused at the header, naming the cap */
+    memcpy(bad, png, n);
+    put_be32(bad + ihdr + 8, 16384);
+    put_be32(bad + ihdr + 12, 16384);
+    fix_crc(bad, ihdr, ihdr_len);
+    write_bytes(path, bad, n);
+    expect_read_error(path, ANET_EINPUT,
+                      "image too large (16384 x 16384 pixels): at most 67108864");
+    memcpy(bad, png, n);
+    put_be32(bad + ihdr + 8, 8193);
+    put_be32(bad + ihdr + 12, 8192);
+    fix_crc(bad, ihdr, ihdr_len);
+    write_bytes(path, bad, n);
+    expect_read_error(path, ANET_EINPUT, "image too large (8193 x 8192 pixels)");
 
     /* garbage after the signature */
     memcpy(bad, png, n);

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cli/cli.h"
 #include "compare/golden.h"
@@ -83,6 +84,16 @@ static int usage(anet_error *err)
     return 2;
 }
 
+/* Whether paths a and b name one file (the same inode, or the same text
+ * when a does not exist yet). */
+static int same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    if (stat(a, &sa) != 0 || stat(b, &sb) != 0)
+        return strcmp(a, b) == 0;
+    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
 int anet_cmd_compare(int argc, char **argv)
 {
     anet_error err;
@@ -122,6 +133,14 @@ int anet_cmd_compare(int argc, char **argv)
         anet_error_set(&err, ANET_EUSAGE, "compare needs two images: EXPECTED.png ACTUAL.png");
         return usage(&err);
     }
+    for (int k = 0; diff != NULL && k < 2; k++)
+        if (same_file(diff, files[k])) {
+            anet_error_set(&err, ANET_EUSAGE,
+                           "--diff %s is the %s image: the diff image would overwrite it; give "
+                           "another file",
+                           diff, k == 0 ? "expected" : "actual");
+            return usage(&err);
+        }
     anet_golden_item it;
     if (anet_golden_compare_files(files[0], files[1], &tol, diff, 0, &it, &err) != ANET_OK) {
         fprintf(stderr, "anet: %s\n", err.text);

@@ -394,7 +394,8 @@ static const char compare_help[] =
     "  --min-psnr DB          least PSNR allowed (default 30)\n"
     "\n"
     "exit: 0 within every tolerance, 1 outside one or sizes differ, 2 an error\n"
-    "(missing or unreadable file, not a PNG, truncated, bad option).\n";
+    "(missing or unreadable file, not a PNG, truncated, larger than 8192 x 8192\n"
+    "pixels, --diff naming an input, bad option, output that cannot be written).\n";
 
 static const char accuracy_help[] =
     "usage: anet accuracy [SCENE] [-o DIR] [--set KEY=VALUE]... [--time T] [--frozen]\n"

@@ -1,3 +1,4 @@
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -26,7 +27,26 @@ static const char *command_list(void)
     return list;
 }
 
+/* The command's exit code, or io if what it printed could not all be
+ * written (a full disk, /dev/full, a closed pipe): lost output is an error
+ * (4, an I/O failure; anet compare's code for every error is 2). */
+static int written(int rc, int io)
+{
+    if (fflush(stdout) == 0 && !ferror(stdout))
+        return rc;
+    fprintf(stderr, "anet: cannot write the standard output: %s\n", strerror(errno));
+    return rc != 0 ? rc : io;
+}
+
+static int run(int argc, char **argv);
+
 int main(int argc, char **argv)
+{
+    const int rc = run(argc, argv);
+    return written(rc, argc > 1 && strcmp(argv[1], "compare") == 0 ? 2 : 4);
+}
+
+static int run(int argc, char **argv)
 {
     /* library code reports through status codes; GSL must not abort */
     gsl_set_error_handler_off();

@@ -15,9 +15,7 @@
  * needs after the longjmp in its own locals: whatever must be freed is
  * recorded in a context owned by the caller. */
 
-/* Largest image anet_png_read accepts (pixels), so a corrupt header cannot
- * make it allocate without bound; 1 GiB of RGBA. */
-#define PNG_MAX_PIXELS ((size_t)1 << 28)
+#define PNG_MAX_PIXELS ((size_t)ANET_PNG_MAX_PIXELS)
 
 #ifndef PNG_USER_WIDTH_MAX
 #define PNG_USER_WIDTH_MAX 1000000
@@ -374,8 +372,11 @@ int anet_png_read(const char *path, anet_png_image *img, anet_error *err)
     else if (d == -2 || (d == -1 && ctx.oom))
         rc = anet_error_set(err, ANET_ENOMEM, "%s: out of memory", path);
     else if (d == -3)
-        rc = anet_error_set(err, ANET_EINPUT, "%s: image too large (%lu x %lu pixels)", path,
-                            (unsigned long)ctx.width, (unsigned long)ctx.height);
+        rc = anet_error_set(err, ANET_EINPUT,
+                            "%s: image too large (%lu x %lu pixels): at most %lu pixels (8192 x "
+                            "8192, the largest image anet writes)",
+                            path, (unsigned long)ctx.width, (unsigned long)ctx.height,
+                            (unsigned long)ANET_PNG_MAX_PIXELS);
     else if (d != 0)
         rc = anet_error_set(err, ANET_EINPUT, "%s: truncated or corrupt PNG: %s", path, ctx.msg);
     if (rc != ANET_OK)

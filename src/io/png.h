@@ -29,10 +29,15 @@ typedef struct {
     anet_png_text *text;
 } anet_png_image;
 
+/* The largest image anet_png_read accepts: 8192 x 8192 pixels (256 MiB of
+ * RGBA), the largest anet writes, so that a small file with a huge header
+ * cannot make a comparison take gigabytes. */
+#define ANET_PNG_MAX_PIXELS (8192L * 8192L)
+
 /* Reads a PNG file into img (free with anet_png_image_free). Returns ANET_OK,
  * ANET_EIO if the file cannot be opened or read, or ANET_EINPUT if it is not
- * a PNG or is truncated or corrupt (err names the path and what is wrong);
- * img is left empty on failure. */
+ * a PNG, is truncated or corrupt, or has more than ANET_PNG_MAX_PIXELS (err
+ * names the path and what is wrong); img is left empty on failure. */
 int anet_png_read(const char *path, anet_png_image *img, anet_error *err);
 
 /* Frees what anet_png_read allocated; an empty image is fine. */

@@ -25,6 +25,36 @@ static int network_check(ctx *c)
                   "rows*cols = %lld is out of range: must be in [2, 10^7]", nodes);
 }
 
+/* Every stage's steps per force value, round(time / dt), within [0.5,
+ * ANET_MAX_STEPS]: a time of 1e17 or a dt of 1e-320 would overflow the step
+ * count (a time below dt still runs one step). Blames dt or the time,
+ * whichever a --set changed. */
+static int steps_check(ctx *c)
+{
+    const anet_scene *sc = c->scene;
+    const double dt = sc->dynamics.dt;
+    const config_setting_t *sdt = config_lookup(c->cfg, "dynamics.dt");
+    const config_setting_t *protocol = config_lookup(c->cfg, "protocol");
+    for (int i = 0; i < sc->n_stages; i++) {
+        const double steps = sc->stages[i].time / dt;
+        if (steps <= ANET_MAX_STEPS)
+            continue;
+        const config_setting_t *item =
+            protocol ? config_setting_get_elem(protocol, (unsigned)i) : NULL;
+        const config_setting_t *stime = item ? config_setting_get_member(item, "time") : NULL;
+        const config_setting_t *blame = sc_blame_of(stime, sdt);
+        char kp[KEY_MAX], t[48], d[48];
+        snprintf(kp, sizeof kp, "protocol.[%d].time", i);
+        sc_fmt_num(t, sizeof t, sc->stages[i].time, 0);
+        sc_fmt_num(d, sizeof d, dt, 0);
+        return sc_bad(c, blame, blame == sdt && sdt != NULL ? "dynamics.dt" : kp,
+                      "time %s at dt = %s is %.3g steps per force value: at most %.0e (a larger "
+                      "dt or a shorter time)",
+                      t, d, steps, ANET_MAX_STEPS);
+    }
+    return ANET_OK;
+}
+
 /* The movie: `to` not before `from`. */
 static int movie_check(ctx *c)
 {
@@ -126,6 +156,8 @@ static int image_files_check(ctx *c)
 int sc_cross_checks(ctx *c)
 {
     int rc = network_check(c);
+    if (rc == ANET_OK)
+        rc = steps_check(c);
     if (rc == ANET_OK)
         rc = movie_check(c);
     return rc != ANET_OK ? rc : image_files_check(c);

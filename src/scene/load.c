@@ -85,8 +85,17 @@ static char *read_file(const char *path, size_t *len, anet_error *err)
     for (;;) {
         size_t got = fread(chunk, 1, sizeof chunk, f);
         sc_buf_add(&b, chunk, got);
-        if (got < sizeof chunk)
+        if (got < sizeof chunk || b.oom)
             break;
+        if (b.n > ANET_SCENE_MAX_BYTES) { /* /dev/zero, a movie given by mistake, ... */
+            fclose(f);
+            free(b.p);
+            sc_report(err, ANET_EINPUT,
+                      "%s: larger than %d MiB: not a scene file (scene files are text of a "
+                      "few kB)",
+                      path, ANET_SCENE_MAX_BYTES >> 20);
+            return NULL;
+        }
     }
     int failed = ferror(f);
     int e = errno;

@@ -21,6 +21,11 @@
 #define ANET_MAX_STAGES      64
 #define ANET_MAX_STATE_TIMES 64
 #define ANET_DESC_MAX        1024
+/* Steps one force value may run: round(time / dt) at most this (about
+ * 12 days of the 50 x 50 sheet at 1 us a step). */
+#define ANET_MAX_STEPS 1e12
+/* The largest scene file read. */
+#define ANET_SCENE_MAX_BYTES (16 << 20)
 
 /* The font file of every picture's text when the scene names none
  * (fonts-dejavu-core): the default of the font keys. render/text.h's

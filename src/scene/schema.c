@@ -244,8 +244,9 @@ const key sc_schema[] = {
      .kind = K_FLOAT,
      SC(network.jitter),
      .def = 0.0,
-     .range = R_LO,
+     .range = R_LO | R_HI,
      .lo = 0,
+     .hi = 1000, /* far beyond a sheet's own size: 1e308 made the start non-finite */
      .unit = "b",
      .meaning = "amplitude of a uniform random initial displacement of each coordinate, "
                 "drawn in [-jitter, jitter]"},

@@ -200,3 +200,21 @@ foreach(t defects core)
   set_tests_properties(cli_sweep_scene_${t}_clean PROPERTIES FIXTURES_SETUP sweep_scene_${t})
   set_tests_properties(cli_sweep_scene_${t} PROPERTIES FIXTURES_REQUIRED sweep_scene_${t})
 endforeach()
+# faults and bad input tried on purpose (issue 13): each a clear error
+anet_cli_test(steps_overflow 2
+  "protocol.\\[0\\].time: time 1e17 at dt = 0.01 is 1e\\+19 steps per force value: at most 1e\\+12"
+  info tiny.scene "--set=protocol.[0].time=1e17")
+anet_cli_test(dt_underflow 2 "dynamics.dt: time 20 at dt = 1e-320 is inf steps per force value"
+  info tiny.scene --set dynamics.dt=1e-320)
+anet_cli_test(jitter_too_large 2 "network.jitter: 1e308 is out of range: must be in \\[0, 1000\\]"
+  info tiny.scene --set network.jitter=1e308)
+anet_cli_test(scene_not_a_file 2 "/dev/zero: larger than 16 MiB: not a scene file" info /dev/zero)
+add_test(NAME cli_output_full
+  COMMAND sh -c "\"$0\" info \"$1\" > /dev/full 2> /dev/null; [ $? = 4 ] && \"$0\" compare \"$2\" \"$2\" > /dev/full 2> /dev/null; [ $? = 2 ]"
+          $<TARGET_FILE:anet> ${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.scene
+          ${CMAKE_CURRENT_SOURCE_DIR}/golden/expected/links.png)
+# --diff onto an input is refused and the input stays as it was (on a copy)
+add_test(NAME cli_diff_onto_input
+  COMMAND sh -c "cp \"$1\" \"$2\" && \"$0\" compare \"$2\" \"$1\" --diff \"$2\" 2>&1 | grep -q 'is the expected image' && cmp -s \"$1\" \"$2\""
+          $<TARGET_FILE:anet> ${CMAKE_CURRENT_SOURCE_DIR}/golden/expected/links.png
+          ${CMAKE_CURRENT_BINARY_DIR}/cli_diff_onto_input.png)
