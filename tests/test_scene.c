@@ -1529,7 +1529,7 @@ static void test_write_round_trip(void **state)
         "protocol = (\n"
         "  { force = { from = 1.2; to = -1.2; step = 0.1; }; time = 123.456; },\n"
         "  { force = ( 0.1, 0.2, 1e-300, -4 ); average_from = 0; },\n"
-        "  { force = 0.30000000000000004; time = 1e6; average_from = 999999.999; },\n"
+        "  { force = 0.30000000000000004; time = 1e5; average_from = 99999.999; },\n"
         "  { }\n"
         ");\n"
         "outputs = { observables = { file = \"/abs/path/obs.csv\"; every = 0.1; };\n"
