@@ -118,7 +118,17 @@ typedef struct {
 
 void anet_cli_progress_init(anet_cli_progress *p, int quiet);
 
-/* An anet_progress_fn (ctx: anet_cli_progress). */
+/* SIGINT, SIGTERM and SIGHUP ask the run to stop at its next progress
+ * update (anet_cli_progress_update then returns nonzero); a second one ends
+ * the process at once. SIGXFSZ is ignored, so a file size limit is a write
+ * error. */
+void anet_cli_catch_signals(void);
+
+/* The signal that asked to stop, or 0. */
+int anet_cli_stop_signal(void);
+
+/* An anet_progress_fn (ctx: anet_cli_progress); nonzero once a caught
+ * signal asks to stop. */
 int anet_cli_progress_update(void *ctx, const anet_sim *sim, int64_t step, int64_t total);
 
 /* Seconds on a monotonic clock. */

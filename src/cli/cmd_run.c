@@ -166,6 +166,7 @@ int anet_cmd_run(int argc, char **argv)
         return anet_cli_fail(&err);
     anet_cli_progress prog;
     anet_cli_progress_init(&prog, o.quiet);
+    anet_cli_catch_signals();
     anet_run_desc desc = {o.outdir, anet_cli_command_line(argc, argv), anet_cli_progress_update,
                           &prog, o.gl};
     char note[256];
@@ -187,6 +188,15 @@ int anet_cmd_run(int argc, char **argv)
         rc = o.update_golden ? update_golden(scene, &o, &err)
                              : compare_golden(scene, &o, &differs, &err);
     anet_cli_release(scene, sim);
+    if (rc == ANET_EINTR) {
+        const int sig = anet_cli_stop_signal();
+        fprintf(stderr,
+                "anet: %s by signal %d (%s): the outputs in %s are whole files: the CSVs end on "
+                "whole rows, summary.csv has the force value it stopped in marked partial, the "
+                "movie plays up to the stop; run the same command again to start over\n",
+                err.text, sig, strsignal(sig), o.outdir);
+        return 128 + sig;
+    }
     if (rc != ANET_OK)
         return anet_cli_fail(&err);
     return differs ? 1 : 0;

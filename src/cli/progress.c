@@ -1,8 +1,53 @@
 #include <math.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <string.h>
 #include <time.h>
 #include <unistd.h>
 
 #include "cli/cli.h"
+
+/* The signal that asked the run to stop; 0: none. Atomic: the process has
+ * threads (the encoder's, llvmpipe's), and two signals may reach two of
+ * them at once. */
+static atomic_int stop_signal;
+
+static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP};
+
+/* The first asks to stop and gives all three their default back; a second
+ * (of any of them, on any thread) ends the process at once with its own
+ * default action. */
+static void on_signal(int sig)
+{
+    int none = 0;
+    const int first = atomic_compare_exchange_strong(&stop_signal, &none, sig);
+    struct sigaction dfl;
+    memset(&dfl, 0, sizeof dfl);
+    dfl.sa_handler = SIG_DFL;
+    sigemptyset(&dfl.sa_mask);
+    for (size_t i = 0; i < sizeof stop_signals / sizeof *stop_signals; i++)
+        sigaction(stop_signals[i], &dfl, NULL);
+    if (!first)
+        raise(sig); /* delivered, by default, as this handler returns */
+}
+
+void anet_cli_catch_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESTART;
+    sigfillset(&sa.sa_mask); /* the handler runs alone */
+    for (size_t i = 0; i < sizeof stop_signals / sizeof *stop_signals; i++)
+        sigaction(stop_signals[i], &sa, NULL);
+    /* a file size limit makes a write fail (EFBIG), reported, not a kill */
+    signal(SIGXFSZ, SIG_IGN);
+}
+
+int anet_cli_stop_signal(void)
+{
+    return atomic_load(&stop_signal);
+}
 
 double anet_cli_now(void)
 {
@@ -37,6 +82,8 @@ static void format_eta(char *buf, size_t cap, double s)
 int anet_cli_progress_update(void *ctx, const anet_sim *sim, int64_t step, int64_t total)
 {
     anet_cli_progress *p = ctx;
+    if (atomic_load(&stop_signal) != 0)
+        return 1;
     if (p->quiet || total <= 0)
         return 0;
     double now = anet_cli_now();

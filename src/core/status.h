@@ -14,7 +14,8 @@
     X(ANET_EUSAGE, 2, "bad command line")                                                          \
     X(ANET_ENUMERIC, 3, "numerical failure")                                                       \
     X(ANET_ENOMEM, 4, "out of memory")                                                             \
-    X(ANET_EIO, 4, "input/output failure")
+    X(ANET_EIO, 4, "input/output failure")                                                         \
+    X(ANET_EINTR, 130, "interrupted")
 
 typedef enum {
 #define ANET_X_ENUM(name, code, msg) name,

@@ -3,9 +3,14 @@
 #include "sim/hessian.h"
 #include "sim/stepper.h"
 
+#include <dirent.h>
+#include <errno.h>
 #include <math.h>
+#include <signal.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/types.h>
 
 #include "io/csv.h"
 #include "run/images.h"
@@ -296,6 +301,27 @@ int anet_run_validate(const anet_scene *scene, const anet_sim *sim, anet_error *
     return rc;
 }
 
+/* Removes the temporaries an earlier run left in dir when it was killed
+ * (io/csv.h's "<file>.tmp-<pid>", the movie's too) whose process is gone;
+ * a run still going keeps its own. */
+static void remove_stale_temporaries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    for (struct dirent *e; d != NULL && (e = readdir(d)) != NULL;) {
+        const char *t = strstr(e->d_name, ".tmp-");
+        if (t == NULL || t[5] == '\0' || strspn(t + 5, "0123456789") != strlen(t + 5))
+            continue;
+        long pid = strtol(t + 5, NULL, 10);
+        if (pid > 0 && kill((pid_t)pid, 0) != 0 && errno == ESRCH) {
+            char path[2048];
+            snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+            remove(path);
+        }
+    }
+    if (d != NULL)
+        closedir(d);
+}
+
 static int write_resolved(const anet_scene *scene, const anet_sim *sim, const anet_run_desc *desc,
                           anet_error *err)
 {
@@ -347,6 +373,8 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
         rc = anet_run_check_stability(scene, sim, err);
     if (rc == ANET_OK)
         rc = anet_mkdirs(desc->outdir, err);
+    if (rc == ANET_OK)
+        remove_stale_temporaries(desc->outdir);
     /* the images first: their fonts are opened now, so a missing one fails
      * before any other output is created */
     if (rc == ANET_OK && (scene->n_snapshots > 0 || out->movie.enabled || scene->n_heatmaps > 0)) {
@@ -426,8 +454,13 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
     }
     if (rc == ANET_OK)
         rc = anet_sim_run(sim, obs, n_obs, desc->progress, desc->progress_ctx, err);
-    if (rc == ANET_OK)
+    if (rc == ANET_OK) {
         rc = anet_images_finish(images, err);
+    } else if (rc == ANET_EINTR) { /* interrupted: the movie so far, playable */
+        anet_error e;
+        anet_error_reset(&e);
+        anet_images_finish(images, &e);
+    }
     anet_images_free(images);
     int rc2 = anet_csv_close(obs_o.csv, err);
     rc2 |= anet_csv_close(sum_o.csv, err);

@@ -779,8 +779,18 @@ int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn 
             }
             if (rc == ANET_OK && sim->step >= next_progress) {
                 next_progress = sim->step + chunk;
-                if (progress && progress(progress_ctx, sim, sim->step, sim->total_steps))
-                    return ANET_OK;
+                if (progress && progress(progress_ctx, sim, sim->step, sim->total_steps)) {
+                    /* asked to stop (a signal): the force value it is in,
+                     * what it averaged so far, marked partial */
+                    rc = segment_end(sim, obs, n_obs, seg, 1, err);
+                    if (rc == ANET_OK)
+                        rc = anet_error_set(err, ANET_EINTR,
+                                            "interrupted at t = %g (step %lld), in force value "
+                                            "%d of %d",
+                                            (double)sim->step * sim->dt, (long long)sim->step,
+                                            k + 1, sim->n_segments);
+                    return rc;
+                }
             }
         }
         if (rc == ANET_ENUMERIC) {

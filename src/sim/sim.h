@@ -73,7 +73,9 @@ typedef struct {
 } anet_observer;
 
 /* Called every few thousand steps with the progress so far; may call
- * anet_sim_rg. Returns nonzero to stop the run (ANET_OK is returned then). */
+ * anet_sim_rg. Returns nonzero to stop the run: the force value it is in
+ * ends there (observers' segment_end with frame->partial set) and
+ * anet_sim_run returns ANET_EINTR naming the time and step. */
 typedef int (*anet_progress_fn)(void *ctx, const anet_sim *sim, int64_t step, int64_t total);
 
 struct anet_sim {

@@ -218,3 +218,14 @@ add_test(NAME cli_diff_onto_input
   COMMAND sh -c "cp \"$1\" \"$2\" && \"$0\" compare \"$2\" \"$1\" --diff \"$2\" 2>&1 | grep -q 'is the expected image' && cmp -s \"$1\" \"$2\""
           $<TARGET_FILE:anet> ${CMAKE_CURRENT_SOURCE_DIR}/golden/expected/links.png
           ${CMAKE_CURRENT_BINARY_DIR}/cli_diff_onto_input.png)
+# anet run stopped by SIGINT, SIGTERM, and two signals (interrupt_check.sh;
+# ffprobe comes with scripts/install-deps.sh --test)
+find_program(ANET_FFPROBE ffprobe)
+if(ANET_FFPROBE)
+  add_test(NAME cli_interrupt
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt_check.sh $<TARGET_FILE:anet>
+            ${ANET_FFPROBE} ${CMAKE_CURRENT_BINARY_DIR}/cli_interrupt)
+else()
+  message(WARNING "anet: no ffprobe: the test cli_interrupt is not built "
+                  "(scripts/install-deps.sh --test installs ffmpeg)")
+endif()
