@@ -1,6 +1,7 @@
 #include "io/csv.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -8,11 +9,36 @@
 #include <unistd.h>
 
 struct anet_csv {
-    FILE *f;
+    int fd;
     char path[1100];
     char *line;
     size_t cap;
+    off_t size; /* bytes of whole rows written */
 };
+
+/* Writes n bytes at the end of c's file, all or nothing: on a short write
+ * (a full disk, a file size limit) the file is cut back to its last whole
+ * row. ANET_OK or ANET_EIO. */
+static int append(anet_csv *c, const char *buf, size_t n, anet_error *err)
+{
+    size_t done = 0;
+    while (done < n) {
+        ssize_t w = write(c->fd, buf + done, n - done);
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0) {
+            int e = w < 0 ? errno : ENOSPC;
+            if (ftruncate(c->fd, c->size) == 0)
+                lseek(c->fd, c->size, SEEK_SET);
+            return anet_error_set(err, ANET_EIO,
+                                  "%s: cannot write: %s (the file ends on its last whole row)",
+                                  c->path, strerror(e));
+        }
+        done += (size_t)w;
+    }
+    c->size += (off_t)n;
+    return ANET_OK;
+}
 
 anet_csv *anet_csv_open(const char *path, const char *header, anet_error *err)
 {
@@ -26,18 +52,25 @@ anet_csv *anet_csv_open(const char *path, const char *header, anet_error *err)
         return NULL;
     }
     snprintf(c->path, sizeof c->path, "%s", path);
-    c->f = fopen(path, "w");
-    if (c->f == NULL) {
+    c->fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (c->fd < 0) {
         anet_error_set(err, ANET_EIO, "%s: cannot create: %s", path, strerror(errno));
         free(c);
         return NULL;
     }
-    if (fprintf(c->f, "%s\n", header) < 0 || fflush(c->f) != 0) {
-        anet_error_set(err, ANET_EIO, "%s: cannot write: %s", path, strerror(errno));
-        fclose(c->f);
+    size_t n = strlen(header);
+    char *line = malloc(n + 1);
+    if (line == NULL ||
+        (memcpy(line, header, n), line[n] = '\n', append(c, line, n + 1, err)) != ANET_OK) {
+        if (line == NULL)
+            anet_error_set(err, ANET_ENOMEM, "%s: out of memory", path);
+        free(line);
+        close(c->fd);
         free(c);
         return NULL;
     }
+    c->line = line;
+    c->cap = n + 1;
     return c;
 }
 
@@ -52,10 +85,7 @@ int anet_csv_row(anet_csv *c, anet_error *err, const char *fmt, ...)
             return anet_error_set(err, ANET_EIO, "%s: cannot format a row", c->path);
         if (c->cap > 0 && (size_t)n + 1 < c->cap) {
             c->line[n] = '\n';
-            if (fwrite(c->line, 1, (size_t)n + 1, c->f) != (size_t)n + 1 || fflush(c->f) != 0)
-                return anet_error_set(err, ANET_EIO, "%s: cannot write: %s", c->path,
-                                      strerror(errno));
-            return ANET_OK;
+            return append(c, c->line, (size_t)n + 1, err);
         }
         size_t cap = c->cap ? 2 * c->cap : 256;
         while (cap < (size_t)n + 2)
@@ -73,7 +103,11 @@ int anet_csv_close(anet_csv *c, anet_error *err)
     if (c == NULL)
         return ANET_OK;
     int rc = ANET_OK;
-    if (fclose(c->f) != 0)
+    /* on the disk before the run says it is done (a crash of the machine
+     * keeps the rows) */
+    if (fsync(c->fd) != 0 && errno != EINVAL && errno != EROFS)
+        rc = anet_error_set(err, ANET_EIO, "%s: cannot write: %s", c->path, strerror(errno));
+    if (close(c->fd) != 0 && rc == ANET_OK)
         rc = anet_error_set(err, ANET_EIO, "%s: cannot write: %s", c->path, strerror(errno));
     free(c->line);
     free(c);
@@ -99,6 +133,9 @@ int anet_atomic_commit(anet_atomic *a, anet_error *err)
     if (a->f == NULL)
         return anet_error_set(err, ANET_EIO, "%s: not open", a->path);
     int bad = ferror(a->f);
+    bad |= fflush(a->f) != 0;
+    /* on the disk before it takes the path's name */
+    bad |= fsync(fileno(a->f)) != 0 && errno != EINVAL && errno != EROFS;
     bad |= fclose(a->f) != 0;
     a->f = NULL;
     if (bad) {

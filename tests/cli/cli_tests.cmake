@@ -229,3 +229,8 @@ else()
   message(WARNING "anet: no ffprobe: the test cli_interrupt is not built "
                   "(scripts/install-deps.sh --test installs ffmpeg)")
 endif()
+# a file size limit (ulimit -f: EFBIG, SIGXFSZ ignored): exit 4, the CSV cut
+# back to its last whole row, no temporary left
+add_test(NAME cli_file_size_limit
+  COMMAND sh -c "rm -rf \"$2\"; (ulimit -f 16; \"$0\" run \"$1\" -o \"$2\" --quiet --set outputs.observables.every=0.01 2> \"$2.err\"); [ $? = 4 ] && grep -q 'cannot write: File too large (the file ends on its last whole row)' \"$2.err\" && [ \"$(tail -c 1 \"$2/observables.csv\" | od -An -c | tr -d ' ')\" = '\\n' ] && ! ls \"$2\" | grep -q tmp-"
+          $<TARGET_FILE:anet> ${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.scene ${CMAKE_CURRENT_BINARY_DIR}/cli_fsize)

@@ -48,18 +48,19 @@ done
 
 # two signals: the second ends the run at once; the next run cleans up.
 # The run is stopped (SIGSTOP) while both are sent, so that both are
-# pending when it continues: SIGINT, the lower, is delivered first, then
-# SIGTERM, whatever the scheduling
+# pending when it continues. Its threads may take them in either order, so
+# it dies of one or the other (130 or 143); that it died at once, not by
+# the graceful stop, shows in the movie's temporary left behind
 d="$work/twice"
 "$anet" run "$scene" -o "$d" --quiet --set "$long" --set "$movie" 2> /dev/null &
 pid=$!
 i=0
 # once the movie's temporary exists (its first frame is being encoded)
-while ! ls "$d" 2> /dev/null | grep -q 'tmp-' && [ $i -lt 400 ]; do sleep 0.05; i=$((i + 1)); done
+while ! ls "$d" 2> /dev/null | grep -q '^m.mp4.tmp-' && [ $i -lt 400 ]; do sleep 0.05; i=$((i + 1)); done
 kill -STOP $pid; kill -INT $pid; kill -TERM $pid; kill -CONT $pid
 wait $pid; rc=$?
-[ $rc = 143 ] || fail "two signals: exit $rc, expected 143 (killed by the second)"
-ls "$d" | grep -q 'tmp-' || fail "two signals: no temporary left to clean up, so the test tests nothing: $(ls "$d")"
+[ $rc = 130 ] || [ $rc = 143 ] || fail "two signals: exit $rc, expected 130 or 143 (killed by the second)"
+ls "$d" | grep -q '^m.mp4.tmp-' || fail "two signals: no temporary left to clean up, so the test tests nothing: $(ls "$d")"
 "$anet" run "$scene" -o "$d" --quiet --set 'protocol=({ time = 1.0; })' --set 'outputs.state.at=("end")' \
     2> /dev/null || fail "the run after a double signal failed"
 ls "$d" | grep -q 'tmp-' && fail "a later run left the stale temporaries: $(ls "$d")"
