@@ -322,6 +322,21 @@ static void remove_stale_temporaries(const char *dir)
         closedir(d);
 }
 
+/* DIR/run.status, written whole: what the folder's outputs are. "running"
+ * from the start (a run killed outright leaves it so), then "complete",
+ * "interrupted: ..." or "failed: ...". */
+static int mark(const char *dir, const char *state, const char *why, anet_error *err)
+{
+    char path[2048];
+    snprintf(path, sizeof path, "%s/run.status", dir);
+    anet_atomic a;
+    int rc = anet_atomic_open(&a, path, err);
+    if (rc != ANET_OK)
+        return rc;
+    fprintf(a.f, "%s%s%s\n", state, why != NULL ? ": " : "", why != NULL ? why : "");
+    return anet_atomic_commit(&a, err);
+}
+
 static int write_resolved(const anet_scene *scene, const anet_sim *sim, const anet_run_desc *desc,
                           anet_error *err)
 {
@@ -375,6 +390,7 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
         rc = anet_mkdirs(desc->outdir, err);
     if (rc == ANET_OK)
         remove_stale_temporaries(desc->outdir);
+    const int marked = rc == ANET_OK && (rc = mark(desc->outdir, "running", NULL, err)) == ANET_OK;
     /* the images first: their fonts are opened now, so a missing one fails
      * before any other output is created */
     if (rc == ANET_OK && (scene->n_snapshots > 0 || out->movie.enabled || scene->n_heatmaps > 0)) {
@@ -473,5 +489,14 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
     free(sum_o.energy);
     if (rc == ANET_OK && rc2 != ANET_OK)
         rc = err->status;
+    if (marked) {
+        anet_error scratch;
+        anet_error_reset(&scratch);
+        mark(desc->outdir,
+             rc == ANET_OK      ? "complete"
+             : rc == ANET_EINTR ? "interrupted"
+                                : "failed",
+             rc == ANET_OK ? NULL : err->text, &scratch);
+    }
     return rc;
 }

@@ -31,7 +31,11 @@ int anet_run_validate(const anet_scene *scene, const anet_sim *sim, anet_error *
  * calls it after anet_run_validate. */
 int anet_run_check_stability(const anet_scene *scene, const anet_sim *sim, anet_error *err);
 
-/* Runs the scene's protocol on sim writing its outputs under desc->outdir.
+/* Runs the scene's protocol on sim writing its outputs under desc->outdir,
+ * with DIR/run.status saying what they are: "running" from the start,
+ * then "complete", "interrupted: WHY" or "failed: WHY" (a run killed
+ * outright leaves "running"). Temporaries that dead runs left in DIR are
+ * removed first.
  * Returns ANET_OK or the failure (ANET_EIO, ANET_ENUMERIC, ...) with err set;
  * streamed outputs keep the rows written before a failure. */
 int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *desc,

@@ -5,7 +5,7 @@
 # - the exit code is 128 + the signal, with a message naming the time;
 # - every CSV ends on a whole row, and summary.csv's last row is marked partial;
 # - the movie was renamed into place and plays (ffprobe counts its frames);
-# - no temporary file is left.
+# - no temporary file is left, and run.status says "interrupted: ...".
 # Then two signals at once end the run at once; a temporary may be left,
 # and the next run into the folder removes it.
 set -u
@@ -43,6 +43,7 @@ for sig in INT:2 TERM:15; do
         -of csv=p=0 "$d/m.mp4") || fail "SIG$sig: the movie does not play"
     [ "$frames" -ge 1 ] || fail "SIG$sig: the movie has $frames frames"
     ls "$d" | grep -q 'tmp-' && fail "SIG$sig: temporaries left: $(ls "$d")"
+    grep -q '^interrupted: interrupted at t = ' "$d/run.status" || fail "SIG$sig: run.status: $(cat "$d/run.status")"
     echo "SIG$sig: exit $rc, whole CSVs, a partial summary row, a movie of $frames frames"
 done
 
@@ -61,7 +62,9 @@ kill -STOP $pid; kill -INT $pid; kill -TERM $pid; kill -CONT $pid
 wait $pid; rc=$?
 [ $rc = 130 ] || [ $rc = 143 ] || fail "two signals: exit $rc, expected 130 or 143 (killed by the second)"
 ls "$d" | grep -q '^m.mp4.tmp-' || fail "two signals: no temporary left to clean up, so the test tests nothing: $(ls "$d")"
+[ "$(cat "$d/run.status")" = running ] || fail "a run killed outright: run.status says $(cat "$d/run.status")"
 "$anet" run "$scene" -o "$d" --quiet --set 'protocol=({ time = 1.0; })' --set 'outputs.state.at=("end")' \
     2> /dev/null || fail "the run after a double signal failed"
 ls "$d" | grep -q 'tmp-' && fail "a later run left the stale temporaries: $(ls "$d")"
+[ "$(cat "$d/run.status")" = complete ] || fail "the later run: run.status says $(cat "$d/run.status")"
 echo "interrupt_check.sh: all checks passed"
