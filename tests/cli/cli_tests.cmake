@@ -1,3 +1,17 @@
+# cli_NAME: cli/SCRIPT ANET TOOL WORKDIR, for a check that needs TOOL (a
+# program the install script brings under --test); without it, a warning
+# at configure time says the test is not built and what installs it.
+function(anet_tool_test name script tool have what)
+  if(have AND tool)
+    add_test(NAME cli_${name}
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script} $<TARGET_FILE:anet> ${tool}
+              ${CMAKE_CURRENT_BINARY_DIR}/cli_${name})
+  else()
+    message(WARNING "anet: no ${what}: the test cli_${name} is not built "
+                    "(scripts/install-deps.sh --test installs it)")
+  endif()
+endfunction()
+
 # Command-line behaviour: help, version, info figures, exit codes of bad
 # input, numerical failure and I/O failure, reproducibility.
 anet_cli_test(version 0 "^anet [0-9]+\\.[0-9]+\\.[0-9]+" --version)
@@ -176,14 +190,7 @@ anet_cli_test(sweep_vary_needs_value 2 "--vary needs a value" sweep tiny.scene -
 # anet sweep under mpirun (built with OpenMPI: scripts/install-deps.sh --test
 # installs it, so CI always runs this)
 find_program(ANET_MPIRUN NAMES mpirun mpiexec)
-if(MPI_C_FOUND AND ANET_MPIRUN)
-  add_test(NAME cli_sweep_mpi
-    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_mpi_check.sh $<TARGET_FILE:anet>
-            ${ANET_MPIRUN} ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_mpi)
-else()
-  message(WARNING "anet: no MPI or no mpirun: the test cli_sweep_mpi is not built "
-                  "(scripts/install-deps.sh --test installs OpenMPI)")
-endif()
+anet_tool_test(sweep_mpi sweep_mpi_check.sh "${ANET_MPIRUN}" "${MPI_C_FOUND}" "OpenMPI")
 # the study's scenes carry their sweeps: quick versions of two of them
 anet_cli_test(sweep_scene_defects 0 "4 points x 2 samples = 8 runs.*wrote .*ensemble.csv"
   sweep ${PROJECT_SOURCE_DIR}/scenes/defects_core.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_defects
@@ -221,14 +228,7 @@ add_test(NAME cli_diff_onto_input
 # anet run stopped by SIGINT, SIGTERM, and two signals (interrupt_check.sh;
 # ffprobe comes with scripts/install-deps.sh --test)
 find_program(ANET_FFPROBE ffprobe)
-if(ANET_FFPROBE)
-  add_test(NAME cli_interrupt
-    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt_check.sh $<TARGET_FILE:anet>
-            ${ANET_FFPROBE} ${CMAKE_CURRENT_BINARY_DIR}/cli_interrupt)
-else()
-  message(WARNING "anet: no ffprobe: the test cli_interrupt is not built "
-                  "(scripts/install-deps.sh --test installs ffmpeg)")
-endif()
+anet_tool_test(interrupt interrupt_check.sh "${ANET_FFPROBE}" TRUE "ffprobe (ffmpeg)")
 # a file size limit (ulimit -f: EFBIG, SIGXFSZ ignored): exit 4, the CSV cut
 # back to its last whole row, no temporary left
 add_test(NAME cli_file_size_limit
