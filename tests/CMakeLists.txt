@@ -36,6 +36,16 @@ add_test(NAME layers_names_a_violation
   COMMAND sh -c "out=$(sh \"$0\" \"$1\"); rc=$?; printf '%s\\n' \"$out\"; [ $rc = 1 ] && printf '%s\\n' \"$out\" | grep -q 'up.h:2: the core layer includes sim/'"
           ${CMAKE_CURRENT_SOURCE_DIR}/layers.sh ${CMAKE_CURRENT_SOURCE_DIR}/layers/bad)
 
+# The whole suite again, built with ASan and UBSan (tests/sanitizers.sh):
+# not inside a sanitized build itself.
+option(ANET_SANITIZED "This build is the sanitizers test's own" OFF)
+if(NOT ANET_SANITIZED)
+  add_test(NAME sanitizers
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sanitizers.sh ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/sanitized)
+  set_tests_properties(sanitizers PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+endif()
+
 # Command-line tests: tests/cli/expect.sh NAME EXIT REGEX -- ARGS...
 # runs `anet ARGS...` and checks its exit code and that stderr+stdout match REGEX.
 function(anet_cli_test name code regex)
@@ -55,3 +65,17 @@ add_test(NAME test_run_portable COMMAND test_run)
 set_tests_properties(test_run_portable PROPERTIES ENVIRONMENT ANET_KERNEL=portable TIMEOUT 300)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_tests.cmake)
+
+# In the sanitized build (tests/sanitizers.sh): the tests that load Mesa's
+# EGL driver or run under mpirun run without leak checks. The driver and
+# OpenMPI's components are unloaded at their end, so their allocations have
+# no module name LeakSanitizer could suppress (tests/lsan.supp suppresses
+# OSMesa's and OpenMPI's libraries by name). Address and
+# undefined-behaviour checks stay on for them.
+if(ANET_SANITIZED)
+  foreach(t test_render cli_golden_egl cli_sweep_mpi)
+    if(TEST ${t})
+      set_tests_properties(${t} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    endif()
+  endforeach()
+endif()
