@@ -126,6 +126,18 @@ add_executable(anet
 )
 target_link_libraries(anet PRIVATE anet_core)
 
+# libFuzzer targets (tests/fuzz/, tests/fuzz.sh): a build of their own with
+# clang, the library instrumented for coverage and ASan/UBSan.
+option(ANET_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(ANET_FUZZ)
+  foreach(t fuzz_scene fuzz_png)
+    add_executable(${t} tests/fuzz/${t}.c)
+    target_link_libraries(${t} PRIVATE anet_core)
+    target_compile_options(${t} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${t} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
+
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)

@@ -26,8 +26,9 @@
 
 typedef struct {
     FILE *f;
-    int io_errno; /* errno of a failed read or write, 0 if none */
-    int oom;      /* an allocation by libpng failed */
+    int io_errno;   /* errno of a failed read or write, 0 if none */
+    int oom;        /* an allocation by libpng failed */
+    size_t too_big; /* the size of an allocation refused as beyond PNG_MAX_ALLOC; 0: none */
     char msg[256];
     /* read side: owned here until handed to the image */
     unsigned char *rgba;
@@ -65,11 +66,23 @@ static void on_warning(png_structp png, png_const_charp msg)
     (void)msg;
 }
 
+/* The largest single allocation libpng may make for anet: its row buffers
+ * and chunks are far smaller. A small file claiming a huge chunk (found by
+ * tests/fuzz.sh: a tEXt of 2 GB in 14 kB, which libpng allocated before
+ * reading) is refused instead. */
+#define PNG_MAX_ALLOC ((size_t)64 << 20)
+
 static png_voidp on_malloc(png_structp png, png_alloc_size_t size)
 {
+    png_ctx *ctx = png_get_mem_ptr(png);
+    if (size > PNG_MAX_ALLOC) {
+        if (ctx != NULL)
+            ctx->too_big = size;
+        return NULL;
+    }
     void *p = malloc(size);
-    if (p == NULL)
-        ((png_ctx *)png_get_mem_ptr(png))->oom = 1;
+    if (p == NULL && ctx != NULL)
+        ctx->oom = 1;
     return p;
 }
 
@@ -366,8 +379,18 @@ int anet_png_read(const char *path, anet_png_image *img, anet_error *err)
                             path);
         goto fail;
     }
+    /* a small file must not make libpng allocate without bound: ancillary
+     * chunks (and their decompressed text) of at most 16 MiB, at most 1000
+     * of them, and no allocation beyond PNG_MAX_ALLOC (on_malloc) */
+    png_set_chunk_malloc_max(png, (png_alloc_size_t)16 << 20);
+    png_set_chunk_cache_max(png, 1000);
     int d = decode(png, info, &ctx);
-    if (d == -1 && ctx.io_errno != 0)
+    if (d != 0 && ctx.too_big != 0)
+        rc = anet_error_set(err, ANET_EINPUT,
+                            "%s: truncated or corrupt PNG: a chunk of %zu bytes, beyond the %zu "
+                            "anet reads",
+                            path, ctx.too_big, PNG_MAX_ALLOC);
+    else if (d == -1 && ctx.io_errno != 0)
         rc = anet_error_set(err, ANET_EIO, "%s: cannot read: %s", path, strerror(ctx.io_errno));
     else if (d == -2 || (d == -1 && ctx.oom))
         rc = anet_error_set(err, ANET_ENOMEM, "%s: out of memory", path);

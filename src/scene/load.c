@@ -123,11 +123,29 @@ static char *read_file(const char *path, size_t *len, anet_error *err)
 anet_scene *anet_scene_load(const char *path, const char *const *sets, int n_sets, anet_error *err)
 {
     anet_error local;
+    if (err == NULL) {
+        err = &local;
+        anet_error_reset(err);
+    }
+    if (path == NULL)
+        return anet_scene_load_text(DEFAULT_SOURCE, default_text, strlen(default_text), sets,
+                                    n_sets, err);
+    size_t len = 0;
+    char *text = read_file(path, &len, err);
+    if (text == NULL)
+        return NULL;
+    anet_scene *sc = anet_scene_load_text(path, text, len, sets, n_sets, err);
+    free(text);
+    return sc;
+}
+
+anet_scene *anet_scene_load_text(const char *name, const char *src, size_t len,
+                                 const char *const *sets, int n_sets, anet_error *err)
+{
+    anet_error local;
     config_t cfg;
     int have_cfg = 0;
-    char *text = NULL;
     origin *origins = NULL;
-    size_t len = 0;
     anet_scene *sc = NULL;
     ctx c = {0};
     if (err == NULL) {
@@ -135,17 +153,9 @@ anet_scene *anet_scene_load(const char *path, const char *const *sets, int n_set
         anet_error_reset(err);
     }
     c.err = err;
-    c.file = path ? path : DEFAULT_SOURCE;
+    c.file = name;
     if (sets == NULL)
         n_sets = 0;
-    if (path != NULL) {
-        text = read_file(path, &len, err);
-        if (text == NULL)
-            return NULL;
-    }
-    const char *src = text ? text : default_text;
-    if (text == NULL)
-        len = strlen(default_text);
 
     sc = calloc(1, sizeof *sc);
     if (sc == NULL || (n_sets > 0 && (origins = calloc((size_t)n_sets, sizeof *origins)) == NULL)) {
@@ -171,13 +181,11 @@ anet_scene *anet_scene_load(const char *path, const char *const *sets, int n_set
         goto fail;
     config_destroy(&cfg);
     free(origins);
-    free(text);
     return sc;
 fail:
     if (have_cfg)
         config_destroy(&cfg);
     free(origins);
-    free(text);
     anet_scene_free(sc);
     return NULL;
 }

@@ -275,6 +275,11 @@ const char *const *anet_scene_method_names(void);
  * "FILE: cannot read: reason" if the file cannot be read, or ANET_ENOMEM. */
 anet_scene *anet_scene_load(const char *path, const char *const *sets, int n_sets, anet_error *err);
 
+/* As anet_scene_load, from the scene-file text src[0..len-1] (which needs
+ * no terminating NUL), named name in messages. */
+anet_scene *anet_scene_load_text(const char *name, const char *src, size_t len,
+                                 const char *const *sets, int n_sets, anet_error *err);
+
 /* The KEY of a --set item "KEY=VALUE" (the text before its first '=',
  * spaces around it trimmed) as *key, *len: ANET_OK, or ANET_EINPUT if the
  * item has no '=' or an empty key. The parser reads items with it. */

@@ -234,3 +234,15 @@ anet_tool_test(interrupt interrupt_check.sh "${ANET_FFPROBE}" TRUE "ffprobe (ffm
 add_test(NAME cli_file_size_limit
   COMMAND sh -c "rm -rf \"$2\"; (ulimit -f 16; \"$0\" run \"$1\" -o \"$2\" --quiet --set outputs.observables.every=0.01 2> \"$2.err\"); [ $? = 4 ] && grep -q 'cannot write: File too large (the file ends on its last whole row)' \"$2.err\" && [ \"$(tail -c 1 \"$2/observables.csv\" | od -An -c | tr -d ' ')\" = '\\n' ] && ! ls \"$2\" | grep -q tmp-"
           $<TARGET_FILE:anet> ${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.scene ${CMAKE_CURRENT_BINARY_DIR}/cli_fsize)
+# what the fuzz targets found (tests/fuzz/regressions): a 14 kB PNG whose
+# tEXt claims 2 GB (libpng allocated it: 2.1 GB, 3.5 s) is refused at once;
+# a scene with a broken string is a syntax error naming its line
+anet_cli_test(fuzz_png_huge_text 2 "a chunk of 2130706617 bytes, beyond the 67108864 anet reads"
+  compare ../fuzz/regressions/png_huge_text.png ../fuzz/regressions/png_huge_text.png)
+anet_cli_test(fuzz_scene_broken_string 2 "scene_broken_string.scene:29: syntax error"
+  info ../fuzz/regressions/scene_broken_string.scene)
+find_program(ANET_CLANG clang)
+anet_tool_test(fuzz_short fuzz_short.sh "${ANET_CLANG}" TRUE "clang (libFuzzer)")
+if(TEST cli_fuzz_short)
+  set_tests_properties(cli_fuzz_short PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+endif()

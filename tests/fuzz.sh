@@ -1,0 +1,31 @@
+#!/bin/sh
+# fuzz.sh SRC BUILD LIMIT: builds the libFuzzer targets with clang (the
+# library instrumented for coverage, ASan and UBSan) into BUILD and runs
+# each on a copy of its seed corpus (tests/fuzz/corpus_*; what it finds new
+# stays in BUILD). LIMIT is a number of runs with a fixed seed (the same
+# inputs every time: the test `fuzz_short` of the normal suite gives 20000),
+# or SECONDS followed by "s" for a run of that long with a random seed
+# (docs/reliability.md). Any crash, leak or undefined behaviour fails, and
+# the input that caused it is saved in BUILD (crash-*, leak-*): add it to
+# tests/fuzz/regressions and to a test.
+set -eu
+src=$1; build=$2; limit=$3
+case $limit in
+*s) run="-max_total_time=${limit%s}" ;;
+*) run="-runs=$limit -seed=1" ;;
+esac
+flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g"
+CC=clang cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DANET_FUZZ=ON \
+    -DBUILD_TESTING=OFF -DCMAKE_C_FLAGS="$flags" \
+    -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" > /dev/null
+cmake --build "$build" -j2 --target fuzz_scene fuzz_png > "$build.log" 2>&1 || { tail -n 30 "$build.log"; exit 1; }
+export LSAN_OPTIONS=suppressions=$src/tests/lsan.supp:print_suppressions=0
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+for t in scene png; do
+    corpus=$build/corpus_$t
+    mkdir -p "$corpus"
+    cp "$src"/tests/fuzz/corpus_$t/* "$corpus"/
+    (cd "$build" && ./fuzz_$t $run -max_len=65536 -print_final_stats=1 \
+        "$corpus" > "fuzz_$t.log" 2>&1) || { tail -n 40 "$build/fuzz_$t.log"; exit 1; }
+    grep -E 'stat::number_of_executed_units|cov:' "$build/fuzz_$t.log" | tail -n 2
+done
