@@ -242,7 +242,9 @@ anet_cli_test(fuzz_png_huge_text 2 "a chunk of 2130706617 bytes, beyond the 6710
 anet_cli_test(fuzz_scene_broken_string 2 "scene_broken_string.scene:29: syntax error"
   info ../fuzz/regressions/scene_broken_string.scene)
 find_program(ANET_CLANG clang)
-anet_tool_test(fuzz_short fuzz_short.sh "${ANET_CLANG}" TRUE "clang (libFuzzer)")
+if(NOT ANET_SANITIZED) # the sanitized build (tests/sanitizers.sh) has its own fuzzing build
+  anet_tool_test(fuzz_short fuzz_short.sh "${ANET_CLANG}" TRUE "clang (libFuzzer)")
+endif()
 if(TEST cli_fuzz_short)
   set_tests_properties(cli_fuzz_short PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
