@@ -26,6 +26,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBCONFIG REQUIRED IMPORTED_TARGET libconfig)
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
+# zlib (Debian's zlib1g-dev): the checkpoints' CRC-32.
+find_package(ZLIB REQUIRED)
 find_package(Freetype REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # EGL (libglvnd's libEGL, Debian libegl-dev) for the surfaceless backend.
@@ -54,6 +56,7 @@ add_library(anet_core STATIC
   src/core/error.c
   src/core/rng.c
   src/core/stats.c
+  src/core/blob.c
   src/scene/schema.c
   src/scene/fmt.c
   src/scene/diag.c
@@ -74,8 +77,10 @@ add_library(anet_core STATIC
   src/sim/observables.c
   src/sim/hessian.c
   src/sim/sim.c
+  src/sim/checkpoint.c
   src/sim/stability.c
   src/io/csv.c
+  src/io/ckpt.c
   src/io/png.c
   src/io/movie.c
   src/render/glctx.c
@@ -90,6 +95,7 @@ add_library(anet_core STATIC
   src/compare/golden.c
   ${CMAKE_CURRENT_BINARY_DIR}/anet_shaders.c
   src/run/run.c
+  src/run/outputs.c
   src/run/images.c
   src/study/run.c
   src/study/charts.c
@@ -108,7 +114,7 @@ else()
 endif()
 target_compile_definitions(anet_core PUBLIC _POSIX_C_SOURCE=200809L
   ANET_VERSION="${PROJECT_VERSION}")
-target_link_libraries(anet_core PUBLIC GSL::gsl PkgConfig::LIBCONFIG PNG::PNG m)
+target_link_libraries(anet_core PUBLIC GSL::gsl PkgConfig::LIBCONFIG PNG::PNG ZLIB::ZLIB m)
 target_link_libraries(anet_core PRIVATE PkgConfig::OSMESA PkgConfig::EGL PkgConfig::LIBAV Freetype::Freetype
                                         Threads::Threads)
 

@@ -6,7 +6,7 @@
 set -eu
 # libegl-dev, libegl-mesa0, libgl1-mesa-dri: the EGL (surfaceless) GL backend
 # and the llvmpipe driver it loads; gnuplot-nox: the charts of anet accuracy.
-pkgs="build-essential cmake pkg-config libgsl-dev libconfig-dev libcmocka-dev libpng-dev libosmesa6-dev
+pkgs="build-essential cmake pkg-config libgsl-dev libconfig-dev libcmocka-dev libpng-dev zlib1g-dev libosmesa6-dev
       libegl-dev libegl-mesa0 libgl1-mesa-dri
       libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libfreetype-dev fonts-dejavu-core
       gnuplot-nox"

@@ -1224,7 +1224,7 @@ static void a_failed_step_stops_the_run(void **state)
     anet_stepper_set_eval_budget(a->stepper, 1);
     anet_error err;
     anet_error_reset(&err);
-    assert_int_equal(anet_sim_run(a, NULL, 0, NULL, NULL, &err), ANET_ENUMERIC);
+    assert_int_equal(anet_sim_run(a, NULL, 0, NULL, &err), ANET_ENUMERIC);
     assert_int_equal(err.status, ANET_ENUMERIC);
     print_message("%s\n", err.text);
     assert_non_null(strstr(err.text, "numerical failure at t = 0.05 (step 1): node 0 has a "

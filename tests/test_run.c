@@ -61,7 +61,7 @@ static const char *file_in(const char *dir, const char *file)
 static int run_into(anet_sim *sim, const char *dir, anet_error *err)
 {
     anet_error_reset(err);
-    anet_run_desc desc = {dir, "test_run", NULL, NULL, NULL};
+    anet_run_desc desc = {dir, "test_run", NULL, NULL, NULL, 0, 0, NULL};
     return anet_run_scene(sim->scene, sim, &desc, err);
 }
 
@@ -819,7 +819,7 @@ static void test_blowup_of_the_springs(void **state)
     }
     anet_error err;
     anet_error_reset(&err);
-    int rc = anet_sim_run(sim, NULL, 0, NULL, NULL, &err);
+    int rc = anet_sim_run(sim, NULL, 0, NULL, &err);
     free_sim(sim);
     assert_int_equal(rc, ANET_ENUMERIC);
     print_message("stretched springs at dt = 0.3: %s\n", err.text);

@@ -24,11 +24,14 @@ typedef struct {
     int update_golden;      /* --update-golden: write the outputs into DIR instead */
     int deterministic;      /* --deterministic: llvmpipe settings for stable pixels */
     anet_tolerance tol;     /* --threshold, --max-diff-pixels, ... */
+    const char *resume;     /* --resume DIR: go on from DIR's checkpoint (outdir = DIR) */
+    int restart;            /* --restart: start over a run that could go on */
+    int outdir_given;       /* -o was given */
 } anet_cli_scene_opts;
 
 /* Parses [SCENE] [--set K=V]... and, for anet run (run = 1), [-o DIR]
  * [--quiet] [--gl NAME] [--compare-to DIR [--update-golden]]
- * [--deterministic] and the tolerance options. Returns ANET_OK or
+ * [--deterministic] [--resume DIR | --restart] and the tolerance options. Returns ANET_OK or
  * ANET_EUSAGE with err set. */
 int anet_cli_parse_scene_opts(int argc, char **argv, int run, anet_cli_scene_opts *o,
                               anet_error *err);

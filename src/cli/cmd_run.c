@@ -162,13 +162,34 @@ int anet_cmd_run(int argc, char **argv)
     anet_sim *sim;
     if (o.deterministic)
         anet_cli_deterministic_env();
-    if (anet_cli_build(o.scene_path, o.sets, o.n_sets, &scene, &sim, &err) != ANET_OK)
+    /* --resume DIR without a scene: the one the run began with */
+    char resolved[1200];
+    const char *scene_path = o.scene_path;
+    if (o.resume != NULL && scene_path == NULL) {
+        if (o.n_sets > 0) {
+            anet_error_set(&err, ANET_EUSAGE,
+                           "--resume %s: --set needs the scene it applies to (the run's own "
+                           "resolved.scene already holds its settings)",
+                           o.resume);
+            return anet_cli_fail(&err);
+        }
+        snprintf(resolved, sizeof resolved, "%s/resolved.scene", o.resume);
+        scene_path = resolved;
+    }
+    if (anet_cli_build(scene_path, o.sets, o.n_sets, &scene, &sim, &err) != ANET_OK)
         return anet_cli_fail(&err);
     anet_cli_progress prog;
     anet_cli_progress_init(&prog, o.quiet);
     anet_cli_catch_signals();
-    anet_run_desc desc = {o.outdir, anet_cli_command_line(argc, argv), anet_cli_progress_update,
-                          &prog, o.gl};
+    int64_t resumed_at = -1;
+    anet_run_desc desc = {o.outdir,
+                          anet_cli_command_line(argc, argv),
+                          anet_cli_progress_update,
+                          &prog,
+                          o.gl,
+                          o.resume != NULL,
+                          o.restart,
+                          &resumed_at};
     char note[256];
     if (!o.quiet && anet_images_movie_note(scene, note, sizeof note))
         fprintf(stderr, "anet: note: %s\n", note);
@@ -178,6 +199,11 @@ int anet_cmd_run(int argc, char **argv)
     double t0 = anet_cli_now();
     int rc = anet_run_scene(scene, sim, &desc, &err);
     double wall = anet_cli_now() - t0;
+    if (o.resume != NULL && !o.quiet && (rc == ANET_OK || rc == ANET_EINTR))
+        fprintf(stderr,
+                resumed_at >= 0 ? "anet: resumed %s at its checkpoint, t = %g (step %lld)\n"
+                                : "anet: %s had no checkpoint yet: ran from the start\n",
+                o.resume, resumed_at * sim->dt, (long long)resumed_at);
     chatter_warning(sim);
     if (rc == ANET_OK && !o.quiet)
         fprintf(stderr, "anet: %lld steps (t = %g) in %.2f s, %.3g us/step; outputs in %s\n",
@@ -187,14 +213,19 @@ int anet_cmd_run(int argc, char **argv)
     if (rc == ANET_OK && o.compare_to != NULL)
         rc = o.update_golden ? update_golden(scene, &o, &err)
                              : compare_golden(scene, &o, &differs, &err);
+    const int ck_on = scene->outputs.checkpoint.enabled;
     anet_cli_release(scene, sim);
     if (rc == ANET_EINTR) {
         const int sig = anet_cli_stop_signal();
         fprintf(stderr,
                 "anet: %s by signal %d (%s): the outputs in %s are whole files: the CSVs end on "
                 "whole rows, summary.csv has the force value it stopped in marked partial, the "
-                "movie plays up to the stop; run the same command again to start over\n",
-                err.text, sig, strsignal(sig), o.outdir);
+                "movie plays up to the stop; %s%s%s\n",
+                err.text, sig, strsignal(sig), o.outdir,
+                ck_on ? "go on with: anet run --resume "
+                      : "outputs.checkpoint is off: run the same "
+                        "command again to start over",
+                ck_on ? o.outdir : "", ck_on ? " (or start over with --restart)" : "");
         return 128 + sig;
     }
     if (rc != ANET_OK)

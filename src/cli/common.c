@@ -200,8 +200,17 @@ int anet_cli_parse_scene_opts(int argc, char **argv, int run, anet_cli_scene_opt
             if (i + 1 >= argc || argv[i + 1][0] == '\0')
                 return anet_error_set(err, ANET_EUSAGE, "%s needs a directory", a);
             o->outdir = argv[++i];
+            o->outdir_given = 1;
         } else if (run && strncmp(a, "--out=", 6) == 0 && a[6] != '\0') {
             o->outdir = a + 6;
+            o->outdir_given = 1;
+        } else if (run &&
+                   (val = anet_cli_option_value(argc, argv, &i, "--resume", &missing)) != NULL) {
+            if (val[0] == '\0')
+                return anet_error_set(err, ANET_EUSAGE, "--resume needs the run's directory");
+            o->resume = val;
+        } else if (run && strcmp(a, "--restart") == 0) {
+            o->restart = 1;
         } else if (run && (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0)) {
             o->quiet = 1;
         } else if (run && (val = anet_cli_option_value(argc, argv, &i, "--gl", &missing)) != NULL) {
@@ -240,6 +249,17 @@ int anet_cli_parse_scene_opts(int argc, char **argv, int run, anet_cli_scene_opt
             return anet_error_set(err, ANET_EUSAGE, "more than one scene given ('%s' and '%s')",
                                   o->scene_path, a);
         }
+    }
+    if (o->resume != NULL) {
+        if (o->restart)
+            return anet_error_set(err, ANET_EUSAGE,
+                                  "--resume and --restart exclude each other (go on, or start "
+                                  "over)");
+        if (o->outdir_given && strcmp(o->outdir, o->resume) != 0)
+            return anet_error_set(err, ANET_EUSAGE,
+                                  "--resume %s writes into %s: -o %s says another folder",
+                                  o->resume, o->resume, o->outdir);
+        o->outdir = o->resume;
     }
     if (o->update_golden && o->compare_to == NULL)
         return anet_error_set(err, ANET_EUSAGE,

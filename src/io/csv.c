@@ -1,5 +1,7 @@
 #include "io/csv.h"
 
+#include "io/ckpt.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <stdarg.h>
@@ -13,7 +15,8 @@ struct anet_csv {
     char path[1100];
     char *line;
     size_t cap;
-    off_t size; /* bytes of whole rows written */
+    off_t size;        /* bytes of whole rows written */
+    unsigned long crc; /* their CRC-32 (anet_csv_cursor) */
 };
 
 /* Writes n bytes at the end of c's file, all or nothing: on a short write
@@ -37,6 +40,7 @@ static int append(anet_csv *c, const char *buf, size_t n, anet_error *err)
         done += (size_t)w;
     }
     c->size += (off_t)n;
+    c->crc = anet_crc32(c->crc, buf, n);
     return ANET_OK;
 }
 
@@ -72,6 +76,80 @@ anet_csv *anet_csv_open(const char *path, const char *header, anet_error *err)
     c->line = line;
     c->cap = n + 1;
     return c;
+}
+
+anet_csv *anet_csv_resume(const char *path, const anet_csv_cursor *at, anet_error *err)
+{
+    if (strlen(path) >= sizeof((anet_csv *)0)->path) {
+        anet_error_set(err, ANET_EINPUT, "%.60s...: path too long", path);
+        return NULL;
+    }
+    anet_csv *c = calloc(1, sizeof *c);
+    if (c == NULL) {
+        anet_error_set(err, ANET_ENOMEM, "%s: out of memory", path);
+        return NULL;
+    }
+    snprintf(c->path, sizeof c->path, "%s", path);
+    c->fd = open(path, O_RDWR | O_CLOEXEC);
+    struct stat st;
+    if (c->fd < 0 || fstat(c->fd, &st) != 0) {
+        anet_error_set(err, ANET_EIO, "%s: cannot reopen to resume: %s", path, strerror(errno));
+        goto fail;
+    }
+    if (st.st_size < at->size) {
+        anet_error_set(err, ANET_EINPUT,
+                       "%s: %lld bytes, shorter than the %lld the checkpoint wrote: it was "
+                       "changed since, so the run cannot resume",
+                       path, (long long)st.st_size, (long long)at->size);
+        goto fail;
+    }
+    /* the rows the checkpoint counted must be those the run wrote */
+    char buf[65536];
+    unsigned long crc = 0;
+    for (off_t done = 0; done < at->size;) {
+        size_t want = at->size - done < (off_t)sizeof buf ? (size_t)(at->size - done) : sizeof buf;
+        ssize_t r = pread(c->fd, buf, want, done);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r <= 0) {
+            anet_error_set(err, ANET_EIO, "%s: cannot read: %s", path,
+                           r < 0 ? strerror(errno) : "unexpected end");
+            goto fail;
+        }
+        crc = anet_crc32(crc, buf, (size_t)r);
+        done += r;
+    }
+    if (crc != at->crc) {
+        anet_error_set(err, ANET_EINPUT,
+                       "%s: its first %lld bytes are not those the run wrote by its checkpoint "
+                       "(CRC-32 %08lx, expected %08lx): it was changed since, so the run "
+                       "cannot resume",
+                       path, (long long)at->size, crc, at->crc);
+        goto fail;
+    }
+    /* what came after the checkpoint is written again */
+    if (ftruncate(c->fd, at->size) != 0 || lseek(c->fd, at->size, SEEK_SET) != at->size) {
+        anet_error_set(err, ANET_EIO, "%s: cannot cut back to the checkpoint: %s", path,
+                       strerror(errno));
+        goto fail;
+    }
+    c->size = at->size;
+    c->crc = at->crc;
+    return c;
+fail:
+    if (c->fd >= 0)
+        close(c->fd);
+    free(c);
+    return NULL;
+}
+
+int anet_csv_sync(anet_csv *c, anet_csv_cursor *at, anet_error *err)
+{
+    if (fsync(c->fd) != 0 && errno != EINVAL && errno != EROFS)
+        return anet_error_set(err, ANET_EIO, "%s: cannot write: %s", c->path, strerror(errno));
+    at->size = c->size;
+    at->crc = c->crc;
+    return ANET_OK;
 }
 
 int anet_csv_row(anet_csv *c, anet_error *err, const char *fmt, ...)
@@ -114,6 +192,26 @@ int anet_csv_close(anet_csv *c, anet_error *err)
     return rc;
 }
 
+/* Syncs the folder holding path, so a rename into it survives a crash of
+ * the machine (best effort: a folder that cannot be opened is left). */
+static void sync_folder(const char *path)
+{
+    char dir[1100];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash == NULL)
+        snprintf(dir, sizeof dir, ".");
+    else if (slash == dir)
+        dir[1] = '\0';
+    else
+        *slash = '\0';
+    int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd >= 0) {
+        fsync(fd);
+        close(fd);
+    }
+}
+
 int anet_atomic_open(anet_atomic *a, const char *path, anet_error *err)
 {
     memset(a, 0, sizeof *a);
@@ -149,6 +247,7 @@ int anet_atomic_commit(anet_atomic *a, anet_error *err)
         return anet_error_set(err, ANET_EIO, "%s: cannot rename into place: %s", a->path,
                               strerror(e));
     }
+    sync_folder(a->path);
     return ANET_OK;
 }
 

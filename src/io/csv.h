@@ -19,6 +19,22 @@ typedef struct anet_csv anet_csv;
  * (ANET_EIO naming the path) on failure. */
 anet_csv *anet_csv_open(const char *path, const char *header, anet_error *err);
 
+/* Where a streamed CSV stands: its bytes of whole rows and their CRC-32. */
+typedef struct {
+    long long size;
+    unsigned long crc;
+} anet_csv_cursor;
+
+/* Reopens the CSV a run wrote up to its checkpoint, at cursor at: the file
+ * must begin with exactly those bytes (size and CRC-32; else ANET_EINPUT:
+ * it was changed), and is cut back to them, later rows to be appended.
+ * NULL with err set on failure. */
+anet_csv *anet_csv_resume(const char *path, const anet_csv_cursor *at, anet_error *err);
+
+/* Puts the rows written so far on the disk (fsync) and says where the
+ * file stands. ANET_OK or ANET_EIO. */
+int anet_csv_sync(anet_csv *csv, anet_csv_cursor *at, anet_error *err);
+
 /* Appends one row (printf format, without the newline). ANET_OK or ANET_EIO. */
 int anet_csv_row(anet_csv *csv, anet_error *err, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));

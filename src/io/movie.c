@@ -608,3 +608,172 @@ void anet_movie_abort(anet_movie *m)
 {
     movie_free(m);
 }
+
+/* ---- joining parts without re-encoding --------------------------------- */
+
+typedef struct {
+    AVFormatContext *in, *out;
+    AVStream *ost;
+    AVPacket *pkt;
+    const char *path;
+    char tmp[MOVIE_PATH_SIZE + 100];
+    int created;
+} join_state;
+
+static void join_close(join_state *j)
+{
+    if (j->in != NULL)
+        avformat_close_input(&j->in);
+    if (j->out != NULL) {
+        if (j->out->pb != NULL)
+            avio_closep(&j->out->pb);
+        avformat_free_context(j->out);
+        j->out = NULL;
+    }
+    if (j->created)
+        remove(j->tmp);
+    j->created = 0;
+    av_packet_free(&j->pkt);
+}
+
+/* Opens part `name` as j->in; its one video stream into *st. */
+static int join_open_part(join_state *j, const char *name, AVStream **st, anet_error *err)
+{
+    int rc = avformat_open_input(&j->in, name, NULL, NULL);
+    if (rc < 0)
+        return av_fail(err, name, "cannot open the movie part", rc);
+    if ((rc = avformat_find_stream_info(j->in, NULL)) < 0)
+        return av_fail(err, name, "cannot read the movie part", rc);
+    if (j->in->nb_streams != 1 || j->in->streams[0]->codecpar->codec_type != AVMEDIA_TYPE_VIDEO)
+        return anet_error_set(err, ANET_EINPUT, "%s: not a movie part (one video stream)", name);
+    *st = j->in->streams[0];
+    return ANET_OK;
+}
+
+/* The output, its stream a copy of the first part's: j->out, j->ost. */
+static int join_open_output(join_state *j, const AVStream *ist, anet_error *err)
+{
+    AVDictionary *opts = NULL;
+    const AVOutputFormat *mp4 = av_guess_format("mp4", NULL, NULL);
+    int rc = avformat_alloc_output_context2(&j->out, mp4, NULL, j->tmp);
+    if (rc < 0)
+        return av_fail(err, j->path, "cannot set up the mp4 muxer", rc);
+    if ((j->ost = avformat_new_stream(j->out, NULL)) == NULL)
+        return av_fail(err, j->path, "cannot set up the video stream", AVERROR(ENOMEM));
+    if ((rc = avcodec_parameters_copy(j->ost->codecpar, ist->codecpar)) < 0)
+        return av_fail(err, j->path, "cannot set up the video stream", rc);
+    j->ost->codecpar->codec_tag = 0;
+    j->ost->time_base = ist->time_base;
+    j->ost->avg_frame_rate = ist->avg_frame_rate;
+    if ((rc = avio_open(&j->out->pb, j->tmp, AVIO_FLAG_WRITE)) < 0)
+        return av_fail(err, j->path, "cannot create", rc);
+    j->created = 1;
+    if ((rc = av_dict_set(&opts, "movflags", "+faststart", 0)) >= 0)
+        rc = avformat_write_header(j->out, &opts);
+    av_dict_free(&opts);
+    return rc < 0 ? av_fail(err, j->path, "cannot write the mp4 header", rc) : ANET_OK;
+}
+
+/* The decoding delay of part `name`: how far its first packet's decoding
+ * time precedes its presentation (x264 with B-frames: 2 frames, but none
+ * in a part too short to hold B-frames), in time base tb. */
+static int join_delay(join_state *j, const char *name, AVRational tb, int64_t *delay,
+                      anet_error *err)
+{
+    AVStream *ist = NULL;
+    int rc = join_open_part(j, name, &ist, err);
+    if (rc == ANET_OK) {
+        int a = av_read_frame(j->in, j->pkt);
+        *delay = 0;
+        if (a >= 0 && j->pkt->pts != AV_NOPTS_VALUE && j->pkt->dts != AV_NOPTS_VALUE)
+            *delay = av_rescale_q(j->pkt->pts - j->pkt->dts, ist->time_base, tb);
+        else if (a < 0 && a != AVERROR_EOF)
+            rc = av_fail(err, name, "cannot read the movie part", a);
+        av_packet_unref(j->pkt);
+    }
+    avformat_close_input(&j->in);
+    return rc;
+}
+
+/* Copies the packets of the open part into the output, stamped from
+ * *offset on (output time base), its decoding times `lag` earlier (so
+ * that every part has the largest decoding delay of them all and the
+ * decoding times rise across the joins); *offset moves past the part's
+ * end. */
+static int join_copy(join_state *j, const AVStream *ist, const char *name, int64_t lag,
+                     int64_t *offset, anet_error *err)
+{
+    int64_t end = *offset;
+    int rc;
+    while ((rc = av_read_frame(j->in, j->pkt)) >= 0) {
+        av_packet_rescale_ts(j->pkt, ist->time_base, j->ost->time_base);
+        if (j->pkt->pts != AV_NOPTS_VALUE)
+            j->pkt->pts += *offset;
+        if (j->pkt->dts != AV_NOPTS_VALUE)
+            j->pkt->dts += *offset - lag;
+        if (j->pkt->pts != AV_NOPTS_VALUE && j->pkt->pts + j->pkt->duration > end)
+            end = j->pkt->pts + j->pkt->duration;
+        j->pkt->stream_index = j->ost->index;
+        j->pkt->pos = -1;
+        if ((rc = av_interleaved_write_frame(j->out, j->pkt)) < 0)
+            return av_fail(err, j->path, "cannot write the joined movie", rc);
+    }
+    if (rc != AVERROR_EOF)
+        return av_fail(err, name, "cannot read the movie part", rc);
+    *offset = end;
+    return ANET_OK;
+}
+
+int anet_movie_join(const char *path, const char *const *parts, int n, anet_error *err)
+{
+    pthread_once(&quiet_once, install_quiet_log);
+    join_state j = {.path = path};
+    if (strlen(path) >= MOVIE_PATH_SIZE)
+        return anet_error_set(err, ANET_EINPUT, "%.60s...: path too long", path);
+    snprintf(j.tmp, sizeof j.tmp, "%s.tmp-%ld", path, (long)getpid());
+    int rc = ANET_OK;
+    int64_t offset = 0, most = 0;
+    int64_t *delay = malloc((size_t)(n > 0 ? n : 1) * sizeof *delay);
+    if ((j.pkt = av_packet_alloc()) == NULL || delay == NULL)
+        rc = anet_error_set(err, ANET_ENOMEM, "%s: out of memory", path);
+    /* the parts' decoding delays, in a time base fine enough for all */
+    const AVRational tb = {1, 1 << 20};
+    for (int k = 0; k < n && rc == ANET_OK; k++)
+        if ((rc = join_delay(&j, parts[k], tb, &delay[k], err)) == ANET_OK && delay[k] > most)
+            most = delay[k];
+    for (int k = 0; k < n && rc == ANET_OK; k++) {
+        AVStream *ist = NULL;
+        if ((rc = join_open_part(&j, parts[k], &ist, err)) != ANET_OK)
+            break;
+        if (k == 0)
+            rc = join_open_output(&j, ist, err);
+        else if (ist->codecpar->extradata_size != j.ost->codecpar->extradata_size ||
+                 ist->codecpar->width != j.ost->codecpar->width ||
+                 ist->codecpar->height != j.ost->codecpar->height ||
+                 memcmp(ist->codecpar->extradata, j.ost->codecpar->extradata,
+                        (size_t)ist->codecpar->extradata_size) != 0)
+            rc = anet_error_set(err, ANET_EINPUT,
+                                "%s: encoded with other settings than %s: the parts cannot be "
+                                "joined",
+                                parts[k], parts[0]);
+        if (rc == ANET_OK)
+            rc = join_copy(&j, ist, parts[k], av_rescale_q(most - delay[k], tb, j.ost->time_base),
+                           &offset, err);
+        avformat_close_input(&j.in);
+    }
+    if (rc == ANET_OK && n > 0) {
+        int a = av_write_trailer(j.out);
+        if (a >= 0)
+            a = avio_closep(&j.out->pb);
+        if (a < 0)
+            rc = av_fail(err, path, "cannot write the mp4 index", a);
+        else if (rename(j.tmp, path) != 0)
+            rc = anet_error_set(err, ANET_EIO, "%s: cannot rename into place: %s", path,
+                                strerror(errno));
+        else
+            j.created = 0;
+    }
+    join_close(&j);
+    free(delay);
+    return rc;
+}

@@ -64,4 +64,13 @@ int anet_movie_close(anet_movie *m, anet_error *err);
  * Frees m; NULL is a no-op. */
 void anet_movie_abort(anet_movie *m);
 
+/* Joins the movies parts[0..n-1] (of the same settings, as anet_movie_open
+ * made them) into one at path, without re-encoding: the packets copied,
+ * each part's stamped on from where the one before ended, so the file
+ * holds every frame of every part once, in order (a part begins with a key
+ * frame). Written under a temporary name and renamed. ANET_OK; ANET_EINPUT
+ * when a part is not a movie or has other settings; ANET_EIO. n = 0 writes
+ * nothing. */
+int anet_movie_join(const char *path, const char *const *parts, int n, anet_error *err);
+
 #endif

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "io/movie.h"
 #include "io/png.h"
@@ -54,8 +55,14 @@ struct anet_images {
     int64_t n_frames, next_frame;
     picture movie_pic;
     double movie_range; /* its fixed stress range */
+    double movie_view[4];
+    int movie_view_set; /* movie_view is fixed (at the first frame) */
     anet_movie *movie;
     anet_renderer *movie_r;
+    /* with checkpoints, the movie is written in parts, one between each
+     * two checkpoints, joined at the end (anet_images_use_parts) */
+    char part_dir[1100]; /* "": one file, no parts */
+    int n_parts;         /* parts closed */
 };
 
 void anet_images_colors(const anet_scene_picture *pic, anet_render_desc *desc)
@@ -74,21 +81,6 @@ void anet_images_colors(const anet_scene_picture *pic, anet_render_desc *desc)
             rgb[k][c] = (float)strtol(byte, NULL, 16) / 255.0f;
         }
     }
-}
-
-static char *scene_text(const anet_scene *scene)
-{
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *f = open_memstream(&buf, &len);
-    if (f == NULL)
-        return NULL;
-    int rc = anet_scene_write(scene, f);
-    if (fclose(f) != 0 || rc != ANET_OK) {
-        free(buf);
-        return NULL;
-    }
-    return buf;
 }
 
 static void out_path(char *buf, size_t cap, const char *dir, const char *file)
@@ -283,7 +275,7 @@ anet_images *anet_images_alloc(const anet_scene *scene, const anet_sim *sim, con
     im->link_of = malloc(m * sizeof *im->link_of);
     im->category = malloc(m);
     im->rgba = malloc(pixels * 4 > 0 ? pixels * 4 : 4);
-    im->scene_text = scene_text(scene);
+    im->scene_text = anet_scene_text(scene);
     if (!im->a || !im->b || !im->link_of || !im->category || !im->rgba || !im->scene_text)
         goto nomem;
     for (int sl = 0, link = 0; sl < lat->n_slots; sl++) {
@@ -348,7 +340,7 @@ static void view_box(const anet_scene_picture *p, const anet_lattice *lat, const
 
 /* The renderer of picture p; NULL with err set, naming the picture. */
 static anet_renderer *picture_renderer(const anet_images *im, const picture *p,
-                                       const anet_frame *fr, anet_error *err)
+                                       const double view[4], anet_error *err)
 {
     anet_render_desc desc = {0};
     desc.width = p->pic->width;
@@ -359,7 +351,7 @@ static anet_renderer *picture_renderer(const anet_images *im, const picture *p,
     desc.node_radius = (float)p->pic->node_radius;
     const anet_scene_picture *pic = p->pic;
     anet_images_colors(pic, &desc);
-    view_box(pic, im->sim->lat, fr->x, fr->y, desc.view);
+    memcpy(desc.view, view, sizeof desc.view);
     anet_error e;
     anet_error_reset(&e);
     anet_renderer *r = anet_renderer_alloc(&desc, &e);
@@ -464,7 +456,9 @@ static int write_snapshot(anet_images *im, int i, const anet_frame *fr, anet_err
     const anet_scene_snapshot *sn = &im->scene->snapshots[i];
     const picture *p = &im->snap_pic[i];
     double range = p->faces ? still_range(im, &sn->pic, fr) : 0.0;
-    anet_renderer *r = picture_renderer(im, p, fr, err);
+    double view[4];
+    view_box(p->pic, im->sim->lat, fr->x, fr->y, view);
+    anet_renderer *r = picture_renderer(im, p, view, err);
     int rc = r ? draw(im, r, p, range, fr, err) : err->status;
     if (rc == ANET_OK) {
         char gl[512];
@@ -475,15 +469,28 @@ static int write_snapshot(anet_images *im, int i, const anet_frame *fr, anet_err
     return rc;
 }
 
+/* The file of movie part k. */
+static void part_path(const anet_images *im, int k, char *buf, size_t n)
+{
+    snprintf(buf, n, "%s/movie-%04d.mp4", im->part_dir, k);
+}
+
 static int movie_frame(anet_images *im, const anet_frame *fr, anet_error *err)
 {
     const anet_scene_movie *mv = &im->scene->outputs.movie;
+    if (!im->movie_view_set) { /* the view is fixed at the first frame */
+        view_box(im->movie_pic.pic, im->sim->lat, fr->x, fr->y, im->movie_view);
+        im->movie_view_set = 1;
+    }
+    if (im->movie_r == NULL &&
+        (im->movie_r = picture_renderer(im, &im->movie_pic, im->movie_view, err)) == NULL)
+        return err->status;
     if (im->movie == NULL) {
-        char path[1100];
-        out_path(path, sizeof path, im->outdir, mv->file);
-        im->movie_r = picture_renderer(im, &im->movie_pic, fr, err);
-        if (im->movie_r == NULL)
-            return err->status;
+        char path[1200];
+        if (im->part_dir[0] != '\0')
+            part_path(im, im->n_parts, path, sizeof path);
+        else
+            out_path(path, sizeof path, im->outdir, mv->file);
         anet_movie_desc md = {mv->pic.width, mv->pic.height, mv->fps, mv->crf, mv->preset, 0};
         im->movie = anet_movie_open(path, &md, err);
         if (im->movie == NULL)
@@ -510,13 +517,106 @@ static int images_observe(void *ctx, const anet_frame *fr, anet_error *err)
     return rc;
 }
 
-int anet_images_finish(anet_images *im, anet_error *err)
+/* Closes the movie file (or part) being written. */
+static int close_movie(anet_images *im, anet_error *err)
 {
-    if (im == NULL || im->movie == NULL)
+    if (im->movie == NULL)
         return ANET_OK;
     anet_movie *m = im->movie;
     im->movie = NULL;
-    return anet_movie_close(m, err);
+    int rc = anet_movie_close(m, err);
+    if (rc == ANET_OK && im->part_dir[0] != '\0')
+        im->n_parts++;
+    return rc;
+}
+
+int anet_images_finish(anet_images *im, anet_error *err)
+{
+    if (im == NULL)
+        return ANET_OK;
+    int rc = close_movie(im, err);
+    if (rc != ANET_OK || im->part_dir[0] == '\0' || im->n_parts == 0)
+        return rc;
+    char path[1100];
+    out_path(path, sizeof path, im->outdir, im->scene->outputs.movie.file);
+    char(*names)[1200] = malloc((size_t)im->n_parts * sizeof *names);
+    const char **parts = malloc((size_t)im->n_parts * sizeof *parts);
+    if (names == NULL || parts == NULL)
+        rc = anet_error_set(err, ANET_ENOMEM, "%s: out of memory", path);
+    for (int k = 0; rc == ANET_OK && k < im->n_parts; k++) {
+        part_path(im, k, names[k], sizeof names[k]);
+        parts[k] = names[k];
+    }
+    if (rc == ANET_OK)
+        rc = anet_movie_join(path, parts, im->n_parts, err);
+    free(names);
+    free(parts);
+    return rc;
+}
+
+void anet_images_use_parts(anet_images *im, const char *dir)
+{
+    snprintf(im->part_dir, sizeof im->part_dir, "%s", dir);
+}
+
+int anet_images_checkpoint(anet_images *im, anet_error *err)
+{
+    return close_movie(im, err);
+}
+
+void anet_images_save(const anet_images *im, anet_blob *b)
+{
+    anet_blob_u32(b, (uint32_t)im->n_snap);
+    for (int i = 0; i < im->n_snap; i++)
+        anet_blob_u8(b, (unsigned)im->snap_done[i]);
+    anet_blob_u32(b, (uint32_t)im->n_heat);
+    for (int i = 0; i < im->n_heat; i++)
+        anet_blob_u8(b, (unsigned)im->heat_done[i]);
+    anet_blob_i64(b, im->next_frame);
+    anet_blob_u32(b, (uint32_t)im->n_parts);
+    anet_blob_u8(b, (unsigned)im->movie_view_set);
+    anet_blob_f64s(b, im->movie_view, 4);
+}
+
+int anet_images_restore(anet_images *im, anet_blob_in *r, const char *name, anet_error *err)
+{
+    int bad = anet_blob_get_u32(r) != (uint32_t)im->n_snap;
+    for (int i = 0; i < im->n_snap && !bad; i++)
+        bad = (im->snap_done[i] = (int)anet_blob_get_u8(r)) > 1;
+    bad |= anet_blob_get_u32(r) != (uint32_t)im->n_heat;
+    for (int i = 0; i < im->n_heat && !bad; i++)
+        bad = (im->heat_done[i] = (int)anet_blob_get_u8(r)) > 1;
+    int64_t next = anet_blob_get_i64(r);
+    uint32_t parts = anet_blob_get_u32(r);
+    unsigned view_set = anet_blob_get_u8(r);
+    anet_blob_get_f64s(r, im->movie_view, 4);
+    bad |= r->failed || anet_blob_left(r) != 0 || next < 0 || next > im->n_frames || view_set > 1 ||
+           parts > (uint32_t)next;
+    for (int i = 0; i < 4 && !bad; i++)
+        bad = !isfinite(im->movie_view[i]);
+    if (bad)
+        return anet_error_set(err, ANET_EINPUT,
+                              "%s: checkpoint section 'IMGS' does not fit the scene's images",
+                              name);
+    im->next_frame = next;
+    im->movie_view_set = (int)view_set;
+    im->n_parts = (int)parts;
+    /* the parts written by then are there; later ones (of a run killed
+     * after the checkpoint) are written again */
+    char path[1200];
+    for (int k = 0; k < im->n_parts; k++) {
+        part_path(im, k, path, sizeof path);
+        if (access(path, R_OK) != 0)
+            return anet_error_set(err, ANET_EINPUT,
+                                  "%s: the movie's part %s that the checkpoint counts is missing",
+                                  name, path);
+    }
+    for (int k = im->n_parts;; k++) {
+        part_path(im, k, path, sizeof path);
+        if (remove(path) != 0)
+            break;
+    }
+    return ANET_OK;
 }
 
 anet_observer anet_images_observer(anet_images *im)
@@ -566,7 +666,9 @@ static int write_heatmap(anet_images *im, int i, const anet_frame *fr, anet_erro
         /* the triangles drawn by the renderer, composed like the lattice map */
         const picture *p = &im->heat_pic[i];
         d.range = still_range(im, &hm->pic, fr);
-        anet_renderer *r = picture_renderer(im, p, fr, err);
+        double view[4];
+        view_box(p->pic, im->sim->lat, fr->x, fr->y, view);
+        anet_renderer *r = picture_renderer(im, p, view, err);
         rc = r ? draw(im, r, p, d.range, fr, err) : err->status;
         if (r != NULL)
             snprintf(gl, sizeof gl, "%s", anet_renderer_info(r));

@@ -10,6 +10,7 @@
 #ifndef ANET_IMAGES_H
 #define ANET_IMAGES_H
 
+#include "core/blob.h"
 #include "core/error.h"
 #include "render/render.h"
 #include "render/text.h"
@@ -40,9 +41,27 @@ int anet_images_overlay(anet_text *font, const char *tmpl, const anet_overlay_va
  * height, which the encoder rounds down to even (H.264 in yuv420p); else 0. */
 int anet_images_movie_note(const anet_scene *scene, char *buf, size_t n);
 
-/* Finishes the movie after a successful run (encoder flushed, trailer
- * written, file renamed into place). ANET_OK or the failure. */
+/* Finishes the movie (encoder flushed, trailer written, file renamed into
+ * place; with parts, the parts joined into it): after the run, or when it
+ * stops, so the movie so far plays. ANET_OK or the failure. */
 int anet_images_finish(anet_images *im, anet_error *err);
+
+/* Checkpoints: the movie is written in parts in dir (movie-NNNN.mp4), a
+ * part ending at each checkpoint, and anet_images_finish joins them
+ * (without re-encoding) into the movie's file. Call before the run. */
+void anet_images_use_parts(anet_images *im, const char *dir);
+
+/* At a checkpoint: ends the movie's part being written, so every frame so
+ * far is in a finished file. ANET_OK or the failure. */
+int anet_images_checkpoint(anet_images *im, anet_error *err);
+
+/* What the images carry to go on from a checkpoint (the snapshots and heat
+ * maps written, the movie's next frame, parts and view) into b, and back
+ * (ANET_EINPUT naming `name` when it does not fit the scene, or a part it
+ * counts is missing; parts after them, of a run killed later, are
+ * removed). */
+void anet_images_save(const anet_images *im, anet_blob *b);
+int anet_images_restore(anet_images *im, anet_blob_in *r, const char *name, anet_error *err);
 
 /* Frees; an unfinished movie is discarded (its temporary removed). NULL is
  * a no-op. */

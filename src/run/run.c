@@ -11,9 +11,12 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/types.h>
+#include <unistd.h>
 
+#include "io/ckpt.h"
 #include "io/csv.h"
 #include "run/images.h"
+#include "run/outputs.h"
 
 static void out_path(char *buf, size_t cap, const char *dir, const char *file)
 {
@@ -51,198 +54,6 @@ double anet_block_sem(const double *v, int n)
     }
     free(b);
     return best;
-}
-
-/* ---- observables.csv: a row every `every` time units ---- */
-
-typedef struct {
-    anet_csv *csv;
-    const anet_sim *sim;
-    double every;
-    int64_t last;  /* last step observed */
-    int stability; /* observables: the dt limit columns too */
-    int chatter;   /* observables: the n_chatter column too */
-    double *work;  /* n_nodes doubles for the Gershgorin bound */
-} series_obs;
-
-/* smallest step llround(k*every/dt) >= from and > last */
-static int64_t series_next(const series_obs *o, int64_t from)
-{
-    if (from <= o->last)
-        from = o->last + 1;
-    double dt = o->sim->dt;
-    int64_t k = (int64_t)floor(from * dt / o->every) - 1;
-    if (k < 0)
-        k = 0;
-    for (;; k++) {
-        int64_t s = (int64_t)llround(k * o->every / dt);
-        if (s >= from)
-            return s > o->sim->total_steps ? INT64_MAX : s;
-    }
-}
-
-static int64_t observables_next(void *ctx, const anet_segment *seg, int64_t from)
-{
-    (void)seg;
-    return series_next(ctx, from);
-}
-
-static int observables_observe(void *ctx, const anet_frame *fr, anet_error *err)
-{
-    series_obs *o = ctx;
-    o->last = fr->step;
-    const anet_sim *sim = o->sim;
-    char extra[128] = "";
-    if (o->stability) {
-        /* the limit at these positions with the links ON now */
-        const double *fa = sim->n_links > 0 ? sim->fa : NULL;
-        double cut = sim->scene->activity.cutoff, lam = 0.0;
-        if (anet_hessian_lambda_max(sim->lat, fr->x, fr->y, fa, cut, 200, 1e-6, &lam) != ANET_OK)
-            return anet_error_set(err, ANET_ENOMEM, "out of memory for the stability columns");
-        double bound = anet_hessian_gershgorin(sim->lat, fr->x, fr->y, fa, cut, o->work);
-        double c = anet_stepper_type_of(sim->stepper)->stability;
-        snprintf(extra, sizeof extra, ",%.10g,%.10g,%.10g", lam, bound,
-                 c > 0.0 && lam > 0.0 ? c / lam : INFINITY);
-    }
-    if (o->chatter) {
-        size_t k = strlen(extra);
-        snprintf(extra + k, sizeof extra - k, ",%d", anet_sim_chatter_count(sim));
-    }
-    return anet_csv_row(o->csv, err, "%.10g,%.10g,%.12g,%.12g,%.12g,%.12g,%d%s", fr->t,
-                        fr->segment->force, fr->rg, fr->rg_a, fr->rg_p, fr->energy, fr->n_on,
-                        extra);
-}
-
-/* ---- summary.csv: one row per force value ---- */
-
-typedef struct {
-    anet_csv *csv;
-    const anet_sim *sim;
-    double every;
-    const anet_segment *seg;
-    int64_t last;
-    int n, cap;
-    double *rg, *rg_a, *rg_p, *energy;
-} summary_obs;
-
-static int64_t summary_next(void *ctx, const anet_segment *seg, int64_t from)
-{
-    summary_obs *o = ctx;
-    if (from <= o->last)
-        from = o->last + 1;
-    double dt = o->sim->dt;
-    int64_t k = (int64_t)floor((from - seg->step_average) * dt / o->every) - 1;
-    if (k < 0)
-        k = 0;
-    for (;; k++) {
-        int64_t s = seg->step_average + (int64_t)llround(k * o->every / dt);
-        if (s > seg->step_end)
-            return INT64_MAX;
-        if (s >= from)
-            return s;
-    }
-}
-
-static int summary_begin(void *ctx, const anet_segment *seg, anet_error *err)
-{
-    (void)err;
-    summary_obs *o = ctx;
-    o->seg = seg;
-    o->n = 0;
-    o->last = seg->step_begin - 1;
-    return ANET_OK;
-}
-
-static int summary_observe(void *ctx, const anet_frame *fr, anet_error *err)
-{
-    summary_obs *o = ctx;
-    o->last = fr->step;
-    if (o->n == o->cap) {
-        int cap = o->cap ? 2 * o->cap : 1024;
-        double **arr[4] = {&o->rg, &o->rg_a, &o->rg_p, &o->energy};
-        for (int i = 0; i < 4; i++) {
-            double *p = realloc(*arr[i], (size_t)cap * sizeof **arr[i]);
-            if (p == NULL)
-                return anet_error_set(err, ANET_ENOMEM, "summary: out of memory");
-            *arr[i] = p;
-        }
-        o->cap = cap;
-    }
-    o->rg[o->n] = fr->rg;
-    o->rg_a[o->n] = fr->rg_a;
-    o->rg_p[o->n] = fr->rg_p;
-    o->energy[o->n] = fr->energy;
-    o->n++;
-    return ANET_OK;
-}
-
-static double mean_of(const double *v, int n)
-{
-    double s = 0.0;
-    for (int i = 0; i < n; i++)
-        s += v[i];
-    return n > 0 ? s / n : NAN;
-}
-
-static int summary_end(void *ctx, const anet_frame *fr, anet_error *err)
-{
-    summary_obs *o = ctx;
-    const anet_segment *seg = fr->segment;
-    double dt = o->sim->dt;
-    /* a force value the run stopped in ends at the stop, its averages over
-     * the samples taken (nan when none were) */
-    return anet_csv_row(o->csv, err, "%d,%.10g,%.10g,%.10g,%.12g,%.6g,%.12g,%.12g,%.12g,%.12g,%d",
-                        seg->stage, seg->force, seg->step_begin * dt,
-                        (fr->partial ? fr->step : seg->step_end) * dt, mean_of(o->rg, o->n),
-                        anet_block_sem(o->rg, o->n), mean_of(o->rg_a, o->n), mean_of(o->rg_p, o->n),
-                        mean_of(o->energy, o->n), fr->d_pl, fr->partial);
-}
-
-/* ---- state.csv and <stem>_links.csv at the `at` times ---- */
-
-typedef struct {
-    anet_csv *nodes, *links;
-    const anet_sim *sim;
-    int n;
-    int64_t steps[ANET_MAX_STATE_TIMES];
-    int64_t last;
-} state_obs;
-
-static int64_t state_next(void *ctx, const anet_segment *seg, int64_t from)
-{
-    (void)seg;
-    state_obs *o = ctx;
-    int64_t best = INT64_MAX;
-    for (int i = 0; i < o->n; i++)
-        if (o->steps[i] >= from && o->steps[i] > o->last && o->steps[i] < best)
-            best = o->steps[i];
-    return best;
-}
-
-static int state_observe(void *ctx, const anet_frame *fr, anet_error *err)
-{
-    state_obs *o = ctx;
-    o->last = fr->step;
-    const anet_sim *sim = o->sim;
-    const anet_lattice *lat = sim->lat;
-    int rc = ANET_OK;
-    for (int i = 0; i < lat->n_nodes && rc == ANET_OK; i++)
-        rc = anet_csv_row(o->nodes, err, "%.10g,%d,%d,%d,%.15g,%.15g,%.12g,%d", fr->t, i,
-                          i % lat->cols, i / lat->cols, fr->x[i], fr->y[i], fr->sigma_mean[i],
-                          sim->node_active[i]);
-    const unsigned char *on = anet_switching_states(sim->sw);
-    for (int s = 0, bond = 0, link = 0; s < lat->n_slots && rc == ANET_OK; s++) {
-        if (lat->slot_kind[s] == ANET_SLOT_PAD)
-            continue;
-        if (lat->slot_kept[s]) {
-            int act = sim->slot_active[s];
-            rc = anet_csv_row(o->links, err, "%.10g,%d,%d,%d,%d,%d", fr->t, bond, lat->slot_a[s],
-                              lat->slot_b[s], act, act ? on[link] : 0);
-            link += act;
-        }
-        bond++;
-    }
-    return rc;
 }
 
 /* An output time (absolute; < 0: "end") must fall within the run. key names
@@ -323,8 +134,8 @@ static void remove_stale_temporaries(const char *dir)
 }
 
 /* DIR/run.status, written whole: what the folder's outputs are. "running"
- * from the start (a run killed outright leaves it so), then "complete",
- * "interrupted: ..." or "failed: ...". */
+ * and a line "pid N" from the start (a run killed outright leaves it so),
+ * then "complete", "interrupted: ..." or "failed: ...". */
 static int mark(const char *dir, const char *state, const char *why, anet_error *err)
 {
     char path[2048];
@@ -334,7 +145,158 @@ static int mark(const char *dir, const char *state, const char *why, anet_error 
     if (rc != ANET_OK)
         return rc;
     fprintf(a.f, "%s%s%s\n", state, why != NULL ? ": " : "", why != NULL ? why : "");
+    if (strcmp(state, "running") == 0)
+        fprintf(a.f, "pid %ld\n", (long)getpid());
     return anet_atomic_commit(&a, err);
+}
+
+/* What DIR/run.status says: its first line into state (size n; "" when
+ * there is none) and the pid of a run that says it is running (0 else). */
+static void read_status(const char *dir, char *state, size_t n, long *pid)
+{
+    char path[2048], line[256];
+    snprintf(path, sizeof path, "%s/run.status", dir);
+    state[0] = '\0';
+    *pid = 0;
+    FILE *f = fopen(path, "r");
+    if (f == NULL)
+        return;
+    if (fgets(state, (int)n, f) != NULL)
+        state[strcspn(state, "\n")] = '\0';
+    if (fgets(line, sizeof line, f) != NULL && strncmp(state, "running", 7) == 0)
+        sscanf(line, "pid %ld", pid);
+    fclose(f);
+}
+
+/* The checkpoint folder of a run in dir, and its state file. */
+static void checkpoint_paths(const char *dir, char *folder, size_t n1, char *file, size_t n2)
+{
+    snprintf(folder, n1, "%s/checkpoint", dir);
+    snprintf(file, n2, "%s/checkpoint/state.anet", dir);
+}
+
+/* Removes the checkpoint folder: its state and the movie's parts. */
+static void remove_checkpoint(const char *folder)
+{
+    DIR *d = opendir(folder);
+    for (struct dirent *e; d != NULL && (e = readdir(d)) != NULL;) {
+        if (strcmp(e->d_name, "state.anet") != 0 && strncmp(e->d_name, "movie-", 6) != 0 &&
+            strstr(e->d_name, ".tmp-") == NULL)
+            continue;
+        char path[2400];
+        snprintf(path, sizeof path, "%s/%s", folder, e->d_name);
+        remove(path);
+    }
+    if (d != NULL)
+        closedir(d);
+    rmdir(folder);
+}
+
+/* Whether the folder can take this run: no other anet writing it, and, for
+ * a new run, no interrupted run that could go on (unless desc->restart). */
+static int check_folder(const anet_run_desc *desc, const char *ck_file, anet_error *err)
+{
+    char state[200];
+    long pid;
+    read_status(desc->outdir, state, sizeof state, &pid);
+    if (pid > 0 && pid != (long)getpid() && (kill((pid_t)pid, 0) == 0 || errno == EPERM))
+        return anet_error_set(err, ANET_EINPUT,
+                              "%s: another anet (pid %ld) is running there (run.status); wait "
+                              "for it, or stop it, or use another folder",
+                              desc->outdir, pid);
+    const int has_ck = access(ck_file, F_OK) == 0;
+    if (desc->resume && !has_ck && strcmp(state, "complete") == 0)
+        return anet_error_set(err, ANET_EINPUT,
+                              "%s: the run there is complete (run.status): nothing to resume",
+                              desc->outdir);
+    if (desc->resume && !has_ck && state[0] == '\0')
+        return anet_error_set(err, ANET_EINPUT, "%s: no run to resume there (no run.status)",
+                              desc->outdir);
+    if (!desc->resume && !desc->restart && has_ck)
+        return anet_error_set(err, ANET_EINPUT,
+                              "%s holds a run that was stopped and can go on (run.status: %s): "
+                              "resume it with `anet run --resume %s`, or start it over with "
+                              "--restart (its outputs are then written anew)",
+                              desc->outdir, state[0] != '\0' ? state : "none", desc->outdir);
+    return ANET_OK;
+}
+
+/* A checkpoint's context: what it saves. */
+typedef struct {
+    run_outputs *outs;
+    anet_images *images;
+    char folder[1100], file[1200];
+    unsigned long scene_crc;
+    uint64_t scene_len;
+} checkpointer;
+
+/* The section "RUN ": the anet that wrote it and the scene it ran. */
+static void save_run(const checkpointer *c, anet_blob *b)
+{
+    anet_blob_begin(b, "RUN ");
+    anet_blob_u32(b, (uint32_t)strlen(ANET_VERSION));
+    anet_blob_bytes(b, ANET_VERSION, strlen(ANET_VERSION));
+    anet_blob_u32(b, (uint32_t)c->scene_crc);
+    anet_blob_u64(b, c->scene_len);
+    anet_blob_end(b);
+}
+
+static int write_checkpoint(void *ctx, const anet_sim *sim, anet_error *err)
+{
+    checkpointer *c = ctx;
+    anet_blob b;
+    anet_blob_init(&b);
+    save_run(c, &b);
+    int rc = run_outputs_checkpoint(c->outs, &b, err);
+    if (rc == ANET_OK && c->images != NULL)
+        rc = anet_images_checkpoint(c->images, err);
+    if (rc == ANET_OK && anet_sim_save(sim, &b) != ANET_OK)
+        rc = anet_error_set(err, ANET_ENOMEM, "%s: out of memory for the checkpoint", c->file);
+    if (rc == ANET_OK && c->images != NULL) {
+        anet_blob_begin(&b, "IMGS");
+        anet_images_save(c->images, &b);
+        anet_blob_end(&b);
+    }
+    if (rc == ANET_OK)
+        rc = anet_ckpt_write(c->file, &b, err);
+    anet_blob_free(&b);
+    return rc;
+}
+
+/* Reads the checkpoint of c (into *file: free it) and checks that this
+ * anet wrote it for this scene. */
+static int read_checkpoint(const checkpointer *c, unsigned char **file,
+                           const unsigned char **payload, size_t *n, anet_error *err)
+{
+    int rc = anet_ckpt_read(c->file, file, payload, n, err);
+    if (rc != ANET_OK)
+        return rc;
+    anet_blob_in r;
+    char version[64] = "";
+    if (!anet_blob_section(*payload, *n, "RUN ", &r))
+        return anet_error_set(err, ANET_EINPUT, "%s: corrupt checkpoint: no section 'RUN '",
+                              c->file);
+    uint32_t len = anet_blob_get_u32(&r);
+    if (len < sizeof version)
+        anet_blob_get(&r, version, len);
+    unsigned long crc = anet_blob_get_u32(&r);
+    uint64_t scene_len = anet_blob_get_u64(&r);
+    if (r.failed || len >= sizeof version)
+        return anet_error_set(err, ANET_EINPUT, "%s: corrupt checkpoint: section 'RUN '", c->file);
+    if (strcmp(version, ANET_VERSION) != 0)
+        return anet_error_set(err, ANET_EINPUT,
+                              "%s: written by anet %s; this is anet %s, whose numbers may "
+                              "differ: finish the run with anet %s, or start it over with "
+                              "--restart",
+                              c->file, version, ANET_VERSION, version);
+    if (crc != c->scene_crc || scene_len != c->scene_len)
+        return anet_error_set(err, ANET_EINPUT,
+                              "%s: a checkpoint of another scene than this one (its resolved "
+                              "text differs from the run's resolved.scene): resume with the "
+                              "scene and --set options the run began with, or with none "
+                              "(`anet run --resume DIR` reads DIR/resolved.scene)",
+                              c->file);
+    return ANET_OK;
 }
 
 static int write_resolved(const anet_scene *scene, const anet_sim *sim, const anet_run_desc *desc,
@@ -375,13 +337,18 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
                    anet_error *err)
 {
     const anet_scene_outputs *out = &scene->outputs;
-    series_obs obs_o = {NULL, sim, out->observables.every, -1, 0, 0, NULL};
-    summary_obs sum_o = {0};
-    state_obs st_o = {0};
     anet_observer obs[5];
-    anet_images *images = NULL;
     int n_obs = 0;
-    char path[1100];
+    anet_images *images = NULL;
+    run_outputs *outs = NULL;
+    checkpointer ck = {0};
+    unsigned char *ck_data = NULL;
+    const unsigned char *ck_payload = NULL;
+    size_t ck_n = 0;
+    const int checkpoints = out->checkpoint.enabled;
+    checkpoint_paths(desc->outdir, ck.folder, sizeof ck.folder, ck.file, sizeof ck.file);
+    if (desc->resumed_at != NULL)
+        *desc->resumed_at = -1;
 
     int rc = anet_run_validate(scene, sim, err);
     if (rc == ANET_OK)
@@ -389,87 +356,70 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
     if (rc == ANET_OK)
         rc = anet_mkdirs(desc->outdir, err);
     if (rc == ANET_OK)
+        rc = check_folder(desc, ck.file, err);
+    if (rc == ANET_OK) {
         remove_stale_temporaries(desc->outdir);
-    const int marked = rc == ANET_OK && (rc = mark(desc->outdir, "running", NULL, err)) == ANET_OK;
+        remove_stale_temporaries(ck.folder);
+        char *text = anet_scene_text(scene);
+        if (text == NULL)
+            rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
+        else {
+            ck.scene_len = strlen(text);
+            ck.scene_crc = anet_crc32(0, text, ck.scene_len);
+            free(text);
+        }
+    }
+    /* resuming: the state the checkpoint saved; a run stopped before its
+     * first checkpoint starts over */
+    const int resuming = rc == ANET_OK && desc->resume && access(ck.file, F_OK) == 0;
+    if (resuming && (rc = read_checkpoint(&ck, &ck_data, &ck_payload, &ck_n, err)) == ANET_OK &&
+        (rc = anet_sim_restore(sim, ck_payload, ck_n, ck.file, err)) == ANET_OK &&
+        desc->resumed_at != NULL)
+        *desc->resumed_at = sim->step;
+    if (rc == ANET_OK && !resuming)
+        remove_checkpoint(ck.folder); /* of a run started over (--restart) */
+    if (rc == ANET_OK && checkpoints)
+        rc = anet_mkdirs(ck.folder, err);
+    /* a new run says so at once; a resumed one once it has checked that it
+     * can go on (a refusal leaves the folder as it was) */
+    int marked =
+        rc == ANET_OK && !resuming && (rc = mark(desc->outdir, "running", NULL, err)) == ANET_OK;
     /* the images first: their fonts are opened now, so a missing one fails
      * before any other output is created */
     if (rc == ANET_OK && (scene->n_snapshots > 0 || out->movie.enabled || scene->n_heatmaps > 0)) {
         images = anet_images_alloc(scene, sim, desc->outdir, desc->gl_backend, err);
         if (images == NULL)
             rc = err->status;
+        else if (checkpoints)
+            anet_images_use_parts(images, ck.folder);
     }
-    if (rc == ANET_OK)
+    if (rc == ANET_OK && images != NULL && resuming) {
+        anet_blob_in r;
+        rc = anet_blob_section(ck_payload, ck_n, "IMGS", &r)
+                 ? anet_images_restore(images, &r, ck.file, err)
+                 : anet_error_set(err, ANET_EINPUT, "%s: corrupt checkpoint: no section 'IMGS'",
+                                  ck.file);
+    }
+    if (rc == ANET_OK && !resuming) /* a resumed run keeps the one it began with */
         rc = write_resolved(scene, sim, desc, err);
-    if (rc == ANET_OK && out->observables.enabled) {
-        out_path(path, sizeof path, desc->outdir, out->observables.file);
-        obs_o.stability = scene->outputs.stability;
-        obs_o.chatter = scene->outputs.chatter;
-        if (obs_o.stability &&
-            (obs_o.work = malloc((size_t)sim->lat->n_nodes * sizeof *obs_o.work)) == NULL)
-            rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
-        char header[160];
-        snprintf(header, sizeof header, "t,force,rg,rg_a,rg_p,energy,n_on%s%s",
-                 obs_o.stability ? ",lambda_max,lambda_bound,dt_max" : "",
-                 obs_o.chatter ? ",n_chatter" : "");
-        if (rc == ANET_OK)
-            obs_o.csv = anet_csv_open(path, header, err);
-        if (obs_o.csv == NULL)
-            rc = err->status;
-        else
-            obs[n_obs++] = (anet_observer){&obs_o,
-                                           ANET_NEED_RG | ANET_NEED_ENERGY,
-                                           observables_next,
-                                           observables_observe,
-                                           NULL,
-                                           0,
-                                           NULL};
-    }
-    if (rc == ANET_OK && out->summary.enabled) {
-        sum_o.sim = sim;
-        sum_o.every = out->summary.every;
-        out_path(path, sizeof path, desc->outdir, out->summary.file);
-        sum_o.csv = anet_csv_open(
-            path,
-            "stage,force,t_start,t_end,rg_mean,rg_sem,rg_a_mean,rg_p_mean,energy_mean,d_pl,partial",
-            err);
-        if (sum_o.csv == NULL)
-            rc = err->status;
-        else
-            obs[n_obs++] = (anet_observer){&sum_o,        ANET_NEED_RG | ANET_NEED_ENERGY,
-                                           summary_next,  summary_observe,
-                                           summary_begin, ANET_NEED_DPL,
-                                           summary_end};
-    }
-    if (rc == ANET_OK && out->state.enabled) {
-        st_o.sim = sim;
-        st_o.last = -1;
-        for (int i = 0; i < out->state.n_at; i++)
-            st_o.steps[st_o.n++] = out->state.at[i] < 0
-                                       ? sim->total_steps
-                                       : anet_sim_time_to_step(sim, out->state.at[i]);
-        out_path(path, sizeof path, desc->outdir, out->state.file);
-        st_o.nodes = anet_csv_open(path, "t,node,i,j,x,y,sigma_mean,active", err);
-        char lpath[1200];
-        size_t len = strlen(path);
-        if (len > 4 && strcmp(path + len - 4, ".csv") == 0)
-            snprintf(lpath, sizeof lpath, "%.*s_links.csv", (int)(len - 4), path);
-        else
-            snprintf(lpath, sizeof lpath, "%s_links.csv", path);
-        if (st_o.nodes != NULL)
-            st_o.links = anet_csv_open(lpath, "t,bond,a,b,active,on", err);
-        if (st_o.nodes == NULL || st_o.links == NULL)
-            rc = err->status;
-        else
-            obs[n_obs++] =
-                (anet_observer){&st_o, ANET_NEED_STRESS, state_next, state_observe, NULL, 0, NULL};
-    }
+    if (rc == ANET_OK)
+        rc = run_outputs_open(&outs, scene, sim, desc->outdir, resuming ? ck_payload : NULL, ck_n,
+                              ck.file, obs, &n_obs, err);
+    free(ck_data);
     if (rc == ANET_OK && images != NULL) {
         obs[n_obs++] = anet_images_observer(images);
         if (scene->n_heatmaps > 0)
             obs[n_obs++] = anet_images_heat_observer(images);
     }
-    if (rc == ANET_OK)
-        rc = anet_sim_run(sim, obs, n_obs, desc->progress, desc->progress_ctx, err);
+    ck.outs = outs;
+    ck.images = images;
+    anet_sim_hooks hooks = {desc->progress, desc->progress_ctx,
+                            checkpoints ? write_checkpoint : NULL, &ck, out->checkpoint.every};
+    if (rc == ANET_OK && resuming)
+        marked = (rc = mark(desc->outdir, "running", NULL, err)) == ANET_OK;
+    const int ran = rc == ANET_OK;
+    if (ran)
+        rc = anet_sim_run(sim, obs, n_obs, &hooks, err);
     if (rc == ANET_OK) {
         rc = anet_images_finish(images, err);
     } else if (rc == ANET_EINTR) { /* interrupted: the movie so far, playable */
@@ -478,17 +428,14 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
         anet_images_finish(images, &e);
     }
     anet_images_free(images);
-    int rc2 = anet_csv_close(obs_o.csv, err);
-    rc2 |= anet_csv_close(sum_o.csv, err);
-    rc2 |= anet_csv_close(st_o.nodes, err);
-    rc2 |= anet_csv_close(st_o.links, err);
-    free(obs_o.work);
-    free(sum_o.rg);
-    free(sum_o.rg_a);
-    free(sum_o.rg_p);
-    free(sum_o.energy);
+    int rc2 = run_outputs_close(outs, err);
     if (rc == ANET_OK && rc2 != ANET_OK)
         rc = err->status;
+    /* a run that completed, or failed in its numbers or its input, has
+     * nothing to go on from; a stopped one, or one that ran out of disk or
+     * memory, keeps its checkpoint */
+    if (ran && (rc == ANET_OK || rc == ANET_ENUMERIC || rc == ANET_EINPUT))
+        remove_checkpoint(ck.folder);
     if (marked) {
         anet_error scratch;
         anet_error_reset(&scratch);

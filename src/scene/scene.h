@@ -169,6 +169,13 @@ typedef struct {
     anet_scene_picture pic;     /* width/height odd: rounded down to even (with a note) */
 } anet_scene_movie;
 
+/* outputs.checkpoint: what a run keeps to go on from after an
+ * interruption (run/run.h, `anet run --resume`). */
+typedef struct {
+    int enabled;  /* outputs.checkpoint.enabled */
+    double every; /* simulated time between checkpoints, >= 0 (0: only at stage ends and stops) */
+} anet_scene_checkpoint;
+
 typedef struct {
     anet_scene_series observables; /* outputs.observables {file, every} */
     int stability;                 /* outputs.observables.stability: the dt limit columns */
@@ -176,6 +183,7 @@ typedef struct {
     anet_scene_series summary;     /* outputs.summary {file, every}: every = sampling interval */
     anet_scene_state state;        /* outputs.state {file, at} */
     anet_scene_movie movie;        /* outputs.movie */
+    anet_scene_checkpoint checkpoint;
 } anet_scene_outputs;
 
 #define ANET_MAX_SNAPSHOTS 64
@@ -302,6 +310,10 @@ void anet_scene_free(anet_scene *scene);
  * form. Writes no header comment: the caller adds its own.
  * Returns ANET_OK or ANET_EIO. */
 int anet_scene_write(const anet_scene *scene, FILE *out);
+
+/* anet_scene_write's text in a string of the caller's (free it); NULL if
+ * out of memory. */
+char *anet_scene_text(const anet_scene *scene);
 
 /* Expands the protocol into the list of force values it runs, in order:
  * forces[k] and stage_of[k] (index into scene->stages) for k < *n. A sweep

@@ -599,6 +599,30 @@ const key sc_schema[] = {
      .allowed = "times >= 0 or `\"end\"`, 1 to 64 items",
      .meaning = "times of the snapshots, counted from the start of the run; \"end\" is the end "
                 "of the run"},
+    {.path = "outputs.checkpoint",
+     .kind = K_GROUP,
+     .shown = "all defaults (on)",
+     .meaning = "What the run keeps to go on from after an interruption (`anet run --resume "
+                "DIR`, docs/reliability.md): the whole state in DIR/checkpoint/state.anet "
+                "(positions, switching states and random streams, the protocol's place, the "
+                "running averages, every output's place) and the movie so far as parts beside "
+                "it; written at the end of every stage, every `every` time units, and when a "
+                "signal stops the run; removed when the run completes."},
+    {.path = "outputs.checkpoint.enabled",
+     .kind = K_BOOL,
+     SC(outputs.checkpoint.enabled),
+     .def = 1,
+     .meaning = "whether checkpoints are written (off: an interrupted run can only start over)"},
+    {.path = "outputs.checkpoint.every",
+     .kind = K_FLOAT,
+     SC(outputs.checkpoint.every),
+     .def = 100.0,
+     .range = R_LO,
+     .lo = 0,
+     .unit = "gamma/K",
+     .meaning = "simulated time between checkpoints, counted from the start of the run (0: only "
+                "at the ends of stages and on a signal); a checkpoint costs about as much as "
+                "writing the state once, and the movie gets a key frame there"},
     {.path = "outputs.snapshot",
      .kind = K_LIST,
      .items = IN_SNAPSHOT,

@@ -4,6 +4,7 @@
  */
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "scene/scene.h"
 #include "scene/schema.h"
@@ -216,4 +217,19 @@ int anet_scene_write(const anet_scene *scene, FILE *out)
     if (fflush(out) != 0 || ferror(out))
         return ANET_EIO;
     return ANET_OK;
+}
+
+char *anet_scene_text(const anet_scene *scene)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (f == NULL)
+        return NULL;
+    int rc = anet_scene_write(scene, f);
+    if (fclose(f) != 0 || rc != ANET_OK) {
+        free(buf);
+        return NULL;
+    }
+    return buf;
 }

@@ -733,26 +733,63 @@ static int segment_end(anet_sim *sim, anet_observer *obs, int n_obs, const anet_
     return rc;
 }
 
-int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn progress,
-                 void *progress_ctx, anet_error *err)
+/* The first step after `after` at or beyond a multiple of every (> 0)
+ * simulated time; INT64_MAX without. */
+static int64_t checkpoint_after(const anet_sim *sim, double every, int64_t after)
 {
+    if (!(every > 0.0))
+        return INT64_MAX;
+    int64_t k = (int64_t)floor(after * sim->dt / every) - 1;
+    if (k < 0)
+        k = 0;
+    for (;; k++) {
+        double s = ceil(k * every / sim->dt - 1e-9);
+        if (s >= (double)INT64_MAX / 2)
+            return INT64_MAX;
+        if ((int64_t)s > after)
+            return (int64_t)s;
+    }
+}
+
+/* A checkpoint where the run would go on from force value k (begun or
+ * not), with the next check at next_check. */
+static int take_checkpoint(anet_sim *sim, const anet_sim_hooks *h, int k, int begun,
+                           int64_t next_check, anet_error *err)
+{
+    sim->run_segment = k;
+    sim->run_begun = begun;
+    sim->run_next_check = next_check;
+    return h->checkpoint(h->checkpoint_ctx, sim, err);
+}
+
+int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, const anet_sim_hooks *hooks,
+                 anet_error *err)
+{
+    static const anet_sim_hooks no_hooks;
+    const anet_sim_hooks *h = hooks != NULL ? hooks : &no_hooks;
     const int64_t chunk = 2048;
     int64_t check = anet_sim_time_to_step(sim, sim->scene->dynamics.check_every);
     if (check < 1)
         check = 1;
-    int64_t next_check = sim->step + check, next_progress = sim->step + chunk;
-    int rc = ANET_OK, probe = 0;
-    for (int k = 0; k < sim->n_segments && rc == ANET_OK; k++) {
+    int64_t next_check = sim->run_next_check > sim->step ? sim->run_next_check : sim->step + check;
+    int64_t next_progress = sim->step + chunk;
+    const double every = h->checkpoint != NULL ? h->checkpoint_every : 0.0;
+    int64_t next_ckpt = checkpoint_after(sim, every, sim->step);
+    int rc = ANET_OK, probe = 0, begun = sim->run_begun;
+    for (int k = sim->run_segment; k < sim->n_segments && rc == ANET_OK; k++, begun = 0) {
         const anet_segment *seg = &sim->segments[k];
-        if (seg->force != sim->force || k == 0)
-            anet_sim_set_force(sim, seg->force);
-        for (int i = 0; i < n_obs && rc == ANET_OK; i++)
-            if (obs[i].segment_begin)
-                rc = obs[i].segment_begin(obs[i].ctx, seg, err);
-        if (rc == ANET_OK)
-            rc = observe_due(sim, obs, n_obs, seg, err);
+        if (!begun) {
+            if (seg->force != sim->force || k == 0)
+                anet_sim_set_force(sim, seg->force);
+            for (int i = 0; i < n_obs && rc == ANET_OK; i++)
+                if (obs[i].segment_begin)
+                    rc = obs[i].segment_begin(obs[i].ctx, seg, err);
+            if (rc == ANET_OK)
+                rc = observe_due(sim, obs, n_obs, seg, err);
+        }
         while (rc == ANET_OK && sim->step < seg->step_end) {
             int64_t next = min64(seg->step_end, min64(next_check, next_progress));
+            next = min64(next, next_ckpt);
             for (int i = 0; i < n_obs; i++)
                 next = min64(next, obs[i].next_step(obs[i].ctx, seg, sim->step + 1));
             if ((rc = anet_sim_advance(sim, next)) != ANET_OK) {
@@ -777,12 +814,20 @@ int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn 
                 rc = check_stable(sim, last, err);
                 probe = 0;
             }
+            if (rc == ANET_OK && sim->step >= next_ckpt && sim->step < seg->step_end) {
+                rc = take_checkpoint(sim, h, k, 1, next_check, err);
+                next_ckpt = checkpoint_after(sim, every, sim->step);
+            }
             if (rc == ANET_OK && sim->step >= next_progress) {
                 next_progress = sim->step + chunk;
-                if (progress && progress(progress_ctx, sim, sim->step, sim->total_steps)) {
-                    /* asked to stop (a signal): the force value it is in,
-                     * what it averaged so far, marked partial */
-                    rc = segment_end(sim, obs, n_obs, seg, 1, err);
+                if (h->progress && h->progress(h->progress_ctx, sim, sim->step, sim->total_steps)) {
+                    /* asked to stop (a signal): a checkpoint to go on from,
+                     * then the force value it is in, what it averaged so
+                     * far, marked partial */
+                    if (h->checkpoint != NULL)
+                        rc = take_checkpoint(sim, h, k, 1, next_check, err);
+                    if (rc == ANET_OK)
+                        rc = segment_end(sim, obs, n_obs, seg, 1, err);
                     if (rc == ANET_OK)
                         rc = anet_error_set(err, ANET_EINTR,
                                             "interrupted at t = %g (step %lld), in force value "
@@ -804,9 +849,15 @@ int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn 
         if (rc != ANET_OK)
             break;
         rc = segment_end(sim, obs, n_obs, seg, 0, err);
+        /* between stages, or where a checkpoint fell at the value's end */
+        if (rc == ANET_OK && h->checkpoint != NULL && k + 1 < sim->n_segments &&
+            (sim->segments[k + 1].stage != seg->stage || sim->step >= next_ckpt)) {
+            rc = take_checkpoint(sim, h, k + 1, 0, next_check, err);
+            next_ckpt = checkpoint_after(sim, every, sim->step);
+        }
     }
-    if (rc == ANET_OK && progress)
-        progress(progress_ctx, sim, sim->step, sim->total_steps);
+    if (rc == ANET_OK && h->progress)
+        h->progress(h->progress_ctx, sim, sim->step, sim->total_steps);
     return rc;
 }
 

@@ -18,6 +18,7 @@
 
 #include <stdint.h>
 
+#include "core/blob.h"
 #include "core/error.h"
 #include "scene/scene.h"
 #include "sim/lattice.h"
@@ -78,6 +79,23 @@ typedef struct {
  * anet_sim_run returns ANET_EINTR naming the time and step. */
 typedef int (*anet_progress_fn)(void *ctx, const anet_sim *sim, int64_t step, int64_t total);
 
+/* What anet_sim_run calls besides the observers (every field may be 0).
+ * checkpoint, when set, is called with everything observed and checked up
+ * to the current step (the place the run would go on from:
+ * sim->run_segment, run_begun, run_next_check): at every stage boundary
+ * but the last (the stage's last force value ended, the next not begun),
+ * at the first step at or after each multiple of checkpoint_every
+ * simulated time (> 0; within a force value, or at its end, which is then
+ * the next boundary's), and when progress asks the run to stop (before
+ * the force value is ended as partial). A failure stops the run. */
+typedef struct {
+    anet_progress_fn progress;
+    void *progress_ctx;
+    int (*checkpoint)(void *ctx, const anet_sim *sim, anet_error *err);
+    void *checkpoint_ctx;
+    double checkpoint_every;
+} anet_sim_hooks;
+
 struct anet_sim {
     const anet_scene *scene;
     anet_lattice *lat;
@@ -115,6 +133,12 @@ struct anet_sim {
     double springs_ever;       /* bound on the spring Hessian in every state (0: not yet) */
     char
         auto_reason[1024]; /* dynamics.method = "auto": why the stepper was picked ("" otherwise) */
+    /* Where anet_sim_run goes on from: force value run_segment, begun
+     * (its segment_begin and first observations done) or not, the next
+     * check at step run_next_check (0: check_every from the start). 0, 0, 0
+     * after anet_sim_alloc; set at each checkpoint and by anet_sim_restore. */
+    int run_segment, run_begun;
+    int64_t run_next_check;
 };
 
 /* Builds the network of a scene, ready at step 0 (scene must outlive sim).
@@ -155,8 +179,22 @@ void anet_sim_set_force(anet_sim *sim, double f);
  * ANET_ENOMEM, told as out of memory. When the run stops with ANET_ENUMERIC,
  * observers with segment_end get the unfinished force value with
  * frame->partial set. */
-int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, anet_progress_fn progress,
-                 void *progress_ctx, anet_error *err);
+int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, const anet_sim_hooks *hooks,
+                 anet_error *err);
+
+/* Checkpoints of a simulation: the sections "SIM " (the place the run
+ * goes on from, positions, active forces, the instability check's
+ * findings), "SWIT" (switching) and "STEP" (the stepper) into b, as they
+ * are at a checkpoint call (anet_sim_hooks). ANET_OK or ANET_ENOMEM. */
+int anet_sim_save(const anet_sim *sim, anet_blob *b);
+
+/* Puts the state anet_sim_save wrote (in the record of n bytes at p, its
+ * sections checked: io/ckpt.h) into sim, made by anet_sim_alloc from the
+ * same scene, so that anet_sim_run goes on from there exactly. ANET_OK, or
+ * ANET_EINPUT naming `name` and what does not fit (another network,
+ * protocol or method, values out of range, a section missing); sim is then
+ * not to be run. */
+int anet_sim_restore(anet_sim *sim, const void *p, size_t n, const char *name, anet_error *err);
 
 /* ANET_OK if every node is finite and within 10 (rows + cols) + 100 b of
  * its undeformed place; otherwise ANET_ENUMERIC with the time, step, node

@@ -1,6 +1,8 @@
 #include "sim/stepper.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -553,6 +555,94 @@ static int relax_step(anet_stepper *st, void *state, const double *fa, double dt
     return ANET_OK;
 }
 
+/* ---- checkpoints of the types' own state -------------------------------- */
+
+static void rkc_save(const anet_stepper *st, const void *state, anet_blob *b)
+{
+    (void)st;
+    const rkc_state *r = state;
+    anet_blob_u32(b, (uint32_t)r->stages);
+    anet_blob_f64(b, r->rho);
+}
+
+static int rkc_restore(anet_stepper *st, void *state, anet_blob_in *in)
+{
+    (void)st;
+    rkc_state *r = state;
+    uint32_t stages = anet_blob_get_u32(in);
+    r->rho = anet_blob_get_f64(in);
+    r->stages = stages <= ANET_RKC_MAX_STAGES ? (int)stages : 0;
+    return stages > ANET_RKC_MAX_STAGES || !(r->rho >= 0.0);
+}
+
+static void be_save(const anet_stepper *st, const void *state, anet_blob *b)
+{
+    (void)st;
+    const be_state *s = state;
+    anet_blob_u32(b, (uint32_t)s->newton_iters);
+    anet_blob_u32(b, (uint32_t)s->cg_iters);
+}
+
+static int be_restore(anet_stepper *st, void *state, anet_blob_in *in)
+{
+    (void)st;
+    be_state *s = state;
+    uint32_t newton = anet_blob_get_u32(in), cg = anet_blob_get_u32(in);
+    s->newton_iters = newton <= BE_MAX_NEWTON ? (int)newton : 0;
+    s->cg_iters = cg <= (uint32_t)BE_MAX_NEWTON * BE_MAX_CG ? (int)cg : 0;
+    return newton > BE_MAX_NEWTON || cg > (uint32_t)BE_MAX_NEWTON * BE_MAX_CG;
+}
+
+static void ode_save(const anet_stepper *st, const void *state, anet_blob *b)
+{
+    (void)st;
+    const ode_state *o = state;
+    anet_blob_f64(b, o->h);
+    anet_blob_i64(b, o->ode_steps);
+    anet_blob_i64(b, o->ode_failures);
+}
+
+static int ode_restore(anet_stepper *st, void *state, anet_blob_in *in)
+{
+    (void)st;
+    ode_state *o = state;
+    o->h = anet_blob_get_f64(in);
+    int64_t steps = anet_blob_get_i64(in), failures = anet_blob_get_i64(in);
+    o->ode_steps = steps >= 0 ? (long)steps : 0;
+    o->ode_failures = failures >= 0 ? (long)failures : 0;
+    return !(o->h >= 0.0 && o->h < INFINITY) || steps < 0 || failures < 0;
+}
+
+/* FIRE's state and its velocities (scratch 0 and 1, kept from step to step) */
+static void fire_save(const anet_stepper *st, const void *state, anet_blob *b)
+{
+    const fire_state *fs = state;
+    anet_blob_f64(b, fs->dt);
+    anet_blob_f64(b, fs->dt_max);
+    anet_blob_f64(b, fs->alpha);
+    anet_blob_u32(b, (uint32_t)fs->positive);
+    anet_blob_f64s(b, st->s[0], (size_t)st->n);
+    anet_blob_f64s(b, st->s[1], (size_t)st->n);
+}
+
+static int fire_restore(anet_stepper *st, void *state, anet_blob_in *in)
+{
+    fire_state *fs = state;
+    fs->dt = anet_blob_get_f64(in);
+    fs->dt_max = anet_blob_get_f64(in);
+    fs->alpha = anet_blob_get_f64(in);
+    uint32_t positive = anet_blob_get_u32(in);
+    fs->positive = positive <= INT32_MAX ? (int)positive : 0;
+    anet_blob_get_f64s(in, st->s[0], (size_t)st->n);
+    anet_blob_get_f64s(in, st->s[1], (size_t)st->n);
+    int bad = !(fs->dt >= 0.0 && fs->dt < INFINITY && fs->dt_max >= 0.0 && fs->dt_max < INFINITY &&
+                fs->alpha >= 0.0 && fs->alpha <= 1.0) ||
+              positive > INT32_MAX;
+    for (int i = 0; i < st->n && !bad; i++)
+        bad = !isfinite(st->s[0][i]) || !isfinite(st->s[1][i]);
+    return bad;
+}
+
 static const anet_stepper_type euler_type = {
     .name = "euler",
     .description = "forward Euler, first order",
@@ -609,6 +699,8 @@ static const anet_stepper_type rkc_type = {
     .free = free,
     .step = rkc_step,
     .counters = rkc_counters,
+    .save = rkc_save,
+    .restore = rkc_restore,
 };
 
 static const anet_stepper_type backward_euler_type = {
@@ -624,6 +716,8 @@ static const anet_stepper_type backward_euler_type = {
     .free = be_free,
     .step = be_step,
     .counters = be_counters,
+    .save = be_save,
+    .restore = be_restore,
 };
 
 static const anet_stepper_type adaptive_type = {
@@ -640,6 +734,8 @@ static const anet_stepper_type adaptive_type = {
     .free = ode_free,
     .step = adaptive_step,
     .counters = ode_counters,
+    .save = ode_save,
+    .restore = ode_restore,
 };
 
 static const anet_stepper_type relax_type = {
@@ -654,6 +750,8 @@ static const anet_stepper_type relax_type = {
     .alloc = fire_alloc,
     .free = free,
     .step = relax_step,
+    .save = fire_save,
+    .restore = fire_restore,
 };
 
 static const anet_stepper_type *const all_types[] = {
@@ -752,4 +850,38 @@ void anet_stepper_get_counters(const anet_stepper *st, anet_stepper_counters *c)
 anet_forces *anet_stepper_forces(anet_stepper *st)
 {
     return st->forces;
+}
+
+void anet_stepper_save(const anet_stepper *st, anet_blob *b)
+{
+    size_t n = strlen(st->type->name);
+    anet_blob_u32(b, (uint32_t)n);
+    anet_blob_bytes(b, st->type->name, n);
+    anet_blob_i64(b, st->force_evals);
+    if (st->type->save != NULL)
+        st->type->save(st, st->state, b);
+}
+
+int anet_stepper_restore(anet_stepper *st, anet_blob_in *r, char *why, size_t why_n)
+{
+    char name[64] = "";
+    uint32_t n = anet_blob_get_u32(r);
+    if (n < sizeof name)
+        anet_blob_get(r, name, n);
+    if (r->failed || n >= sizeof name || strcmp(name, st->type->name) != 0) {
+        snprintf(why, why_n, "the method '%.*s', the scene's is '%s'", n < sizeof name ? (int)n : 0,
+                 name, st->type->name);
+        return ANET_EINPUT;
+    }
+    int64_t evals = anet_blob_get_i64(r);
+    st->force_evals = evals >= 0 ? (long)evals : 0;
+    int bad = evals < 0;
+    if (st->type->restore != NULL)
+        bad |= st->type->restore(st, st->state, r);
+    if (r->failed || bad) {
+        snprintf(why, why_n, "%s of method '%s'",
+                 r->failed ? "missing state" : "a state out of range", st->type->name);
+        return ANET_EINPUT;
+    }
+    return ANET_OK;
 }

@@ -40,6 +40,7 @@
 #ifndef ANET_STEPPER_H
 #define ANET_STEPPER_H
 
+#include "core/blob.h"
 #include "sim/forces.h"
 
 /* A stepper: its type, the force work space, scratch arrays and the
@@ -85,6 +86,10 @@ typedef struct {
     int (*step)(anet_stepper *st, void *state, const double *fa, double dt, double *x, double *y);
     /* its counters into c, which is zeroed first (NULL: it keeps none) */
     void (*counters)(const void *state, anet_stepper_counters *c);
+    /* checkpoints: what it carries from step to step into b, and back from
+     * r (0, or nonzero for values out of range); NULL: nothing */
+    void (*save)(const anet_stepper *st, const void *state, anet_blob *b);
+    int (*restore)(anet_stepper *st, void *state, anet_blob_in *r);
 } anet_stepper_type;
 
 /* rkc: the stability interval beta(s) of s >= 1 damped stages, and the
@@ -138,6 +143,16 @@ long anet_stepper_force_evals(const anet_stepper *st);
 
 /* The method-specific counters into c. */
 void anet_stepper_get_counters(const anet_stepper *st, anet_stepper_counters *c);
+
+/* Checkpoints: its type's name, its force evaluations and what the type
+ * carries from step to step (adaptive: its step size; relax: FIRE's step,
+ * mixing and velocities) into b. */
+void anet_stepper_save(const anet_stepper *st, anet_blob *b);
+
+/* Reads what anet_stepper_save wrote into st (of the same type, on the
+ * same network). ANET_OK, or ANET_EINPUT with why (size why_n) saying
+ * what does not fit. */
+int anet_stepper_restore(anet_stepper *st, anet_blob_in *r, char *why, size_t why_n);
 
 /* The force work space the stepper evaluates with (for its kernel's name,
  * or evaluations that are not to be counted, as benchmarks time). */

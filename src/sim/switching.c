@@ -1,9 +1,11 @@
 #include "sim/switching.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 #include <gsl/gsl_rng.h>
+#include <string.h>
 
 #include "core/rng.h"
 
@@ -306,4 +308,118 @@ double anet_switching_weight(const anet_switching *sw, int link)
     if (sw->d.kind == ANET_SWITCH_MEAN_FIELD)
         return sw->d.p_on;
     return sw->on[link] ? 1.0 : 0.0;
+}
+
+/* The step a pending switch of link is due at, from the wheel and the heap
+ * (NEVER when it has none): due[] for every link. */
+static void pending_steps(const anet_switching *sw, int64_t *due)
+{
+    int n = sw->d.n_links;
+    for (int k = 0; k < n; k++)
+        due[k] = NEVER;
+    for (int i = 0; i < WHEEL; i++) {
+        /* slot i holds the switches due at the one step in (step, step + WHEEL) it stands for */
+        int64_t at = sw->step + ((i - sw->step) & (WHEEL - 1));
+        for (int link = sw->wheel[i]; link >= 0; link = sw->next[link])
+            due[link] = at;
+    }
+    for (int h = 0; h < sw->n_heap; h++)
+        due[sw->heap[h].link] = sw->heap[h].step;
+}
+
+int anet_switching_save(const anet_switching *sw, anet_blob *b)
+{
+    int n = sw->d.n_links;
+    anet_blob_u32(b, (uint32_t)sw->d.kind);
+    anet_blob_u64(b, (uint64_t)n);
+    anet_blob_i64(b, sw->step);
+    anet_blob_bytes(b, sw->on, (size_t)n);
+    if (sw->rng != NULL)
+        for (int k = 0; k < n; k++) {
+            anet_blob_u32(b, (uint32_t)gsl_rng_size(sw->rng[k]));
+            anet_blob_bytes(b, gsl_rng_state(sw->rng[k]), gsl_rng_size(sw->rng[k]));
+        }
+    if (sw->t_next != NULL)
+        anet_blob_f64s(b, sw->t_next, (size_t)n);
+    else if (sw->next != NULL) {
+        int64_t *due = malloc((n > 0 ? n : 1) * sizeof *due);
+        if (due == NULL)
+            return ANET_ENOMEM;
+        pending_steps(sw, due);
+        for (int k = 0; k < n; k++)
+            anet_blob_i64(b, due[k]);
+        free(due);
+    }
+    return ANET_OK;
+}
+
+int anet_switching_restore(anet_switching *sw, anet_blob_in *r, char *why, size_t why_n)
+{
+    int n = sw->d.n_links;
+    uint32_t kind = anet_blob_get_u32(r);
+    uint64_t links = anet_blob_get_u64(r);
+    int64_t step = anet_blob_get_i64(r);
+    if (r->failed || kind != (uint32_t)sw->d.kind || links != (uint64_t)n) {
+        snprintf(why, why_n, "switching of kind %u over %llu links, the scene's is %u over %d",
+                 (unsigned)kind, (unsigned long long)links, (unsigned)sw->d.kind, n);
+        return ANET_EINPUT;
+    }
+    if (step < 0 || step >= NEVER) {
+        snprintf(why, why_n, "switching at step %lld", (long long)step);
+        return ANET_EINPUT;
+    }
+    anet_blob_get(r, sw->on, (size_t)n);
+    int n_on = 0;
+    for (int k = 0; k < n; k++) {
+        if (sw->on[k] > 1) {
+            snprintf(why, why_n, "link %d in state %u (0 or 1)", k, sw->on[k]);
+            return ANET_EINPUT;
+        }
+        n_on += sw->on[k];
+    }
+    if (sw->rng != NULL)
+        for (int k = 0; k < n && !r->failed; k++) {
+            uint32_t size = anet_blob_get_u32(r);
+            if (size != gsl_rng_size(sw->rng[k])) {
+                snprintf(why, why_n, "a random stream of %u bytes, this anet's have %zu",
+                         (unsigned)size, gsl_rng_size(sw->rng[k]));
+                return ANET_EINPUT;
+            }
+            anet_blob_get(r, gsl_rng_state(sw->rng[k]), size);
+        }
+    sw->step = step;
+    if (sw->d.kind == ANET_SWITCH_MEAN_FIELD && n_on != n) {
+        snprintf(why, why_n, "mean-field links not all ON");
+        return ANET_EINPUT;
+    }
+    sw->n_on = n_on;
+    if (sw->next == NULL)
+        return r->failed ? ANET_EINPUT : ANET_OK;
+    /* the pending switches, filed anew */
+    for (int i = 0; i < WHEEL; i++)
+        sw->wheel[i] = -1;
+    sw->n_heap = 0;
+    for (int k = 0; k < n && !r->failed; k++) {
+        int64_t due;
+        if (sw->t_next != NULL) {
+            double t = anet_blob_get_f64(r);
+            sw->t_next[k] = t;
+            due = !(t >= 0.0) ? step : schedule(sw, k);
+            /* the next switch takes effect after the step */
+            if (!(due > step) && !r->failed) {
+                snprintf(why, why_n, "link %d switching next at t = %g, by step %lld", k, t,
+                         (long long)step);
+                return ANET_EINPUT;
+            }
+        } else {
+            due = anet_blob_get_i64(r);
+            if (!(due > step && due <= NEVER) && !r->failed) {
+                snprintf(why, why_n, "link %d switching next at step %lld, not after step %lld", k,
+                         (long long)due, (long long)step);
+                return ANET_EINPUT;
+            }
+        }
+        place(sw, k, due);
+    }
+    return r->failed ? ANET_EINPUT : ANET_OK;
 }

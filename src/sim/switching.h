@@ -29,7 +29,10 @@
 #ifndef ANET_SWITCHING_H
 #define ANET_SWITCHING_H
 
+#include <stddef.h>
 #include <stdint.h>
+
+#include "core/blob.h"
 
 #include "scene/scene.h"
 
@@ -85,5 +88,15 @@ double anet_switching_next_time(const anet_switching *sw, int link);
 /* The weight of a link's force for the current step: 1 or 0 (ON/OFF) for
  * telegraph and frozen, P for mean-field. */
 double anet_switching_weight(const anet_switching *sw, int link);
+
+/* Checkpoints: the whole state (states, random streams, pending switches)
+ * into b; ANET_OK or ANET_ENOMEM. */
+int anet_switching_save(const anet_switching *sw, anet_blob *b);
+
+/* Reads what anet_switching_save wrote into sw, made from the same desc.
+ * ANET_OK, or ANET_EINPUT with why (size why_n) saying what does not fit
+ * (another kind or number of links, a state out of range, a switch not
+ * after the step, bytes missing). sw is then not to be used. */
+int anet_switching_restore(anet_switching *sw, anet_blob_in *r, char *why, size_t why_n);
 
 #endif

@@ -470,7 +470,7 @@ static void child(sweep *sw, int r, const char *dir, pid_t parent)
         sim = anet_sim_alloc(scene, &err);
     int rc = sim != NULL ? ANET_OK : err.status;
     if (rc == ANET_OK) {
-        anet_run_desc desc = {dir, cmd, NULL, NULL, NULL};
+        anet_run_desc desc = {dir, cmd, NULL, NULL, NULL, 0, 0, NULL};
         rc = anet_run_scene(scene, sim, &desc, &err);
     }
     if (rc != ANET_OK)

@@ -7,7 +7,7 @@
 # - the movie was renamed into place and plays (ffprobe counts its frames);
 # - no temporary file is left, and run.status says "interrupted: ...".
 # Then two signals at once end the run at once; a temporary may be left,
-# and the next run into the folder removes it.
+# and the next run into the folder removes it. (Resuming: resume_check.sh.)
 set -u
 anet=$1; ffprobe=$2; work=$3
 here=$(cd "$(dirname "$0")" && pwd)
@@ -47,24 +47,27 @@ for sig in INT:2 TERM:15; do
     echo "SIG$sig: exit $rc, whole CSVs, a partial summary row, a movie of $frames frames"
 done
 
-# two signals: the second ends the run at once; the next run cleans up.
+# two signals: the second ends the run at once; resuming cleans up.
 # The run is stopped (SIGSTOP) while both are sent, so that both are
 # pending when it continues. Its threads may take them in either order, so
 # it dies of one or the other (130 or 143); that it died at once, not by
-# the graceful stop, shows in the movie's temporary left behind
+# the graceful stop, shows in the movie part's temporary left behind
 d="$work/twice"
 "$anet" run "$scene" -o "$d" --quiet --set "$long" --set "$movie" 2> /dev/null &
 pid=$!
 i=0
-# once the movie's temporary exists (its first frame is being encoded)
-while ! ls "$d" 2> /dev/null | grep -q '^m.mp4.tmp-' && [ $i -lt 400 ]; do sleep 0.05; i=$((i + 1)); done
+# once a movie part's temporary exists (its first frame is being encoded)
+while ! ls "$d/checkpoint" 2> /dev/null | grep -q '^movie-0000.mp4.tmp-' && [ $i -lt 400 ]; do sleep 0.05; i=$((i + 1)); done
 kill -STOP $pid; kill -INT $pid; kill -TERM $pid; kill -CONT $pid
 wait $pid; rc=$?
 [ $rc = 130 ] || [ $rc = 143 ] || fail "two signals: exit $rc, expected 130 or 143 (killed by the second)"
-ls "$d" | grep -q '^m.mp4.tmp-' || fail "two signals: no temporary left to clean up, so the test tests nothing: $(ls "$d")"
-[ "$(cat "$d/run.status")" = running ] || fail "a run killed outright: run.status says $(cat "$d/run.status")"
-"$anet" run "$scene" -o "$d" --quiet --set 'protocol=({ time = 1.0; })' --set 'outputs.state.at=("end")' \
-    2> /dev/null || fail "the run after a double signal failed"
+ls "$d/checkpoint" | grep -q '^movie-.*tmp-' || fail "two signals: no temporary left to clean up, so the test tests nothing: $(ls "$d" "$d/checkpoint")"
+[ "$(head -n 1 "$d/run.status")" = running ] || fail "a run killed outright: run.status says $(cat "$d/run.status")"
+# killed before its first checkpoint, it has nothing to go on from: a new
+# run into the folder starts over (shortened), and the stale temporaries go
+"$anet" run "$scene" -o "$d" --quiet --set 'protocol=({ time = 1.0; })' \
+    --set 'outputs.state.at=("end")' 2> /dev/null || fail "the run started over after a double signal failed"
+[ -e "$d/checkpoint" ] && fail "a completed run left its checkpoint folder: $(ls "$d/checkpoint")"
 ls "$d" | grep -q 'tmp-' && fail "a later run left the stale temporaries: $(ls "$d")"
 [ "$(cat "$d/run.status")" = complete ] || fail "the later run: run.status says $(cat "$d/run.status")"
 echo "interrupt_check.sh: all checks passed"

@@ -1,0 +1,33 @@
+/* The run's CSV outputs (observables, summary, state) as observers of the
+ * simulation, opened fresh or resumed from a checkpoint. Private to run/. */
+#ifndef ANET_RUN_OUTPUTS_H
+#define ANET_RUN_OUTPUTS_H
+
+#include <stddef.h>
+
+#include "core/blob.h"
+#include "core/error.h"
+#include "scene/scene.h"
+#include "sim/sim.h"
+
+typedef struct run_outputs run_outputs;
+
+/* Opens the CSVs the scene asks for under dir and appends their observers
+ * to obs (room for 3) at *n_obs. ck, when not NULL, is a checkpoint's
+ * record of ck_n bytes (named ck_name): each CSV is then resumed at its
+ * place there (io/csv.h) and each observer's state restored. *out is set
+ * even on failure (close it). ANET_OK or the failure. */
+int run_outputs_open(run_outputs **out, const anet_scene *scene, const anet_sim *sim,
+                     const char *dir, const void *ck, size_t ck_n, const char *ck_name,
+                     anet_observer *obs, int *n_obs, anet_error *err);
+
+/* At a checkpoint: the rows so far put on the disk, and the sections
+ * "OBSV", "SUMM", "STAT" (each CSV's place, each observer's state) into b.
+ * ANET_OK or ANET_EIO. */
+int run_outputs_checkpoint(run_outputs *o, anet_blob *b, anet_error *err);
+
+/* Closes the files (synced) and frees; NULL is a no-op. ANET_OK or the
+ * first failure. */
+int run_outputs_close(run_outputs *o, anet_error *err);
+
+#endif
