@@ -6,7 +6,7 @@
  * its checkpoint each time, in new simulations made from the scene. Every
  * CSV must come out byte for byte as the straight run's. Then the ways a
  * checkpoint or its folder can be wrong, each refused with a message that
- * says what is wrong.
+ * says what is wrong. And a run without checkpoints computes the same.
  */
 #include "testutil.h"
 
@@ -66,7 +66,8 @@ static void spit(const char *path, const char *p, size_t n)
     fclose(f);
 }
 
-/* Stops the run at its `stop_at`-th progress call (0: never). */
+/* Stops the run at its `stop_at`-th progress update after the start's
+ * (0: never). */
 typedef struct {
     int calls, stop_at;
 } stopper;
@@ -77,7 +78,7 @@ static int progress_stop(void *ctx, const anet_sim *sim, int64_t step, int64_t t
     (void)step;
     (void)total;
     stopper *s = ctx;
-    return ++s->calls == s->stop_at;
+    return s->calls++ == s->stop_at;
 }
 
 /* Builds the scene of sets and runs it into root/dir (resuming or not),
@@ -132,6 +133,17 @@ static void check_resume(const char **sets, int n, const char *name)
     int rc = run_case(sets, n, straight, 0, 0, 0, &err);
     if (rc != ANET_OK)
         fail_msg("%s: %s", name, err.text);
+    /* checkpoints change nothing in what a run computes */
+    char bare[64];
+    snprintf(bare, sizeof bare, "%s-bare", name);
+    const char *off[n + 1];
+    for (int i = 0; i < n; i++)
+        off[i] = sets[i];
+    off[n] = "outputs.checkpoint.enabled=false";
+    if ((rc = run_case(off, n + 1, bare, 0, 0, 0, &err)) != ANET_OK)
+        fail_msg("%s: %s", name, err.text);
+    for (size_t i = 0; i < sizeof csvs / sizeof *csvs; i++)
+        same_file(path_of(straight, csvs[i]), path_of(bare, csvs[i]));
     /* stopped at step 2048, resumed and stopped at 4096, resumed */
     assert_int_equal(run_case(sets, n, stopped, 0, 0, 1, &err), ANET_EINTR);
     size_t len;

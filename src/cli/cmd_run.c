@@ -205,10 +205,12 @@ int anet_cmd_run(int argc, char **argv)
                                 : "anet: %s had no checkpoint yet: ran from the start\n",
                 o.resume, resumed_at * sim->dt, (long long)resumed_at);
     chatter_warning(sim);
-    if (rc == ANET_OK && !o.quiet)
-        fprintf(stderr, "anet: %lld steps (t = %g) in %.2f s, %.3g us/step; outputs in %s\n",
-                (long long)sim->total_steps, sim->total_steps * sim->dt, wall,
-                sim->total_steps > 0 ? 1e6 * wall / sim->total_steps : 0.0, o.outdir);
+    if (rc == ANET_OK && !o.quiet) {
+        const int64_t ran = sim->total_steps - (resumed_at > 0 ? resumed_at : 0);
+        fprintf(stderr, "anet: %lld steps (to t = %g) in %.2f s, %.3g us/step; outputs in %s\n",
+                (long long)ran, sim->total_steps * sim->dt, wall, ran > 0 ? 1e6 * wall / ran : 0.0,
+                o.outdir);
+    }
     int differs = 0;
     if (rc == ANET_OK && o.compare_to != NULL)
         rc = o.update_golden ? update_golden(scene, &o, &err)

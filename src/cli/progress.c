@@ -62,7 +62,7 @@ void anet_cli_progress_init(anet_cli_progress *p, int quiet)
     p->quiet = quiet;
     p->t0 = p->last = anet_cli_now();
     p->last_decile = 0;
-    p->step0 = 0;
+    p->step0 = -1; /* the step of the first update, which the rate counts from */
 }
 
 static void format_eta(char *buf, size_t cap, double s)
@@ -87,6 +87,10 @@ int anet_cli_progress_update(void *ctx, const anet_sim *sim, int64_t step, int64
     if (p->quiet || total <= 0)
         return 0;
     double now = anet_cli_now();
+    if (p->step0 < 0) { /* the run's start (a resumed run's is not step 0) */
+        p->step0 = step;
+        p->t0 = now;
+    }
     int done = step >= total;
     int decile = (int)(10 * step / total);
     if (p->tty) {
@@ -97,7 +101,7 @@ int anet_cli_progress_update(void *ctx, const anet_sim *sim, int64_t step, int64
     }
     p->last = now;
     p->last_decile = decile;
-    double el = now - p->t0, rate = step > 0 ? step / el : 0.0;
+    double el = now - p->t0, rate = step > p->step0 && el > 0 ? (step - p->step0) / el : 0.0;
     char eta[32];
     format_eta(eta, sizeof eta, rate > 0 ? (total - step) / rate : NAN);
     fprintf(stderr, "%s%5.1f%%  t = %-10.6g %9.0f steps/s  ETA %-8s Rg = %.6g%s",

@@ -776,6 +776,8 @@ int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, const anet_sim_ho
     const double every = h->checkpoint != NULL ? h->checkpoint_every : 0.0;
     int64_t next_ckpt = checkpoint_after(sim, every, sim->step);
     int rc = ANET_OK, probe = 0, begun = sim->run_begun;
+    if (h->progress) /* where it starts (a stop asked for already is seen at the first update) */
+        h->progress(h->progress_ctx, sim, sim->step, sim->total_steps);
     for (int k = sim->run_segment; k < sim->n_segments && rc == ANET_OK; k++, begun = 0) {
         const anet_segment *seg = &sim->segments[k];
         if (!begun) {

@@ -73,8 +73,8 @@ typedef struct {
     int (*segment_end)(void *ctx, const anet_frame *frame, anet_error *err);
 } anet_observer;
 
-/* Called every few thousand steps with the progress so far; may call
- * anet_sim_rg. Returns nonzero to stop the run: the force value it is in
+/* Called at the start (its result unused) and every few thousand steps
+ * with the progress so far; may call anet_sim_rg. Returns nonzero to stop the run: the force value it is in
  * ends there (observers' segment_end with frame->partial set) and
  * anet_sim_run returns ANET_EINTR naming the time and step. */
 typedef int (*anet_progress_fn)(void *ctx, const anet_sim *sim, int64_t step, int64_t total);

@@ -229,6 +229,10 @@ add_test(NAME cli_diff_onto_input
 # ffprobe comes with scripts/install-deps.sh --test)
 find_program(ANET_FFPROBE ffprobe)
 anet_tool_test(interrupt interrupt_check.sh "${ANET_FFPROBE}" TRUE "ffprobe (ffmpeg)")
+# movie runs stopped at random moments (SIGINT, kill -9) and resumed: every
+# CSV byte for byte, every frame once (resume_check.sh; ffmpeg decodes)
+find_program(ANET_FFMPEG ffmpeg)
+anet_tool_test(resume resume_check.sh "${ANET_FFMPEG}" TRUE "ffmpeg")
 # a file size limit (ulimit -f: EFBIG, SIGXFSZ ignored): exit 4, the CSV cut
 # back to its last whole row, no temporary left
 add_test(NAME cli_file_size_limit
