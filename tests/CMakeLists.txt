@@ -46,6 +46,24 @@ if(NOT ANET_SANITIZED)
   set_tests_properties(sanitizers PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
 
+# A short movie, two snapshots and a network heat map drawn by one anet run
+# under valgrind's memcheck (tests/valgrind.sh): no invalid access, no
+# uninitialised value, nothing lost but what Mesa's OSMesa loses itself
+# (tests/valgrind.supp). valgrind comes with scripts/install-deps.sh --test;
+# not in the sanitized build (memcheck cannot run ASan's binaries).
+find_program(ANET_VALGRIND valgrind)
+if(NOT ANET_SANITIZED)
+  if(ANET_VALGRIND)
+    add_test(NAME valgrind
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/valgrind.sh $<TARGET_FILE:anet> ${ANET_VALGRIND}
+              ${CMAKE_CURRENT_BINARY_DIR}/valgrind)
+    set_tests_properties(valgrind PROPERTIES TIMEOUT 300)
+  else()
+    message(WARNING "anet: no valgrind: the test valgrind is not built "
+                    "(scripts/install-deps.sh --test installs it)")
+  endif()
+endif()
+
 # Command-line tests: tests/cli/expect.sh NAME EXIT REGEX -- ARGS...
 # runs `anet ARGS...` and checks its exit code and that stderr+stdout match REGEX.
 function(anet_cli_test name code regex)
