@@ -127,6 +127,14 @@ void anet_cli_progress_init(anet_cli_progress *p, int quiet);
  * error. */
 void anet_cli_catch_signals(void);
 
+/* As anet_cli_catch_signals, but every later signal only repeats the
+ * request (for a sweep's runs, which may get a signal from the terminal
+ * and another from the sweep): the process is not ended at once. */
+void anet_cli_catch_signals_patient(void);
+
+/* Whether a caught signal asked to stop. */
+int anet_cli_stop_requested(void);
+
 /* The signal that asked to stop, or 0. */
 int anet_cli_stop_signal(void);
 

@@ -206,10 +206,14 @@ int anet_cmd_run(int argc, char **argv)
                 o.resume, resumed_at * sim->dt, (long long)resumed_at);
     chatter_warning(sim);
     if (rc == ANET_OK && !o.quiet) {
-        const int64_t ran = sim->total_steps - (resumed_at > 0 ? resumed_at : 0);
-        fprintf(stderr, "anet: %lld steps (to t = %g) in %.2f s, %.3g us/step; outputs in %s\n",
-                (long long)ran, sim->total_steps * sim->dt, wall, ran > 0 ? 1e6 * wall / ran : 0.0,
-                o.outdir);
+        const int64_t from = resumed_at > 0 ? resumed_at : 0, ran = sim->total_steps - from;
+        char span[64];
+        if (from > 0)
+            snprintf(span, sizeof span, "t = %g to %g", from * sim->dt, sim->total_steps * sim->dt);
+        else
+            snprintf(span, sizeof span, "t = %g", sim->total_steps * sim->dt);
+        fprintf(stderr, "anet: %lld steps (%s) in %.2f s, %.3g us/step; outputs in %s\n",
+                (long long)ran, span, wall, ran > 0 ? 1e6 * wall / ran : 0.0, o.outdir);
     }
     int differs = 0;
     if (rc == ANET_OK && o.compare_to != NULL)

@@ -41,9 +41,9 @@ static int sweep_begin(void *ctx, const anet_sweep_plan *pl, anet_error *err)
     if (!p->quiet)
         fprintf(stderr,
                 "anet: sweep: %d point%s x %d sample%s = %d runs; %d done before, %d to run "
-                "(%.3g node-steps)\n",
+                "(%d from their checkpoints; %.3g node-steps)\n",
                 pl->points, pl->points == 1 ? "" : "s", pl->samples, pl->samples == 1 ? "" : "s",
-                pl->runs, pl->done_before, p->total, pl->steps);
+                pl->runs, pl->done_before, p->total, pl->to_resume, pl->steps);
     if (!p->quiet && pl->ranks > 1)
         fprintf(stderr, "anet: sweep: %d MPI ranks\n", pl->ranks);
     return ANET_OK;
@@ -157,7 +157,10 @@ int anet_cmd_sweep(int argc, char **argv)
                              .jobs = (int)o.jobs,
                              .outdir = o.scene.outdir,
                              .rank = &rank,
-                             .shape_from = o.shape_from};
+                             .shape_from = o.shape_from,
+                             .stop = anet_cli_stop_requested,
+                             .run_setup = anet_cli_catch_signals_patient};
+        anet_cli_catch_signals();
         anet_sweep_observer obs = {&p, sweep_begin, NULL, sweep_end};
         rc = anet_sweep_run(&d, &obs, &err);
         if (rank > 0) /* rank 0 reports */
@@ -176,5 +179,11 @@ int anet_cmd_sweep(int argc, char **argv)
     }
     for (int a = 0; a < o.n_axes; a++)
         anet_sweep_axis_free(&o.axes[a]);
+    if (rc == ANET_EINTR) {
+        const int sig = anet_cli_stop_signal();
+        fprintf(stderr, "%sanet: %s (signal %d, %s)\n", isatty(2) ? "\r\033[K" : "", err.text, sig,
+                strsignal(sig));
+        return 128 + sig;
+    }
     return rc == ANET_OK ? 0 : anet_cli_fail(&err);
 }

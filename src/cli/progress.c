@@ -14,6 +14,9 @@ static atomic_int stop_signal;
 
 static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP};
 
+/* Patient (anet_cli_catch_signals_patient): later signals change nothing. */
+static volatile sig_atomic_t patient;
+
 /* The first asks to stop and gives all three their default back; a second
  * (of any of them, on any thread) ends the process at once with its own
  * default action. */
@@ -21,6 +24,8 @@ static void on_signal(int sig)
 {
     int none = 0;
     const int first = atomic_compare_exchange_strong(&stop_signal, &none, sig);
+    if (patient)
+        return;
     struct sigaction dfl;
     memset(&dfl, 0, sizeof dfl);
     dfl.sa_handler = SIG_DFL;
@@ -42,6 +47,18 @@ void anet_cli_catch_signals(void)
         sigaction(stop_signals[i], &sa, NULL);
     /* a file size limit makes a write fail (EFBIG), reported, not a kill */
     signal(SIGXFSZ, SIG_IGN);
+}
+
+void anet_cli_catch_signals_patient(void)
+{
+    patient = 1;
+    atomic_store(&stop_signal, 0);
+    anet_cli_catch_signals();
+}
+
+int anet_cli_stop_requested(void)
+{
+    return atomic_load(&stop_signal) != 0;
 }
 
 int anet_cli_stop_signal(void)

@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <sys/types.h>
 #include <unistd.h>
 
@@ -175,6 +176,13 @@ static void checkpoint_paths(const char *dir, char *folder, size_t n1, char *fil
     snprintf(file, n2, "%s/checkpoint/state.anet", dir);
 }
 
+int anet_run_can_resume(const char *outdir)
+{
+    char folder[1100], file[1200];
+    checkpoint_paths(outdir, folder, sizeof folder, file, sizeof file);
+    return access(file, F_OK) == 0;
+}
+
 /* Removes the checkpoint folder: its state and the movie's parts. */
 static void remove_checkpoint(const char *folder)
 {
@@ -192,14 +200,40 @@ static void remove_checkpoint(const char *folder)
     rmdir(folder);
 }
 
-/* Whether the folder can take this run: no other anet writing it, and, for
+/* Whether process pid is an anet that runs (not one that has ended and
+ * not been waited for, and not another program that got its number): by
+ * /proc/PID/stat's name and state, or where there is no /proc, by kill. */
+static int anet_alive(long pid)
+{
+    char path[64], line[512];
+    snprintf(path, sizeof path, "/proc/%ld/stat", pid);
+    FILE *f = fopen(path, "r");
+    if (f == NULL)
+        return access("/proc/self/stat", F_OK) != 0 && (kill((pid_t)pid, 0) == 0 || errno == EPERM);
+    const char *got = fgets(line, sizeof line, f);
+    fclose(f);
+    const char *name = got != NULL ? strchr(line, '(') : NULL,
+               *end = got ? strrchr(line, ')') : NULL;
+    if (name == NULL || end == NULL || end[1] != ' ')
+        return 0;
+    return end - name - 1 == 4 && strncmp(name + 1, "anet", 4) == 0 && end[2] != 'Z' &&
+           end[2] != 'X';
+}
+
+/* Whether the folder can take this run: no other anet writing it (one that
+ * is ending, as a sweep's run killed with its sweep, gets 2 s), and, for
  * a new run, no interrupted run that could go on (unless desc->restart). */
 static int check_folder(const anet_run_desc *desc, const char *ck_file, anet_error *err)
 {
     char state[200];
     long pid;
     read_status(desc->outdir, state, sizeof state, &pid);
-    if (pid > 0 && pid != (long)getpid() && (kill((pid_t)pid, 0) == 0 || errno == EPERM))
+    const int other = pid > 0 && pid != (long)getpid();
+    for (int i = 0; other && i < 40 && anet_alive(pid); i++) {
+        struct timespec ts = {0, 50000000};
+        nanosleep(&ts, NULL);
+    }
+    if (other && anet_alive(pid))
         return anet_error_set(err, ANET_EINPUT,
                               "%s: another anet (pid %ld) is running there (run.status); wait "
                               "for it, or stop it, or use another folder",

@@ -62,6 +62,9 @@ int anet_run_check_stability(const anet_scene *scene, const anet_sim *sim, anet_
 int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *desc,
                    anet_error *err);
 
+/* Whether outdir holds a checkpoint a run can go on from (desc->resume). */
+int anet_run_can_resume(const char *outdir);
+
 /* Standard error of the mean of n correlated samples by Flyvbjerg-Petersen
  * blocking: the largest estimate over blocking levels with at least 16
  * blocks (level 0 alone when n < 32). NaN for n < 2. */

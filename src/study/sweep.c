@@ -435,6 +435,16 @@ static void quoted(char *out, size_t n, size_t *k, const char *s)
     *k += (size_t)snprintf(out + *k, *k < n ? n - *k : 0, "'");
 }
 
+/* A run's progress callback: stop when the sweep's stop() says so. */
+static int run_progress(void *ctx, const anet_sim *sim, int64_t step, int64_t total)
+{
+    (void)sim;
+    (void)step;
+    (void)total;
+    const anet_sweep_desc *d = ctx;
+    return d->stop != NULL && d->stop();
+}
+
 /* The child: runs r into dir (its outputs, its log), then _exits with the
  * run's exit code. Never returns. */
 static void child(sweep *sw, int r, const char *dir, pid_t parent)
@@ -462,6 +472,8 @@ static void child(sweep *sw, int r, const char *dir, pid_t parent)
     k += (size_t)snprintf(cmd + k, k < sizeof cmd ? sizeof cmd - k : 0, " -o");
     quoted(cmd, sizeof cmd, &k, dir);
     dprintf(2, "# %s\n", cmd);
+    if (sw->d->run_setup != NULL)
+        sw->d->run_setup();
     anet_error err;
     anet_error_reset(&err);
     anet_sim *sim = NULL;
@@ -470,8 +482,14 @@ static void child(sweep *sw, int r, const char *dir, pid_t parent)
         sim = anet_sim_alloc(scene, &err);
     int rc = sim != NULL ? ANET_OK : err.status;
     if (rc == ANET_OK) {
-        anet_run_desc desc = {dir, cmd, NULL, NULL, NULL, 0, 0, NULL};
+        /* a run an earlier sweep stopped goes on from its checkpoint */
+        const int resume = anet_run_can_resume(dir);
+        int64_t at = -1;
+        anet_run_desc desc = {dir, cmd, run_progress, (void *)sw->d, NULL, resume, !resume, &at};
         rc = anet_run_scene(scene, sim, &desc, &err);
+        if (at >= 0)
+            dprintf(2, "# resumed from its checkpoint at t = %g (step %lld)\n", at * sim->dt,
+                    (long long)at);
     }
     if (rc != ANET_OK)
         dprintf(2, "anet: %s\n", err.text[0] ? err.text : anet_status_message(rc));
@@ -528,6 +546,10 @@ static int record(sweep *sw, int r, int status, const char *dir, char *why, size
 {
     char path[PATH + 16];
     int ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == anet_status_exit_code(ANET_EINTR)) {
+        snprintf(why, n, "stopped, its checkpoint kept"); /* no record: it goes on next time */
+        return ANET_OK;
+    }
     if (ok) {
         snprintf(path, sizeof path, "%s/done", dir);
         sw->run[r].done = 1;
@@ -623,15 +645,21 @@ static void remote_send(int rank, int r)
 }
 #endif
 
-/* Waits for a slot's run to end: its slot and wait status; 0 when none
- * is running any more or waiting failed (err set). */
-static int wait_any(worker *w, int n, int remote, int *slot, int *status, anet_error *err)
+/* Waits for a slot's run to end: its slot and wait status and 1; 0 when
+ * none is running any more or waiting failed (err set); -1 as soon as
+ * stop() (if not NULL) says to stop. It polls (every 2 ms with ranks, 20
+ * ms with stop: a run takes far longer) unless it can block in waitpid. */
+static int wait_any(worker *w, int n, int remote, int (*stop)(void), int *slot, int *status,
+                    anet_error *err)
 {
+    const int poll = remote || stop != NULL;
     for (;;) {
+        if (stop != NULL && stop())
+            return -1;
         int local = 0;
         for (int s = 0; s < n; s++)
             local += w[s].pid > 0;
-        pid_t pid = local > 0 ? waitpid(-1, status, remote ? WNOHANG : 0) : 0;
+        pid_t pid = local > 0 ? waitpid(-1, status, poll ? WNOHANG : 0) : 0;
         if (pid < 0 && errno != EINTR) {
             anet_error_set(err, ANET_EIO, "waiting for a run: %s", strerror(errno));
             return 0;
@@ -641,8 +669,10 @@ static int wait_any(worker *w, int n, int remote, int *slot, int *status, anet_e
                 return 1;
         if (remote && remote_result(w, n, slot, status))
             return 1;
-        if (remote) {
-            struct timespec ts = {0, 2000000}; /* 2 ms: a run takes far longer */
+        if (!remote && local == 0)
+            return 0;
+        if (poll) {
+            struct timespec ts = {0, remote ? 2000000 : 20000000};
             nanosleep(&ts, NULL);
         }
     }
@@ -663,7 +693,7 @@ static int work(sweep *sw, int n_ranks, const anet_sweep_observer *obs, int *fai
     }
     for (int s = 0; s < n; s++)
         w[s] = (worker){0, s < jobs ? 0 : s - jobs + 1, -1, 0.0};
-    int n_pending = 0, done = 0, running = 0, rc = ANET_OK;
+    int n_pending = 0, done = 0, running = 0, rc = ANET_OK, stopping = 0;
     for (int r = 0; r < sw->runs; r++)
         if (!sw->run[r].done)
             order[n_pending++] = (pending){sw->run[r].cost, r};
@@ -675,7 +705,8 @@ static int work(sweep *sw, int n_ranks, const anet_sweep_observer *obs, int *fai
             int r = order[next++].run;
             char dir[PATH];
             run_dir(sw, r, dir, sizeof dir);
-            remove_tree(dir);
+            if (!anet_run_can_resume(dir)) /* else it goes on from its checkpoint */
+                remove_tree(dir);
             if ((rc = anet_mkdirs(dir, err)) != ANET_OK)
                 break;
             if (w[s].rank > 0)
@@ -692,8 +723,21 @@ static int work(sweep *sw, int n_ranks, const anet_sweep_observer *obs, int *fai
             if (obs->run_start != NULL)
                 rc = obs->run_start(obs->ctx, &info, running, err);
         }
-        int s, status = 0;
-        if (rc != ANET_OK || running == 0 || !wait_any(w, n, n_ranks > 1, &s, &status, err)) {
+        int s, status = 0, got = 0;
+        if (rc == ANET_OK && running > 0)
+            got = wait_any(w, n, n_ranks > 1, stopping ? NULL : sw->d->stop, &s, &status, err);
+        if (got < 0) {
+            /* asked to stop: start no more; the local runs going are told
+             * (once: each stops at its next progress update with its
+             * checkpoint, and ends) and waited for */
+            stopping = 1;
+            next = n_pending;
+            for (int k = 0; k < n; k++)
+                if (w[k].pid > 0)
+                    kill(w[k].pid, SIGTERM);
+            continue;
+        }
+        if (rc != ANET_OK || running == 0 || got == 0) {
             rc = rc != ANET_OK || running == 0 ? rc : err->status;
             break;
         }
@@ -705,6 +749,10 @@ static int work(sweep *sw, int n_ranks, const anet_sweep_observer *obs, int *fai
         run_dir(sw, r, dir, sizeof dir);
         if ((rc = record(sw, r, status, dir, why, sizeof why, err)) != ANET_OK)
             break;
+        const int stopped =
+            WIFEXITED(status) && WEXITSTATUS(status) == anet_status_exit_code(ANET_EINTR);
+        if (stopped) /* it goes on next time, from its checkpoint */
+            continue;
         sw->run[r].done ? done++ : (*failed)++;
         anet_sweep_item info = {r,
                                 sw->run[r].point,
@@ -716,6 +764,11 @@ static int work(sweep *sw, int n_ranks, const anet_sweep_observer *obs, int *fai
         if (obs->run_end != NULL)
             rc = obs->run_end(obs->ctx, &info, done, *failed, running, err);
     }
+    if (rc == ANET_OK && stopping)
+        rc = anet_error_set(err, ANET_EINTR,
+                            "sweep stopped: %d run%s ended, the runs going stopped with their "
+                            "checkpoints; run the same sweep again to go on",
+                            done + *failed, done + *failed == 1 ? "" : "s");
     /* the end, or a failure of the sweep itself: local runs still going are
      * stopped; ranks finish theirs (their results are not recorded) */
     int busy = 0;
@@ -1530,14 +1583,17 @@ static int sweep_init(sweep *sw, const anet_sweep_desc *d, anet_error *err)
 static int plan_of(sweep *sw, anet_sweep_plan *pl, int n_ranks)
 {
     const anet_sweep_desc *d = sw->d;
-    *pl = (anet_sweep_plan){sw->points, d->samples, sw->runs, 0, 0.0, n_ranks};
+    *pl = (anet_sweep_plan){sw->points, d->samples, sw->runs, 0, 0, 0.0, n_ranks};
     for (int r = 0; r < sw->runs; r++) {
         char path[PATH + 16];
         snprintf(path, sizeof path, "%s/runs/%s/done", d->outdir, sw->run[r].name);
         sw->run[r].done = d->outdir != NULL && exists(path);
         pl->done_before += sw->run[r].done;
-        if (!sw->run[r].done)
+        if (!sw->run[r].done) {
             pl->steps += sw->run[r].cost;
+            snprintf(path, sizeof path, "%s/runs/%s", d->outdir, sw->run[r].name);
+            pl->to_resume += d->outdir != NULL && anet_run_can_resume(path);
+        }
     }
     return ANET_OK;
 }

@@ -75,12 +75,19 @@ typedef struct {
                                only rank 0 calls the observer and reports */
     const char *shape_from; /* "KEY=VALUE": measure O from the mean shape of the point with
                                that axis at that value; NULL: each point's own */
+    /* Stopping (may be NULL): whether a stop was asked for (a signal), and
+     * what a run's process does first (the caller's signal handling: a
+     * run's own process stops at its next progress update, writing its
+     * checkpoint, when stop() says so) */
+    int (*stop)(void);
+    void (*run_setup)(void);
 } anet_sweep_desc;
 
 /* What the sweep is, known before its first run. */
 typedef struct {
     int points, samples, runs; /* runs = points x samples */
     int done_before;           /* runs done by an earlier start, skipped */
+    int to_resume;             /* runs an earlier start stopped, to go on from their checkpoints */
     double steps;              /* node-steps of the runs to do (sum of steps x nodes) */
     int ranks;                 /* MPI ranks (1: none); rank 0 schedules and runs its own jobs,
                                   every other rank one run at a time */
@@ -124,7 +131,12 @@ int anet_sweep_estimate(const anet_sweep_desc *d, anet_sweep_plan *plan, anet_er
  * PMIX_SIZE). */
 int anet_sweep_launched_ranks(void);
 
-/* Runs the sweep. ANET_OK when every run is done; ANET_EUSAGE for a bad
+/* Runs the sweep. A run not done before is started anew, or, when its
+ * folder holds a checkpoint (run/run.h: an earlier sweep was stopped),
+ * resumed from it. When d->stop() says so, no run is started any more,
+ * the runs going are asked to stop (SIGTERM), each writing its checkpoint,
+ * and the sweep returns ANET_EINTR once they have (run it again to go on;
+ * runs that ended before are recorded). ANET_OK when every run is done; ANET_EUSAGE for a bad
  * description (an axis key the scene does not have, a seed key that is not
  * a seed, zip axes of unequal lengths) before anything is written;
  * ANET_EINPUT for a point whose scene is invalid (named), or a DIR holding

@@ -7,7 +7,9 @@
 #   awk from sweep.csv (t = 4.303 for 2 degrees of freedom);
 # - --jobs 1 and --jobs 2 give the same files, byte for byte;
 # - a sweep killed (SIGKILL) while it runs and started again gives the same
-#   sweep.csv and ensemble.csv, and skips the runs it had done;
+#   sweep.csv and ensemble.csv, and skips the runs it had done; one stopped
+#   by SIGINT stops its runs with their checkpoints (exit 130) and, started
+#   again, resumes them from there, with the same results;
 # - the ensemble shape: O of each sample from a point's mean shape
 #   recomputed with awk from the runs' state.csv;
 # - bad input: an unknown key, an empty range, a seed key that is not a
@@ -106,6 +108,34 @@ printf '%s\n' "$out" | grep -q "$before done before" || fail "the resumed sweep 
 cmp -s "$work/k/sweep.csv" "$work/whole/sweep.csv" || fail "the resumed sweep.csv differs"
 cmp -s "$work/k/ensemble.csv" "$work/whole/ensemble.csv" || fail "the resumed ensemble.csv differs"
 echo "killed after $before of 6 runs; resumed: the same sweep.csv and ensemble.csv"
+
+# stopped by SIGINT (the sweep alone gets it) once a run has written a
+# checkpoint: the runs going stop with their checkpoints, the sweep exits
+# 130; started again it resumes them from there: the same results
+"$anet" sweep "$scene" -o "$work/i" --set "$long" --vary activity.force=1,2 --samples 3 \
+    --jobs 2 --quiet 2> "$work/i.err" &
+pid=$!
+i=0
+while ! ls "$work"/i/runs/*/checkpoint/state.anet > /dev/null 2>&1 && [ $i -lt 600 ]; do
+    sleep 0.05; i=$((i + 1))
+done
+kill -INT $pid
+wait $pid; rc=$?
+[ $rc = 130 ] || fail "the sweep stopped by SIGINT: exit $rc, expected 130: $(cat "$work/i.err")"
+grep -q "run the same sweep again to go on" "$work/i.err" || fail "the stopped sweep's message: $(cat "$work/i.err")"
+stopped=$(grep -l '^interrupted' "$work"/i/runs/*/run.status 2> /dev/null | wc -l)
+[ "$stopped" -ge 1 ] || fail "no run stopped with its checkpoint: $(cat "$work"/i/runs/*/run.status)"
+grep -l '^interrupted' "$work"/i/runs/*/run.status | while read -r r; do
+    [ -f "$(dirname "$r")/checkpoint/state.anet" ] || fail "$(dirname "$r"): stopped without its checkpoint"
+    if [ -f "$(dirname "$r")/failed" ]; then fail "$(dirname "$r"): a stopped run recorded as failed"; fi
+done || exit 1
+"$anet" sweep "$scene" -o "$work/i" --set "$long" --vary activity.force=1,2 --samples 3 \
+    --jobs 2 --quiet || fail "the sweep started again after SIGINT failed"
+resumed=$(grep -l '^# resumed from its checkpoint' "$work"/i/runs/*/log | wc -l)
+[ "$resumed" = "$stopped" ] || fail "$stopped runs stopped, $resumed resumed from their checkpoints"
+cmp -s "$work/i/sweep.csv" "$work/whole/sweep.csv" || fail "the sweep resumed after SIGINT: sweep.csv differs"
+cmp -s "$work/i/ensemble.csv" "$work/whole/ensemble.csv" || fail "the sweep resumed after SIGINT: ensemble.csv differs"
+echo "stopped by SIGINT: $stopped runs kept their checkpoints; resumed from them: the same sweep.csv and ensemble.csv"
 
 # the costliest runs first: with one job, the run of 40 time units ends
 # before the run of 1 that comes before it in the grid
