@@ -136,7 +136,7 @@ target_link_libraries(anet PRIVATE anet_core)
 # clang, the library instrumented for coverage and ASan/UBSan.
 option(ANET_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(ANET_FUZZ)
-  foreach(t fuzz_scene fuzz_png)
+  foreach(t fuzz_scene fuzz_png fuzz_ckpt)
     add_executable(${t} tests/fuzz/${t}.c)
     target_link_libraries(${t} PRIVATE anet_core)
     target_compile_options(${t} PRIVATE -fsanitize=fuzzer)

@@ -334,6 +334,7 @@ static const char general_help[] =
     "commands:\n"
     "  run [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet] [--compare-to DIR]\n"
     "                      run a scene (default: the built-in active-core sheet)\n"
+    "  run --resume DIR    go on with a run that was stopped, from its checkpoint\n"
     "  info [SCENE] [--set KEY=VALUE]...\n"
     "                      what a scene builds, its stability limits and what it will compute\n"
     "  bench [--steps N]   speed of the force kernel and the study's Heun step\n"
@@ -360,6 +361,8 @@ static const char general_help[] =
 static const char run_help[] =
     "usage: anet run [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet] [--gl osmesa|egl]\n"
     "                [--deterministic] [--compare-to DIR [--update-golden]] [tolerances]\n"
+    "                [--restart]\n"
+    "       anet run [SCENE [--set KEY=VALUE]...] --resume DIR [--quiet] ...\n"
     "\n"
     "Runs SCENE (a scene file; without it, the built-in default scene: the\n"
     "active-core sheet of Mov1) and writes its outputs under DIR (default: the\n"
@@ -379,9 +382,22 @@ static const char run_help[] =
     "                        exit 1 if any differs or has no golden\n"
     "  --update-golden       with --compare-to: write the outputs into DIR instead\n"
     "  tolerances            as for `anet compare` (see `anet help compare`)\n"
+    "  --resume DIR          go on with the run in DIR from its checkpoint (without\n"
+    "                        SCENE: DIR/resolved.scene; with it, it must resolve to\n"
+    "                        the same scene): every CSV as the uninterrupted run's,\n"
+    "                        byte for byte, every movie frame once\n"
+    "  --restart             start over a run in DIR that could go on (a new run into\n"
+    "                        such a folder is refused)\n"
     "\n"
     "A progress line (percent, steps/s, ETA, current Rg) goes to stderr: one\n"
-    "updating line on a terminal, a line every 10% otherwise.\n";
+    "updating line on a terminal, a line every 10% otherwise.\n"
+    "\n"
+    "Checkpoints (outputs.checkpoint, on by default: every 100 time units, at the\n"
+    "end of every stage, and when a signal stops the run) go to DIR/checkpoint/ and\n"
+    "are removed when the run completes. SIGINT, SIGTERM or SIGHUP stop the run at\n"
+    "its next progress update with a checkpoint, every CSV on a whole row and the\n"
+    "movie playable, exit 128 + the signal; a second signal ends it at once. After\n"
+    "kill -9 or a crash of the machine, --resume goes on from the last checkpoint.\n";
 
 static const char info_help[] =
     "usage: anet info [SCENE] [--set KEY=VALUE]...\n"

@@ -63,11 +63,25 @@ wait $pid; rc=$?
 [ $rc = 130 ] || [ $rc = 143 ] || fail "two signals: exit $rc, expected 130 or 143 (killed by the second)"
 ls "$d/checkpoint" | grep -q '^movie-.*tmp-' || fail "two signals: no temporary left to clean up, so the test tests nothing: $(ls "$d" "$d/checkpoint")"
 [ "$(head -n 1 "$d/run.status")" = running ] || fail "a run killed outright: run.status says $(cat "$d/run.status")"
-# killed before its first checkpoint, it has nothing to go on from: a new
-# run into the folder starts over (shortened), and the stale temporaries go
-"$anet" run "$scene" -o "$d" --quiet --set 'protocol=({ time = 1.0; })' \
-    --set 'outputs.state.at=("end")' 2> /dev/null || fail "the run started over after a double signal failed"
+# killed before its first checkpoint, it has nothing to go on from:
+# --resume runs it from the start (shortened), saying so, and the stale
+# temporaries go
+"$anet" run "$scene" --resume "$d" --set 'protocol=({ time = 1.0; })' \
+    --set 'outputs.state.at=("end")' 2> "$d.err" || fail "the run resumed after a double signal failed: $(cat "$d.err")"
+grep -q "had no checkpoint yet: ran from the start" "$d.err" || fail "--resume without a checkpoint: $(cat "$d.err")"
 [ -e "$d/checkpoint" ] && fail "a completed run left its checkpoint folder: $(ls "$d/checkpoint")"
 ls "$d" | grep -q 'tmp-' && fail "a later run left the stale temporaries: $(ls "$d")"
 [ "$(cat "$d/run.status")" = complete ] || fail "the later run: run.status says $(cat "$d/run.status")"
+
+# a run into a folder another anet is writing is refused
+d="$work/busy"
+"$anet" run "$scene" -o "$d" --quiet --set "$long" 2> /dev/null &
+pid=$!
+i=0
+while ! grep -q "^pid $pid" "$d/run.status" 2> /dev/null && [ $i -lt 400 ]; do sleep 0.05; i=$((i + 1)); done
+"$anet" run "$scene" -o "$d" --quiet --restart 2> "$d.err"; rc=$?
+kill -INT $pid; wait $pid
+[ $rc = 2 ] && grep -q "another anet (pid $pid) is running there" "$d.err" ||
+    fail "a second run into a busy folder: exit $rc: $(cat "$d.err")"
+echo "a run into a folder another anet writes: refused"
 echo "interrupt_check.sh: all checks passed"

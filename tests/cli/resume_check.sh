@@ -9,7 +9,8 @@
 # ANET_RESUME_SEED=S repeats it), one of them twice, and each time:
 # - what is left is valid: every CSV ends on a whole row; run.status says
 #   interrupted (SIGINT) or running (kill -9); after SIGINT the movie plays;
-# - a new run into the folder is refused, naming --resume;
+# - a new run into the folder is refused, naming --resume; (after kill -9)
+#   so is --resume with a movie part the checkpoint counts missing;
 # - `anet run --resume DIR` completes, every CSV byte for byte the straight
 #   run's, and the movie has exactly the straight run's frames: after kill
 #   -9 (resumed from a scheduled checkpoint) the same decoded frames; after
@@ -129,7 +130,16 @@ for case in int kill int2 killint; do
     echo "$case:"
     case $case in
     int) stop "$d" INT && resume "$d" int 1 ;;
-    kill) stop "$d" KILL && resume "$d" kill ;;
+    kill)
+        if stop "$d" KILL; then
+            # a movie part the checkpoint counts, gone: refused, the folder kept
+            mv "$d/checkpoint/movie-0000.mp4" "$work/part0.mp4"
+            "$anet" run --resume "$d" --quiet 2> "$d.gone" && fail "$d: resumed without a part of its movie"
+            grep -q "the movie's part .*movie-0000.mp4 that the checkpoint counts is missing" "$d.gone" ||
+                fail "$d: a missing part: $(cat "$d.gone")"
+            mv "$work/part0.mp4" "$d/checkpoint/movie-0000.mp4"
+            resume "$d" kill
+        fi ;;
     int2) stop "$d" INT && { stop "$d" INT --resume; resume "$d" int 2; } ;;
     killint) stop "$d" KILL && { stop "$d" INT --resume; resume "$d" int 1; } ;;
     *) fail "no case $case" ;;
