@@ -27,7 +27,7 @@ median() { printf '%s\n' "$@" | sort -g | sed -n 2p; }
 for frames in 5 0.5; do
     off=""; def=""; many=""
     for k in 1 2 3; do
-        off="$off $(run off $frames --set outputs.movie.every=$frames)"
+        off="$off $(run off off --set outputs.movie.every=$frames)"
         def="$def $(run def 100 --set outputs.movie.every=$frames)"
         many="$many $(run many 2 --set outputs.movie.every=$frames)"
     done
@@ -36,7 +36,7 @@ for frames in 5 0.5; do
         "$frames" "$o" "$d" "$(echo "100 * ($d - $o) / $o" | bc -l)" "$m" "$(echo "1000 * ($m - $o) / 100" | bc -l)"
 done
 # the size of one: a run stopped by a signal keeps its checkpoint
-"$anet" run -o "$work/size" --quiet --set 'protocol=({ time = 200.0; })' 2> /dev/null &
+"$anet" run -o "$work/size" --quiet --set 'protocol=({ time = 2000.0; })' 2> /dev/null &
 pid=$!
 sleep 3
 kill -INT $pid

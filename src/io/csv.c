@@ -44,7 +44,8 @@ static int append(anet_csv *c, const char *buf, size_t n, anet_error *err)
     return ANET_OK;
 }
 
-anet_csv *anet_csv_open(const char *path, const char *header, anet_error *err)
+/* A CSV of nothing yet but its path; NULL with err set. */
+static anet_csv *csv_new(const char *path, anet_error *err)
 {
     if (strlen(path) >= sizeof((anet_csv *)0)->path) {
         anet_error_set(err, ANET_EINPUT, "%.60s...: path too long", path);
@@ -56,6 +57,14 @@ anet_csv *anet_csv_open(const char *path, const char *header, anet_error *err)
         return NULL;
     }
     snprintf(c->path, sizeof c->path, "%s", path);
+    return c;
+}
+
+anet_csv *anet_csv_open(const char *path, const char *header, anet_error *err)
+{
+    anet_csv *c = csv_new(path, err);
+    if (c == NULL)
+        return NULL;
     c->fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (c->fd < 0) {
         anet_error_set(err, ANET_EIO, "%s: cannot create: %s", path, strerror(errno));
@@ -80,16 +89,9 @@ anet_csv *anet_csv_open(const char *path, const char *header, anet_error *err)
 
 anet_csv *anet_csv_resume(const char *path, const anet_csv_cursor *at, anet_error *err)
 {
-    if (strlen(path) >= sizeof((anet_csv *)0)->path) {
-        anet_error_set(err, ANET_EINPUT, "%.60s...: path too long", path);
+    anet_csv *c = csv_new(path, err);
+    if (c == NULL)
         return NULL;
-    }
-    anet_csv *c = calloc(1, sizeof *c);
-    if (c == NULL) {
-        anet_error_set(err, ANET_ENOMEM, "%s: out of memory", path);
-        return NULL;
-    }
-    snprintf(c->path, sizeof c->path, "%s", path);
     c->fd = open(path, O_RDWR | O_CLOEXEC);
     struct stat st;
     if (c->fd < 0 || fstat(c->fd, &st) != 0) {

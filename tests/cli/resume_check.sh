@@ -11,6 +11,8 @@
 #   interrupted (SIGINT) or running (kill -9); after SIGINT the movie plays;
 # - a new run into the folder is refused, naming --resume; (after kill -9)
 #   so is --resume with a movie part the checkpoint counts missing;
+# And a run that meets a file size limit keeps its checkpoint, and goes on
+# once there is room.
 # - `anet run --resume DIR` completes, every CSV byte for byte the straight
 #   run's, and the movie has exactly the straight run's frames: after kill
 #   -9 (resumed from a scheduled checkpoint) the same decoded frames; after
@@ -124,6 +126,18 @@ resume() {
     fi
     echo "  resumed: every CSV byte for byte, $n frames ($differ re-encoded from a key frame)"
 }
+
+# a file size limit (EFBIG) the run meets at its end (state.csv's third
+# snapshot): exit 4, its checkpoint kept; resumed without the limit, the
+# straight run's outputs
+d="$work/efbig"
+echo "efbig:"
+(ulimit -f 200; run "$d") 2> "$d.err"; rc=$?
+[ $rc = 4 ] && grep -q "File too large" "$d.err" || fail "$d: under ulimit -f 200: exit $rc: $(cat "$d.err")"
+head -n 1 "$d/run.status" | grep -q '^failed: .*File too large' || fail "$d: run.status: $(cat "$d/run.status")"
+[ -f "$d/checkpoint/state.anet" ] || fail "$d: a run that ran out of room lost its checkpoint"
+echo "  exit 4 (File too large), its checkpoint kept"
+resume "$d" kill
 
 for case in int kill int2 killint; do
     d="$work/$case"
