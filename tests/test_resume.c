@@ -6,13 +6,16 @@
  * its checkpoint each time, in new simulations made from the scene. Every
  * CSV must come out byte for byte as the straight run's. Then the ways a
  * checkpoint or its folder can be wrong, each refused with a message that
- * says what is wrong. And a run without checkpoints computes the same.
+ * says what is wrong. And a run without checkpoints computes the same, and
+ * a run killed outright (no checkpoint at the stop) after a stage's end
+ * goes on from the checkpoint there.
  */
 #include "testutil.h"
 
 #include <dirent.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "io/ckpt.h"
@@ -113,16 +116,18 @@ static const char *const csvs[] = {"observables.csv", "summary.csv", "state.csv"
                                    "state_links.csv"};
 
 /* A sheet through a long first stage and a force sweep, with every CSV
- * output, checkpoints every 4 time units (and at the stage's end); method and switching given. */
+ * output and no images (the movie's parts: cli_resume), checkpoints every
+ * 4 time units (and at the stage's end); method and switching given. */
 #define BASE_SETS(method, switching)                                                               \
     "network.rows=6", "network.cols=7", "network.jitter=0.02", "activity.pattern=\"core\"",        \
         "activity.phi=0.3", "activity.force=1.5", "dynamics.dt=0.01",                              \
         "dynamics.method=\"" method "\"", "activity.switching=\"" switching "\"",                  \
         "protocol=({ time = 31.0; average_from = 5.0; }, { force = { from = 0.5; to = 1.5; "       \
         "step = 0.5; }; time = 10.0; average_from = 2.0; })",                                      \
-        "outputs.observables={ every = 0.25; stability = true; chatter = true; }",                 \
-        "outputs.summary={ every = 0.05; }", "outputs.state={ at = ( 3.0, 30.0, \"end\" ); }",     \
-        "outputs.checkpoint.every=4.0"
+        "outputs={ observables = { every = 0.25; stability = true; chatter = true; }; summary = "  \
+        "{ "                                                                                       \
+        "every = 0.05; }; state = { at = ( 3.0, 30.0, \"end\" ); }; checkpoint = { every = 4.0; "  \
+        "}; }"
 
 static void check_resume(const char **sets, int n, const char *name)
 {
@@ -180,6 +185,67 @@ CASE(test_rkc_telegraph, "rkc", "telegraph")
 CASE(test_backward_euler_telegraph, "backward-euler", "telegraph")
 CASE(test_adaptive_events, "adaptive", "events")
 CASE(test_relax_mean_field, "relax", "mean-field")
+
+/* Killed at once (as kill -9) at its `stop_at`-th progress update after
+ * the start's: no checkpoint at the stop, the last one stays. */
+static int progress_die(void *ctx, const anet_sim *sim, int64_t step, int64_t total)
+{
+    if (progress_stop(ctx, sim, step, total))
+        _exit(9);
+    return 0;
+}
+
+/* The run killed (in a child process) after its stage's end, with
+ * checkpoints only there, resumed from that one. */
+static void check_resume_at_stage_end(const char **sets, int n, const char *name)
+{
+    anet_error err;
+    char straight[64], killed[64];
+    snprintf(straight, sizeof straight, "%s-straight", name);
+    snprintf(killed, sizeof killed, "%s-killed", name);
+    const char *only_ends[n + 1];
+    for (int i = 0; i < n; i++)
+        only_ends[i] = sets[i];
+    only_ends[n] = "outputs.checkpoint.every=0";
+    if (run_case(only_ends, n + 1, straight, 0, 0, 0, &err) != ANET_OK)
+        fail_msg("%s: %s", name, err.text);
+    fflush(NULL);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        /* the stage ends at step 3100; the second update is at 4096 */
+        anet_sim *sim = make_sim(only_ends, n + 1);
+        stopper s = {0, 2};
+        anet_run_desc desc = {
+            path_of(killed, ""), "test_resume", progress_die, &s, NULL, 0, 1, NULL};
+        anet_error e;
+        anet_error_reset(&e);
+        anet_run_scene(sim->scene, sim, &desc, &e);
+        _exit(0); /* not reached when killed */
+    }
+    int status = 0;
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 9);
+    int rc = run_case(only_ends, n + 1, killed, 1, 0, 0, &err);
+    if (rc != ANET_OK)
+        fail_msg("%s: resuming at the stage's end: %s", name, err.text);
+    for (size_t i = 0; i < sizeof csvs / sizeof *csvs; i++)
+        same_file(path_of(straight, csvs[i]), path_of(killed, csvs[i]));
+}
+
+static void test_heun_stage_end(void **state)
+{
+    (void)state;
+    const char *sets[] = {BASE_SETS("heun", "telegraph")};
+    check_resume_at_stage_end(sets, sizeof sets / sizeof *sets, "heun-stage-end");
+}
+
+static void test_adaptive_stage_end(void **state)
+{
+    (void)state;
+    const char *sets[] = {BASE_SETS("adaptive", "events")};
+    check_resume_at_stage_end(sets, sizeof sets / sizeof *sets, "adaptive-stage-end");
+}
 
 /* A stopped run's folder, for the refusals below: dir holds a run stopped
  * at its first progress call. */
@@ -299,6 +365,7 @@ int main(void)
         cmocka_unit_test(test_heun_full_telegraph), cmocka_unit_test(test_rk4_frozen),
         cmocka_unit_test(test_rkc_telegraph),       cmocka_unit_test(test_backward_euler_telegraph),
         cmocka_unit_test(test_adaptive_events),     cmocka_unit_test(test_relax_mean_field),
+        cmocka_unit_test(test_heun_stage_end),      cmocka_unit_test(test_adaptive_stage_end),
         cmocka_unit_test(test_bad_checkpoints),     cmocka_unit_test(test_ckpt_parse),
     };
     return cmocka_run_group_tests(tests, setup_root, teardown_root);

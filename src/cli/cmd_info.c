@@ -216,6 +216,38 @@ static void print_pictures(const anet_scene *scene, const anet_lattice *lat)
     }
 }
 
+/* Where the run keeps its checkpoints, and how many it writes: one at
+ * each stage's end but the last, one at each multiple of every before the
+ * end (at the next force value's start when it falls on a force value's
+ * end, so once where it meets a stage's end). */
+static void print_checkpoints(const anet_scene *scene, const anet_sim *sim)
+{
+    const anet_scene_checkpoint *ck = &scene->outputs.checkpoint;
+    if (!ck->enabled) {
+        printf("keeps: no checkpoints (outputs.checkpoint.enabled = false): a stopped run "
+               "starts over\n");
+        return;
+    }
+    long n = 0;
+    for (int k = 0; k + 1 < sim->n_segments; k++)
+        n += sim->segments[k + 1].stage != sim->segments[k].stage;
+    for (long j = 1; ck->every > 0.0 && j * ck->every < sim->total_steps * sim->dt; j++) {
+        int64_t s = (int64_t)ceil(j * ck->every / sim->dt - 1e-9);
+        int at_stage_end = 0;
+        for (int k = 0; k + 1 < sim->n_segments && !at_stage_end; k++)
+            at_stage_end = sim->segments[k].step_end == s &&
+                           sim->segments[k + 1].stage != sim->segments[k].stage;
+        n += !at_stage_end;
+    }
+    char every[64] = "";
+    if (ck->every > 0.0)
+        snprintf(every, sizeof every, ", every %g time units", ck->every);
+    printf("keeps: checkpoint/state.anet (and the movie's parts): at each stage's end%s and on "
+           "a signal, %ld in all; removed when the run completes (anet run --resume DIR goes "
+           "on from one)\n",
+           every, n);
+}
+
 /* A line per output the run writes, or one saying there is none. */
 static void print_outputs(const anet_scene *scene, const anet_sim *sim)
 {
@@ -236,6 +268,7 @@ static void print_outputs(const anet_scene *scene, const anet_sim *sim)
     if (!out->observables.enabled && !out->summary.enabled && !out->state.enabled &&
         scene->n_snapshots == 0 && !out->movie.enabled && scene->n_heatmaps == 0)
         printf("computes: nothing but the resolved scene (no outputs asked for)\n");
+    print_checkpoints(scene, sim);
 }
 
 /* The warning when dt is beyond the method's own limit (rkc sizes its

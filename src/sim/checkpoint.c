@@ -93,8 +93,11 @@ int anet_sim_restore(anet_sim *sim, const void *p, size_t n, const char *name, a
     unsigned begun = anet_blob_get_u8(&r);
     int64_t next_check = anet_blob_get_i64(&r);
     double force = anet_blob_get_f64(&r);
-    if (r.failed || !place_ok(sim, k, begun, step) || next_check < 0 ||
-        force != sim->segments[k].force)
+    /* the force is the value's own once it has begun; before (at a stage's
+     * end) still the value before's, which the run changes at the start */
+    const double want = begun || k == 0 ? sim->segments[k % (uint32_t)sim->n_segments].force
+                                        : sim->segments[(k - 1) % (uint32_t)sim->n_segments].force;
+    if (r.failed || !place_ok(sim, k, begun, step) || next_check < 0 || force != want)
         return anet_error_set(err, ANET_EINPUT,
                               "%s: corrupt checkpoint: step %lld, force value %u (%s), force %g "
                               "do not fit the protocol",
