@@ -96,6 +96,7 @@ add_library(anet_core STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/anet_shaders.c
   src/run/run.c
   src/run/outputs.c
+  src/run/trajectory.c
   src/run/images.c
   src/study/run.c
   src/study/charts.c

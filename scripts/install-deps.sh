@@ -2,8 +2,10 @@
 # Installs, from Debian's packages, what anet needs to build and run;
 # with --test also what only the test suite uses (chromium, for the HTML
 # report's test; OpenMPI, for anet sweep under mpirun; ffmpeg's ffprobe,
-# which checks that an interrupted run's movie plays; valgrind, for the test
-# valgrind). Idempotent: installs only what is missing.
+# which checks that an interrupted run's movie plays, and ffmpeg, which
+# decodes a resumed one; valgrind, for the test valgrind; ASE, the field's
+# reader of extended XYZ, for the trajectory's test). Idempotent: installs
+# only what is missing.
 set -eu
 # libegl-dev, libegl-mesa0, libgl1-mesa-dri: the EGL (surfaceless) GL backend
 # and the llvmpipe driver it loads; gnuplot-nox: the charts of anet accuracy.
@@ -12,7 +14,7 @@ pkgs="build-essential cmake pkg-config libgsl-dev libconfig-dev libcmocka-dev li
       libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libfreetype-dev fonts-dejavu-core
       gnuplot-nox"
 case "${1:-}" in
-    --test) pkgs="$pkgs chromium libopenmpi-dev openmpi-bin ffmpeg valgrind" ;;
+    --test) pkgs="$pkgs chromium libopenmpi-dev openmpi-bin ffmpeg python3-ase valgrind" ;;
     "") ;;
     *) echo "install-deps: unknown option '$1' (usage: install-deps.sh [--test])" >&2; exit 2 ;;
 esac

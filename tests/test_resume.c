@@ -112,8 +112,8 @@ static void same_file(const char *a, const char *b)
     free(pb);
 }
 
-static const char *const csvs[] = {"observables.csv", "summary.csv", "state.csv",
-                                   "state_links.csv"};
+static const char *const csvs[] = {"observables.csv", "summary.csv",       "state.csv",
+                                   "state_links.csv", "trajectory.extxyz", "trajectory_bonds.csv"};
 
 /* A sheet through a long first stage and a force sweep, with every CSV
  * output and no images (the movie's parts: cli_resume), checkpoints every
@@ -126,7 +126,8 @@ static const char *const csvs[] = {"observables.csv", "summary.csv", "state.csv"
         "step = 0.5; }; time = 10.0; average_from = 2.0; })",                                      \
         "outputs={ observables = { every = 0.25; stability = true; chatter = true; }; summary = "  \
         "{ "                                                                                       \
-        "every = 0.05; }; state = { at = ( 3.0, 30.0, \"end\" ); }; checkpoint = { every = 4.0; "  \
+        "every = 0.05; }; state = { at = ( 3.0, 30.0, \"end\" ); }; trajectory = { every = 0.5; "  \
+        "stress = true; }; checkpoint = { every = 4.0; "                                           \
         "}; }"
 
 static void check_resume(const char **sets, int n, const char *name)

@@ -263,9 +263,17 @@ static void print_outputs(const anet_scene *scene, const anet_sim *sim)
     if (out->state.enabled)
         printf("computes: %s: positions, sigma_mean and link states at %d time(s)\n",
                out->state.file, out->state.n_at);
+    const anet_scene_trajectory *tr = &out->trajectory;
+    if (tr->enabled)
+        printf("computes: %s: %s, a frame every %g (%lld frames): positions, active flags%s, "
+               "link states; the network once\n",
+               tr->file,
+               anet_scene_trajectory_format(tr) == ANET_TRAJ_H5MD ? "H5MD" : "extended XYZ",
+               tr->every, (long long)(sim->total_steps * sim->dt / tr->every + 1e-9) + 1,
+               tr->stress ? ", sigma_mean and the stress tensor" : "");
     print_movie(scene, sim);
     print_pictures(scene, sim->lat);
-    if (!out->observables.enabled && !out->summary.enabled && !out->state.enabled &&
+    if (!out->observables.enabled && !out->summary.enabled && !out->state.enabled && !tr->enabled &&
         scene->n_snapshots == 0 && !out->movie.enabled && scene->n_heatmaps == 0)
         printf("computes: nothing but the resolved scene (no outputs asked for)\n");
     print_checkpoints(scene, sim);

@@ -71,10 +71,10 @@ anet_csv *anet_csv_open(const char *path, const char *header, anet_error *err)
         free(c);
         return NULL;
     }
-    size_t n = strlen(header);
+    size_t n = header != NULL ? strlen(header) : 0;
     char *line = malloc(n + 1);
-    if (line == NULL ||
-        (memcpy(line, header, n), line[n] = '\n', append(c, line, n + 1, err)) != ANET_OK) {
+    if (line == NULL || (header != NULL && (memcpy(line, header, n), line[n] = '\n',
+                                            append(c, line, n + 1, err)) != ANET_OK)) {
         if (line == NULL)
             anet_error_set(err, ANET_ENOMEM, "%s: out of memory", path);
         free(line);
@@ -143,6 +143,11 @@ fail:
         close(c->fd);
     free(c);
     return NULL;
+}
+
+int anet_csv_text(anet_csv *c, const char *text, size_t n, anet_error *err)
+{
+    return append(c, text, n, err);
 }
 
 int anet_csv_sync(anet_csv *c, anet_csv_cursor *at, anet_error *err)

@@ -15,8 +15,8 @@
 
 typedef struct anet_csv anet_csv;
 
-/* Creates path (truncating) and writes the header line. NULL with err
- * (ANET_EIO naming the path) on failure. */
+/* Creates path (truncating) and writes the header line (NULL: none). NULL
+ * with err (ANET_EIO naming the path) on failure. */
 anet_csv *anet_csv_open(const char *path, const char *header, anet_error *err);
 
 /* Where a streamed CSV stands: its bytes of whole rows and their CRC-32. */
@@ -30,6 +30,10 @@ typedef struct {
  * it was changed), and is cut back to them, later rows to be appended.
  * NULL with err set on failure. */
 anet_csv *anet_csv_resume(const char *path, const anet_csv_cursor *at, anet_error *err);
+
+/* Appends n bytes of whole lines at once (a block of rows, as a frame of
+ * a trajectory), all or nothing, as anet_csv_row. ANET_OK or ANET_EIO. */
+int anet_csv_text(anet_csv *csv, const char *text, size_t n, anet_error *err);
 
 /* Puts the rows written so far on the disk (fsync) and says where the
  * file stands. ANET_OK or ANET_EIO. */

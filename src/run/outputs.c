@@ -7,6 +7,7 @@
 
 #include "io/csv.h"
 #include "run/run.h"
+#include "run/trajectory.h"
 #include "sim/hessian.h"
 #include "sim/stepper.h"
 
@@ -30,26 +31,26 @@ typedef struct {
     double *work;  /* n_nodes doubles for the Gershgorin bound */
 } series_obs;
 
-/* smallest step llround(k*every/dt) >= from and > last */
-static int64_t series_next(const series_obs *o, int64_t from)
+int64_t run_series_next(const anet_sim *sim, double every, int64_t last, int64_t from)
 {
-    if (from <= o->last)
-        from = o->last + 1;
-    double dt = o->sim->dt;
-    int64_t k = (int64_t)floor(from * dt / o->every) - 1;
+    if (from <= last)
+        from = last + 1;
+    double dt = sim->dt;
+    int64_t k = (int64_t)floor(from * dt / every) - 1;
     if (k < 0)
         k = 0;
     for (;; k++) {
-        int64_t s = (int64_t)llround(k * o->every / dt);
+        int64_t s = (int64_t)llround(k * every / dt);
         if (s >= from)
-            return s > o->sim->total_steps ? INT64_MAX : s;
+            return s > sim->total_steps ? INT64_MAX : s;
     }
 }
 
 static int64_t observables_next(void *ctx, const anet_segment *seg, int64_t from)
 {
     (void)seg;
-    return series_next(ctx, from);
+    const series_obs *o = ctx;
+    return run_series_next(o->sim, o->every, o->last, from);
 }
 
 static int observables_observe(void *ctx, const anet_frame *fr, anet_error *err)
@@ -214,6 +215,7 @@ struct run_outputs {
     series_obs obs;
     summary_obs sum;
     state_obs st;
+    run_trajectory *traj;
 };
 
 /* A CSV opened fresh with its header, or resumed at the place the
@@ -393,6 +395,11 @@ int run_outputs_open(run_outputs **out, const anet_scene *scene, const anet_sim 
     if (rc == ANET_OK && so->state.enabled &&
         (rc = ck_section(ck, ck_n, "STAT", ck_name, &sec, &r, err)) == ANET_OK)
         rc = open_state(ro, scene, sim, dir, r, ck_name, obs, n_obs, err);
+    if (rc == ANET_OK && so->trajectory.enabled &&
+        (rc = ck_section(ck, ck_n, "TRAJ", ck_name, &sec, &r, err)) == ANET_OK &&
+        (rc = run_trajectory_open(&ro->traj, scene, sim, dir, r, ck_name, &obs[*n_obs], err)) ==
+            ANET_OK)
+        ++*n_obs;
     return rc;
 }
 
@@ -428,6 +435,8 @@ int run_outputs_checkpoint(run_outputs *ro, anet_blob *b, anet_error *err)
         save_cursor(b, &links);
         anet_blob_end(b);
     }
+    if (rc == ANET_OK && ro->traj != NULL)
+        rc = run_trajectory_checkpoint(ro->traj, b, err);
     return rc;
 }
 
@@ -439,6 +448,7 @@ int run_outputs_close(run_outputs *ro, anet_error *err)
     rc |= anet_csv_close(ro->sum.csv, err);
     rc |= anet_csv_close(ro->st.nodes, err);
     rc |= anet_csv_close(ro->st.links, err);
+    rc |= run_trajectory_close(ro->traj, err);
     free(ro->obs.work);
     free(ro->sum.rg);
     free(ro->sum.rg_a);

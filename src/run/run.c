@@ -371,7 +371,7 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
                    anet_error *err)
 {
     const anet_scene_outputs *out = &scene->outputs;
-    anet_observer obs[5];
+    anet_observer obs[6];
     int n_obs = 0;
     anet_images *images = NULL;
     run_outputs *outs = NULL;

@@ -1,6 +1,6 @@
 /* Small text helpers of the scene layer: bounded concatenation, numbers in
- * their shortest exact form, user strings quoted for messages, and a
- * growable text buffer.
+ * their shortest exact form, user strings quoted for messages, a
+ * growable text buffer, and a trajectory's format from its file's name.
  */
 #include <math.h>
 #include <stdio.h>
@@ -120,4 +120,14 @@ void sc_buf_add(buf *b, const char *s, size_t n)
 void sc_buf_str(buf *b, const char *s)
 {
     sc_buf_add(b, s, strlen(s));
+}
+
+anet_traj_format anet_scene_trajectory_format(const anet_scene_trajectory *t)
+{
+    if (t->format != ANET_TRAJ_AUTO)
+        return (anet_traj_format)t->format;
+    size_t n = strlen(t->file);
+    int h5 = (n > 3 && strcmp(t->file + n - 3, ".h5") == 0) ||
+             (n > 5 && strcmp(t->file + n - 5, ".h5md") == 0);
+    return h5 ? ANET_TRAJ_H5MD : ANET_TRAJ_EXTXYZ;
 }

@@ -169,6 +169,26 @@ typedef struct {
     anet_scene_picture pic;     /* width/height odd: rounded down to even (with a note) */
 } anet_scene_movie;
 
+/* outputs.trajectory: frames of the whole sheet every `every` time units,
+ * in a format other tools read (run/trajectory.h). */
+typedef enum {
+    ANET_TRAJ_AUTO,   /* from the file's name: .h5 / .h5md: H5MD, else extended XYZ */
+    ANET_TRAJ_EXTXYZ, /* extended XYZ (ASE, OVITO) */
+    ANET_TRAJ_H5MD    /* H5MD 1.1 (HDF5) */
+} anet_traj_format;
+
+typedef struct {
+    int enabled;
+    char file[ANET_PATH_MAX];
+    double every; /* time between frames, > 0, counted from the start */
+    int format;   /* anet_traj_format */
+    int stress;   /* per-node sigma_mean and the stress tensor too */
+} anet_scene_trajectory;
+
+/* The format a trajectory gets: its format, or when "auto" by the file's
+ * name (.h5, .h5md: H5MD; else extended XYZ). */
+anet_traj_format anet_scene_trajectory_format(const anet_scene_trajectory *t);
+
 /* outputs.checkpoint: what a run keeps to go on from after an
  * interruption (run/run.h, `anet run --resume`). */
 typedef struct {
@@ -183,6 +203,7 @@ typedef struct {
     anet_scene_series summary;     /* outputs.summary {file, every}: every = sampling interval */
     anet_scene_state state;        /* outputs.state {file, at} */
     anet_scene_movie movie;        /* outputs.movie */
+    anet_scene_trajectory trajectory;
     anet_scene_checkpoint checkpoint;
 } anet_scene_outputs;
 

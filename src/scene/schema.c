@@ -68,6 +68,7 @@ static const char *const color_names[] = {"links", "stress", "both", NULL};
 static const char *const view_names[] = {"sheet", "fit", NULL};
 static const char *const layout_names[] = {"lattice", "network", NULL};
 static const char *const colormap_names[] = {"blue-white-red", NULL};
+static const char *const trajectory_format_names[] = {"auto", "extxyz", "h5md", NULL};
 static const char *const preset_names[] = {"ultrafast", "superfast", "veryfast", "faster",
                                            "fast",      "medium",    "slow",     "slower",
                                            "veryslow",  "placebo",   NULL};
@@ -599,6 +600,43 @@ const key sc_schema[] = {
      .allowed = "times >= 0 or `\"end\"`, 1 to 64 items",
      .meaning = "times of the snapshots, counted from the start of the run; \"end\" is the end "
                 "of the run"},
+    {.path = "outputs.trajectory",
+     .kind = K_OUTPUT,
+     SC(outputs.trajectory.enabled),
+     .shown = "absent (off)",
+     .meaning = "Frames of the whole sheet for other tools (OVITO, ASE, h5py) and for `anet "
+                "render`: every node's position and, with `stress`, its sigma_mean and stress "
+                "tensor; every active link's state; the network (bonds, active links and "
+                "nodes) once (trajectory files below)."},
+    {.path = "outputs.trajectory.file",
+     .kind = K_FILE,
+     SC(outputs.trajectory.file),
+     .sdef = "trajectory.extxyz",
+     .meaning = "path of the trajectory; with extended XYZ the bonds go to `<stem>_bonds.csv` "
+                "beside it"},
+    {.path = "outputs.trajectory.every",
+     .kind = K_FLOAT,
+     SC(outputs.trajectory.every),
+     .def = 1.0,
+     .range = R_LO | R_LO_OPEN,
+     .lo = 0,
+     .unit = "gamma/K",
+     .meaning = "time between frames, counted from the start of the run (each at the nearest "
+                "step)"},
+    {.path = "outputs.trajectory.format",
+     .kind = K_ENUM,
+     SC(outputs.trajectory.format),
+     .sdef = "auto",
+     .choices = trajectory_format_names,
+     .meaning = "extxyz = extended XYZ (a frame a block, text); h5md = H5MD 1.1 in HDF5 "
+                "(chunked, compressed, readable while the run goes on); auto = h5md for a file "
+                "ending in .h5 or .h5md, else extxyz"},
+    {.path = "outputs.trajectory.stress",
+     .kind = K_BOOL,
+     SC(outputs.trajectory.stress),
+     .def = 0,
+     .meaning = "add each node's sigma_mean and stress tensor (sxx, syy, sxy) to every frame "
+                "(the stress costs about as much as a step per frame)"},
     {.path = "outputs.checkpoint",
      .kind = K_GROUP,
      .shown = "all defaults (on)",

@@ -229,6 +229,26 @@ add_test(NAME cli_diff_onto_input
 # ffprobe comes with scripts/install-deps.sh --test)
 find_program(ANET_FFPROBE ffprobe)
 anet_tool_test(interrupt interrupt_check.sh "${ANET_FFPROBE}" TRUE "ffprobe (ffmpeg)")
+# the trajectory read with the field's own readers (Debian's python3 with
+# python3-ase; scripts/install-deps.sh --test installs it): ASE for
+# extended XYZ
+find_program(ANET_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+set(ANET_HAVE_ASE FALSE)
+if(ANET_DEBIAN_PYTHON)
+  execute_process(COMMAND ${ANET_DEBIAN_PYTHON} -c "import ase.io"
+                  RESULT_VARIABLE ase_missing OUTPUT_QUIET ERROR_QUIET)
+  if(ase_missing EQUAL 0)
+    set(ANET_HAVE_ASE TRUE)
+  endif()
+endif()
+if(ANET_HAVE_ASE)
+  add_test(NAME cli_trajectory_ase
+    COMMAND ${ANET_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/trajectory_check.py
+            $<TARGET_FILE:anet> ${CMAKE_CURRENT_BINARY_DIR}/cli_trajectory_ase)
+else()
+  message(WARNING "anet: no python3 with ASE (python3-ase): the test cli_trajectory_ase is not "
+                  "built (scripts/install-deps.sh --test installs it)")
+endif()
 # movie runs stopped at random moments (SIGINT, kill -9) and resumed: every
 # CSV byte for byte, every frame once (resume_check.sh; ffmpeg decodes)
 find_program(ANET_FFMPEG ffmpeg)
