@@ -81,6 +81,7 @@ add_library(anet_core STATIC
   src/sim/stability.c
   src/io/csv.c
   src/io/ckpt.c
+  src/io/extxyz.c
   src/io/png.c
   src/io/movie.c
   src/render/glctx.c
@@ -97,6 +98,7 @@ add_library(anet_core STATIC
   src/run/run.c
   src/run/outputs.c
   src/run/trajectory.c
+  src/run/rerender.c
   src/run/images.c
   src/study/run.c
   src/study/charts.c
@@ -128,6 +130,7 @@ add_executable(anet
   src/cli/cmd_accuracy.c
   src/cli/cmd_limits.c
   src/cli/cmd_sweep.c
+  src/cli/cmd_render.c
   src/cli/common.c
   src/cli/progress.c
 )

@@ -351,6 +351,9 @@ static const char general_help[] =
     "  sweep [SCENE] -o DIR --vary KEY=VALUES... [--samples N] [--jobs N]\n"
     "                      the scene at every point of a grid of keys, each sampled over\n"
     "                      seeds, on every core; resumable; combined into CSV tables\n"
+    "  render TRAJ [SCENE] [-o DIR] [--set KEY=VALUE]...\n"
+    "                      the scene's snapshots, heat maps and movie drawn again from a\n"
+    "                      run's trajectory, without simulating\n"
     "  help [COMMAND]      help on a command; `anet help scene` prints the scene keys\n"
     "\n"
     "  --version, --help\n"
@@ -520,9 +523,11 @@ static const char sweep_help[] =
     "command that repeats it alone); a scene without outputs.summary gets one.\n"
     "\n"
     "Resumable: a run is done once its outputs are complete and DIR/runs/X/done is\n"
-    "written; the same sweep started again into DIR (default ./sweep) skips the done\n"
-    "runs and runs the others again; a different one (scene, keys, values, samples,\n"
-    "seed key: DIR/sweep.manifest) is refused. A failed run is recorded\n"
+    "written; Ctrl-C, SIGTERM or SIGHUP stop the runs going with their checkpoints;\n"
+    "the same sweep started again into DIR (default ./sweep) skips the done runs,\n"
+    "resumes the stopped ones from their checkpoints and runs the others again; a\n"
+    "different one (scene, keys, values, samples, seed key: DIR/sweep.manifest) is\n"
+    "refused. A failed run is recorded\n"
     "(DIR/runs/X/failed) and the others go on; the exit code is then 3.\n"
     "\n"
     "Writes DIR/sweep.csv (a row per run and stage: point, sample, the varied keys,\n"
@@ -549,6 +554,20 @@ static const char bench_help[] =
     "veryfast), wall clock, best of 3; prints render_fps, encode_fps, movie_fps and\n"
     "pipeline_over_encoder (pipeline time / encoder-alone time).\n";
 
+static const char render_help[] =
+    "usage: anet render TRAJ [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet] [--gl osmesa|egl]\n"
+    "                   [--deterministic]\n"
+    "\n"
+    "Draws SCENE's pictures (outputs.snapshot, outputs.heatmap, outputs.movie, with\n"
+    "every drawing key: colours, view, overlay, range, size, fps) from TRAJ, the\n"
+    "extended XYZ trajectory a run of that scene wrote (outputs.trajectory), without\n"
+    "simulating: change a colour, the camera or the frame rate with --set and draw\n"
+    "again. Without SCENE: resolved.scene beside TRAJ (the run's own). The network is\n"
+    "built from the scene and checked against TRAJ's bonds file (<stem>_bonds.csv);\n"
+    "each picture takes the frame nearest its time (a note says when one falls\n"
+    "between frames). The stress, where a picture shows it, is computed from the\n"
+    "frame's positions and link states as the run computes it.\n";
+
 int anet_cli_help(const char *command, FILE *out)
 {
     if (command == NULL)
@@ -567,6 +586,8 @@ int anet_cli_help(const char *command, FILE *out)
         fputs(limits_help, out);
     else if (strcmp(command, "sweep") == 0)
         fputs(sweep_help, out);
+    else if (strcmp(command, "render") == 0)
+        fputs(render_help, out);
     else if (strcmp(command, "scene") == 0)
         anet_scene_reference(out);
     else if (strcmp(command, "help") == 0)

@@ -75,7 +75,7 @@ static int trajectory_observe(void *ctx, const anet_frame *fr, anet_error *err)
             n, t->stress ? ":sigma_mean:R:1:sxx:R:1:syy:R:1:sxy:R:1" : "", fr->t,
             (long long)fr->step, fr->segment->force, fr->rg, fr->energy, fr->n_on, t->links_on);
     for (int i = 0; i < n && !bad; i++) {
-        bad = put(t, &len, "X %.15g %.15g 0 %d", fr->x[i], fr->y[i], sim->node_active[i]);
+        bad = put(t, &len, "X %.17g %.17g 0 %d", fr->x[i], fr->y[i], sim->node_active[i]);
         if (!bad && t->stress)
             bad = put(t, &len, " %.12g %.12g %.12g %.12g", fr->sigma_mean[i], fr->sxx[i],
                       fr->syy[i], fr->sxy[i]);
@@ -90,15 +90,20 @@ static int trajectory_observe(void *ctx, const anet_frame *fr, anet_error *err)
     return rc;
 }
 
-/* The network, once: <stem>_bonds.csv beside path. */
-static int write_bonds(const anet_sim *sim, const char *path, anet_error *err)
+void run_trajectory_bonds_path(const char *path, char *out, size_t cap)
 {
-    char bpath[1200];
     size_t n = strlen(path);
     const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
     if (dot != NULL && (slash == NULL || dot > slash))
         n = (size_t)(dot - path);
-    snprintf(bpath, sizeof bpath, "%.*s_bonds.csv", (int)n, path);
+    snprintf(out, cap, "%.*s_bonds.csv", (int)n, path);
+}
+
+/* The network, once: <stem>_bonds.csv beside path. */
+static int write_bonds(const anet_sim *sim, const char *path, anet_error *err)
+{
+    char bpath[1200];
+    run_trajectory_bonds_path(path, bpath, sizeof bpath);
     anet_atomic a;
     int rc = anet_atomic_open(&a, bpath, err);
     if (rc != ANET_OK)

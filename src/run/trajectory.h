@@ -3,13 +3,12 @@
  *
  * Extended XYZ (ASE's and OVITO's reader): a block per frame, its first
  * line the number of nodes, its second the properties of each node line
- * (species "X", pos x y 0, active 0/1, with `stress` sigma_mean and sxx,
- * syy, sxy) and the frame's values: Time, step, force, rg, energy, n_on,
- * pbc "F F F" and links_on, a string of one character per active link in
- * the order of the bonds file ("+" ON, "-" OFF). The network goes once to
- * <stem>_bonds.csv beside it: bond,a,b,active,link for every bond kept
- * (bond: as in the state's links file; link: the index into links_on, -1
- * for a passive bond). Each frame is written whole (io/csv.h).
+ * (species "X", pos x y 0 with 17 digits, so every double reads back
+ * exactly, active 0/1, with `stress` sigma_mean and sxx, syy, sxy) and the frame's values: Time,
+ * step, force, rg, energy, n_on, pbc "F F F" and links_on, a string of one character per active
+ * link in the order of the bonds file ("+" ON, "-" OFF). The network goes once to <stem>_bonds.csv
+ * beside it: bond,a,b,active,link for every bond kept (bond: as in the state's links file; link:
+ * the index into links_on, -1 for a passive bond). Each frame is written whole (io/csv.h).
  */
 #ifndef ANET_RUN_TRAJECTORY_H
 #define ANET_RUN_TRAJECTORY_H
@@ -22,6 +21,9 @@
 #include "sim/sim.h"
 
 typedef struct run_trajectory run_trajectory;
+
+/* The bonds file beside the trajectory at path: <stem>_bonds.csv. */
+void run_trajectory_bonds_path(const char *path, char *out, size_t cap);
 
 /* Opens the scene's trajectory under dir, fresh (r NULL: the bonds file
  * written too) or resumed from the checkpoint's section r (ck_name for

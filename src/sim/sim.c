@@ -364,7 +364,7 @@ double anet_sim_rg(const anet_sim *sim)
     return rg;
 }
 
-static int compute(anet_sim *sim, unsigned needs, anet_frame *fr, const anet_segment *seg,
+int anet_sim_frame(anet_sim *sim, unsigned needs, const anet_segment *seg, anet_frame *fr,
                    anet_error *err)
 {
     const anet_lattice *lat = sim->lat;
@@ -412,7 +412,7 @@ static int observe_due(anet_sim *sim, anet_observer *obs, int n_obs, const anet_
     if (!due)
         return ANET_OK;
     anet_frame fr;
-    int rc = compute(sim, needs, &fr, seg, err);
+    int rc = anet_sim_frame(sim, needs, seg, &fr, err);
     for (int i = 0; rc == ANET_OK && i < n_obs; i++)
         if (obs[i].next_step(obs[i].ctx, seg, sim->step) == sim->step)
             rc = obs[i].observe(obs[i].ctx, &fr, err);
@@ -725,7 +725,7 @@ static int segment_end(anet_sim *sim, anet_observer *obs, int n_obs, const anet_
     if (!any_end)
         return ANET_OK;
     anet_frame fr;
-    int rc = compute(sim, end_needs, &fr, seg, err);
+    int rc = anet_sim_frame(sim, end_needs, seg, &fr, err);
     fr.partial = partial;
     for (int i = 0; i < n_obs && rc == ANET_OK; i++)
         if (obs[i].segment_end)

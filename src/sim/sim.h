@@ -74,9 +74,9 @@ typedef struct {
 } anet_observer;
 
 /* Called at the start (its result unused) and every few thousand steps
- * with the progress so far; may call anet_sim_rg. Returns nonzero to stop the run: the force value it is in
- * ends there (observers' segment_end with frame->partial set) and
- * anet_sim_run returns ANET_EINTR naming the time and step. */
+ * with the progress so far; may call anet_sim_rg. Returns nonzero to stop the run: the force value
+ * it is in ends there (observers' segment_end with frame->partial set) and anet_sim_run returns
+ * ANET_EINTR naming the time and step. */
 typedef int (*anet_progress_fn)(void *ctx, const anet_sim *sim, int64_t step, int64_t total);
 
 /* What anet_sim_run calls besides the observers (every field may be 0).
@@ -240,6 +240,12 @@ double anet_sim_fold_lambda(double f, double ls);
  * length ls is at rest: K (L - 1) + f s(L) = 0 (bond.h); 0 for the bare
  * law at f >= K b (the bond collapses), 1 - f for f <= 0. */
 double anet_bond_equilibrium(double f, double ls);
+
+/* The frame observers would see at the current state, in force value seg,
+ * with needs (ANET_NEED_*) computed (for drawing stored frames: `anet
+ * render`). ANET_OK, or ANET_ENOMEM with err set. */
+int anet_sim_frame(anet_sim *sim, unsigned needs, const anet_segment *seg, anet_frame *fr,
+                   anet_error *err);
 
 /* Current Rg (for progress lines). */
 double anet_sim_rg(const anet_sim *sim);

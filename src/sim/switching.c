@@ -423,3 +423,12 @@ int anet_switching_restore(anet_switching *sw, anet_blob_in *r, char *why, size_
     }
     return r->failed ? ANET_EINPUT : ANET_OK;
 }
+
+void anet_switching_set_states(anet_switching *sw, const unsigned char *on)
+{
+    sw->n_on = 0;
+    for (int k = 0; k < sw->d.n_links; k++) {
+        sw->on[k] = sw->d.kind == ANET_SWITCH_MEAN_FIELD ? 1 : on[k] != 0;
+        sw->n_on += sw->on[k];
+    }
+}

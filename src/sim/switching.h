@@ -89,6 +89,11 @@ double anet_switching_next_time(const anet_switching *sw, int link);
  * telegraph and frozen, P for mean-field. */
 double anet_switching_weight(const anet_switching *sw, int link);
 
+/* Sets the states of the current step to on[0..n_links-1] (nonzero: ON)
+ * without switching (for drawing a stored frame: `anet render`); the
+ * pending switches are left as they are. Mean-field links stay ON. */
+void anet_switching_set_states(anet_switching *sw, const unsigned char *on);
+
 /* Checkpoints: the whole state (states, random streams, pending switches)
  * into b; ANET_OK or ANET_ENOMEM. */
 int anet_switching_save(const anet_switching *sw, anet_blob *b);

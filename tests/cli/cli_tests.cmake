@@ -249,9 +249,12 @@ else()
   message(WARNING "anet: no python3 with ASE (python3-ase): the test cli_trajectory_ase is not "
                   "built (scripts/install-deps.sh --test installs it)")
 endif()
+find_program(ANET_FFMPEG ffmpeg)
+# anet render: a run's pictures drawn again from its trajectory, the same
+# bytes and frames (render_check.sh; ffmpeg decodes the movies)
+anet_tool_test(render render_check.sh "${ANET_FFMPEG}" TRUE "ffmpeg")
 # movie runs stopped at random moments (SIGINT, kill -9) and resumed: every
 # CSV byte for byte, every frame once (resume_check.sh; ffmpeg decodes)
-find_program(ANET_FFMPEG ffmpeg)
 anet_tool_test(resume resume_check.sh "${ANET_FFMPEG}" TRUE "ffmpeg")
 # a file size limit (ulimit -f: EFBIG, SIGXFSZ ignored): exit 4, the CSV cut
 # back to its last whole row, no temporary left

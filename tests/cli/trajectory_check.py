@@ -5,9 +5,9 @@ The tiny sheet (12 x 12, two stages, 35 time units) writes a trajectory
 every 5 time units with the stress, and state.csv at some of those times:
 - ase.io.read(..., index=":") gives 8 frames, at t = 0, 5, ..., 35, each
   with its step, force, rg and n_on, and every node's species X, z = 0;
-- at the state's times, the positions equal state.csv's and sigma_mean
-  too, to the digits printed (the same digits: each is read as the same
-  double), the active flags too; links_on equals the ON column of the
+- at the state's times, the positions equal state.csv's to the 15 digits
+  it prints (the trajectory prints 17, every double exactly), sigma_mean
+  too (12 digits in both: read as the same double), the active flags too; links_on equals the ON column of the
   state's links file for the active links, in the bonds file's order;
 - rg equals observables.csv's at the same times;
 - the bonds file lists the state's links file's bonds, with the same
@@ -17,6 +17,7 @@ every 5 time units with the stress, and state.csv at some of those times:
 """
 import csv
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -78,7 +79,8 @@ for t, k in ((5.0, 1), (20.0, 4), (35.0, 7)):
         fail("state.csv: %d nodes at t = %g" % (len(at), t))
     for r in at:
         i = int(r["node"])
-        if (a.positions[i, 0], a.positions[i, 1]) != (float(r["x"]), float(r["y"])):
+        # state.csv prints 15 digits, the trajectory 17 (exact): the same at 15
+        if ("%.15g" % a.positions[i, 0], "%.15g" % a.positions[i, 1]) != (r["x"], r["y"]):
             fail("t = %g, node %d: (%r, %r) in the trajectory, (%s, %s) in state.csv"
                  % (t, i, a.positions[i, 0], a.positions[i, 1], r["x"], r["y"]))
         if a.arrays["sigma_mean"][i] != float(r["sigma_mean"]):
@@ -112,6 +114,7 @@ print("%d frames; rg as observables.csv; the bonds file as state_links.csv" % le
 
 # stopped midway by SIGINT: every frame whole
 d = os.path.join(work, "stopped")
+shutil.rmtree(d, ignore_errors=True)  # a file of an earlier try would be seen at once
 p = run(d, "protocol=({ time = 100000.0; })", "outputs.trajectory={ every = 1.0; }",
         'outputs.state.at=("end")', wait=False)
 path = os.path.join(d, "trajectory.extxyz")
