@@ -36,7 +36,7 @@ static const char scene_text[] =
 static char dir[256];
 #define N_CSV 4
 static const char *const csv_names[N_CSV] = {"observables.csv", "summary.csv", "state.csv",
-                                              "state_links.csv"};
+                                             "state_links.csv"};
 static char *csv_data[N_CSV];
 static size_t csv_len[N_CSV];
 
@@ -62,8 +62,8 @@ static int run(int resume, anet_progress_fn progress)
 {
     anet_error err;
     anet_error_reset(&err);
-    anet_scene *sc = anet_scene_load_text("fuzz.scene", scene_text, strlen(scene_text), NULL, 0,
-                                          &err);
+    anet_scene *sc =
+        anet_scene_load_text("fuzz.scene", scene_text, strlen(scene_text), NULL, 0, &err);
     anet_sim *sim = sc != NULL ? anet_sim_alloc(sc, &err) : NULL;
     int calls = 0, rc = err.status;
     if (sim != NULL) {
