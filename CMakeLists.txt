@@ -28,6 +28,19 @@ find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
 # zlib (Debian's zlib1g-dev): the checkpoints' CRC-32.
 find_package(ZLIB REQUIRED)
+# HDF5's C library (Debian's serial libhdf5-dev): the H5MD trajectories
+# (src/io/h5md.c). FindHDF5 defines hdf5::hdf5 from CMake 3.19 on.
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(HDF5_IS_PARALLEL)
+  message(WARNING "anet: HDF5 ${HDF5_VERSION} is a parallel build; anet writes its H5MD files serially")
+endif()
+if(NOT TARGET hdf5::hdf5)
+  add_library(hdf5::hdf5 INTERFACE IMPORTED)
+  set_target_properties(hdf5::hdf5 PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${HDF5_C_INCLUDE_DIRS}"
+    INTERFACE_COMPILE_DEFINITIONS "${HDF5_C_DEFINITIONS}"
+    INTERFACE_LINK_LIBRARIES "${HDF5_C_LIBRARIES}")
+endif()
 find_package(Freetype REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # EGL (libglvnd's libEGL, Debian libegl-dev) for the surfaceless backend.
@@ -83,6 +96,7 @@ add_library(anet_core STATIC
   src/io/ckpt.c
   src/io/png.c
   src/io/movie.c
+  src/io/h5md.c
   src/render/glctx.c
   src/render/glctx_osmesa.c
   src/render/glctx_egl.c
@@ -116,7 +130,7 @@ target_compile_definitions(anet_core PUBLIC _POSIX_C_SOURCE=200809L
   ANET_VERSION="${PROJECT_VERSION}")
 target_link_libraries(anet_core PUBLIC GSL::gsl PkgConfig::LIBCONFIG PNG::PNG ZLIB::ZLIB m)
 target_link_libraries(anet_core PRIVATE PkgConfig::OSMESA PkgConfig::EGL PkgConfig::LIBAV Freetype::Freetype
-                                        Threads::Threads)
+                                        Threads::Threads hdf5::hdf5)
 
 add_executable(anet
   src/cli/main.c

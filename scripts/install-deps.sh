@@ -3,16 +3,19 @@
 # with --test also what only the test suite uses (chromium, for the HTML
 # report's test; OpenMPI, for anet sweep under mpirun; ffmpeg's ffprobe,
 # which checks that an interrupted run's movie plays; valgrind, for the test
-# valgrind). Idempotent: installs only what is missing.
+# valgrind; python3-h5py and hdf5-tools, which read the H5MD trajectories in
+# the test h5md_check). Idempotent: installs only what is missing.
 set -eu
 # libegl-dev, libegl-mesa0, libgl1-mesa-dri: the EGL (surfaceless) GL backend
-# and the llvmpipe driver it loads; gnuplot-nox: the charts of anet accuracy.
+# and the llvmpipe driver it loads; gnuplot-nox: the charts of anet accuracy;
+# libhdf5-dev: the H5MD trajectories (Debian's serial HDF5).
 pkgs="build-essential cmake pkg-config libgsl-dev libconfig-dev libcmocka-dev libpng-dev zlib1g-dev libosmesa6-dev
+      libhdf5-dev
       libegl-dev libegl-mesa0 libgl1-mesa-dri
       libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libfreetype-dev fonts-dejavu-core
       gnuplot-nox"
 case "${1:-}" in
-    --test) pkgs="$pkgs chromium libopenmpi-dev openmpi-bin ffmpeg valgrind" ;;
+    --test) pkgs="$pkgs chromium libopenmpi-dev openmpi-bin ffmpeg valgrind python3-h5py hdf5-tools" ;;
     "") ;;
     *) echo "install-deps: unknown option '$1' (usage: install-deps.sh [--test])" >&2; exit 2 ;;
 esac

@@ -27,6 +27,42 @@ anet_unit_test(test_snapshot)
 target_link_libraries(test_snapshot PRIVATE PkgConfig::LIBAV)
 anet_unit_test(test_movie)
 target_link_libraries(test_movie PRIVATE PkgConfig::LIBAV)
+anet_unit_test(test_h5md)
+target_link_libraries(test_h5md PRIVATE hdf5::hdf5)
+# H5MD files read by h5py, independently of the C code (tests/h5md_check.py):
+# the metadata and values, a SWMR reader while tests/h5md_writer appends, a
+# writer killed between appends and resumed. Debian's python3-h5py is for
+# the system's python3, which a python3 first on PATH (pyenv, a venv) may
+# not be: the first of them that imports h5py runs it.
+add_executable(h5md_writer h5md_writer.c)
+target_link_libraries(h5md_writer PRIVATE anet_core)
+find_program(ANET_PYTHON3 python3)
+set(ANET_H5PY_PYTHON "")
+foreach(py ${ANET_PYTHON3} /usr/bin/python3)
+  if(NOT ANET_H5PY_PYTHON AND EXISTS "${py}")
+    execute_process(COMMAND ${py} -c "import h5py, numpy" RESULT_VARIABLE rc
+                    OUTPUT_QUIET ERROR_QUIET)
+    if(rc EQUAL 0)
+      set(ANET_H5PY_PYTHON ${py})
+    endif()
+  endif()
+endforeach()
+find_program(ANET_H5CLEAR h5clear)
+find_program(ANET_H5DUMP h5dump)
+if(ANET_H5PY_PYTHON)
+  add_test(NAME h5md_check
+    COMMAND ${ANET_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/h5md_check.py
+            $<TARGET_FILE:h5md_writer> ${CMAKE_CURRENT_BINARY_DIR}/h5md_check
+            "$<$<BOOL:${ANET_H5CLEAR}>:${ANET_H5CLEAR}>" "$<$<BOOL:${ANET_H5DUMP}>:${ANET_H5DUMP}>")
+  set_tests_properties(h5md_check PROPERTIES TIMEOUT 120)
+  if(NOT ANET_H5CLEAR OR NOT ANET_H5DUMP)
+    message(WARNING "anet: no h5clear/h5dump: the test h5md_check skips its HDF5 tool checks "
+                    "(scripts/install-deps.sh --test installs hdf5-tools)")
+  endif()
+else()
+  message(WARNING "anet: no python3 with h5py: the test h5md_check is not built "
+                  "(scripts/install-deps.sh --test installs python3-h5py)")
+endif()
 # The renderer when Mesa offers no 3.3 core context: a clear error, no crash.
 add_test(NAME test_render_no_context COMMAND test_render --no-context)
 
