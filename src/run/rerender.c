@@ -135,6 +135,19 @@ int anet_rerender(const anet_scene *scene, anet_sim *sim, anet_rerender_desc *de
                               "%s: no pictures to draw: the scene has no outputs.snapshot, "
                               "outputs.heatmap or outputs.movie",
                               scene->source);
+    /* an H5MD file (HDF5's signature) is not one this reader takes */
+    unsigned char sig[8] = {0};
+    FILE *probe = fopen(desc->trajectory, "rb");
+    if (probe != NULL) {
+        size_t got = fread(sig, 1, sizeof sig, probe);
+        fclose(probe);
+        if (got == sizeof sig && memcmp(sig, "\x89HDF\r\n\x1a\n", 8) == 0)
+            return anet_error_set(err, ANET_EINPUT,
+                                  "%s: an H5MD (HDF5) trajectory: anet render draws from "
+                                  "extended XYZ ones; write the run's trajectory with "
+                                  "outputs.trajectory.format = \"extxyz\" to draw from it",
+                                  desc->trajectory);
+    }
     int rc = check_bonds(sim, desc->trajectory, err);
     if (rc == ANET_OK)
         rc = anet_mkdirs(desc->outdir, err);

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "io/csv.h"
+#include "io/h5md.h"
 #include "run/outputs.h"
 #include "sim/lattice.h"
 
@@ -13,10 +14,12 @@ struct run_trajectory {
     const anet_sim *sim;
     double every;
     int stress;
-    int64_t last;   /* last step observed; -1: none */
-    int64_t frames; /* frames written */
-    anet_csv *xyz;
-    char *buf; /* a frame's text */
+    int64_t last;      /* last step observed; -1: none */
+    int64_t frames;    /* frames written */
+    anet_csv *xyz;     /* extended XYZ */
+    anet_h5md *h5;     /* or H5MD */
+    unsigned char *on; /* H5MD: the frame's link states */
+    char *buf;         /* a frame's text */
     size_t cap;
     char *links_on; /* n_links + 1 */
 };
@@ -57,12 +60,41 @@ static int64_t trajectory_next(void *ctx, const anet_segment *seg, int64_t from)
     return run_series_next(t->sim, t->every, t->last, from);
 }
 
+static int h5md_observe(run_trajectory *t, const anet_frame *fr, anet_error *err)
+{
+    const anet_sim *sim = t->sim;
+    const unsigned char *on = anet_switching_states(sim->sw);
+    for (int l = 0; l < sim->n_links; l++)
+        t->on[l] = on[l] != 0;
+    anet_h5md_frame f = {.step = fr->step,
+                         .time = fr->t,
+                         .force = fr->segment->force,
+                         .rg = fr->rg,
+                         .energy = fr->energy,
+                         .n_on = fr->n_on,
+                         .x = fr->x,
+                         .y = fr->y,
+                         .on = t->on};
+    if (t->stress) {
+        f.sigma_mean = fr->sigma_mean;
+        f.sxx = fr->sxx;
+        f.syy = fr->syy;
+        f.sxy = fr->sxy;
+    }
+    int rc = anet_h5md_append(t->h5, &f, err);
+    if (rc == ANET_OK)
+        t->frames++;
+    return rc;
+}
+
 static int trajectory_observe(void *ctx, const anet_frame *fr, anet_error *err)
 {
     run_trajectory *t = ctx;
     const anet_sim *sim = t->sim;
     const int n = sim->lat->n_nodes;
     t->last = fr->step;
+    if (t->h5 != NULL)
+        return h5md_observe(t, fr, err);
     const unsigned char *on = anet_switching_states(sim->sw);
     for (int l = 0; l < sim->n_links; l++)
         t->links_on[l] = on[l] ? '+' : '-';
@@ -124,6 +156,55 @@ static int write_bonds(const anet_sim *sim, const char *path, anet_error *err)
     return anet_atomic_commit(&a, err);
 }
 
+/* The H5MD trajectory's description: the network (its bonds kept and its
+ * active links, in the order of the link states), fresh or resumed at
+ * `frames`. */
+static int open_h5md(run_trajectory *t, const anet_scene *scene, const char *path, int resume,
+                     anet_error *err)
+{
+    const anet_sim *sim = t->sim;
+    const anet_lattice *lat = sim->lat;
+    int nb = lat->n_bonds > 0 ? lat->n_bonds : 1, nl = sim->n_links > 0 ? sim->n_links : 1;
+    int *ba = malloc((size_t)nb * sizeof *ba), *bb = malloc((size_t)nb * sizeof *bb);
+    int *la = malloc((size_t)nl * sizeof *la), *lb = malloc((size_t)nl * sizeof *lb);
+    char *text = anet_scene_text(scene);
+    t->on = malloc((size_t)nl);
+    int rc = ANET_OK, n_bonds = 0, n_links = 0;
+    if (!ba || !bb || !la || !lb || !text || !t->on)
+        rc = anet_error_set(err, ANET_ENOMEM, "%s: out of memory", path);
+    for (int s = 0; rc == ANET_OK && s < lat->n_slots; s++) {
+        if (lat->slot_kind[s] == ANET_SLOT_PAD || !lat->slot_kept[s])
+            continue;
+        ba[n_bonds] = lat->slot_a[s];
+        bb[n_bonds++] = lat->slot_b[s];
+        if (sim->slot_active[s]) {
+            la[n_links] = lat->slot_a[s];
+            lb[n_links++] = lat->slot_b[s];
+        }
+    }
+    anet_h5md_desc d = {lat->n_nodes, n_bonds,          ba,        bb,      n_links,      la,
+                        lb,           sim->node_active, t->stress, sim->dt, ANET_VERSION, text};
+    if (rc == ANET_OK) {
+        t->h5 =
+            resume ? anet_h5md_resume(path, &d, t->frames, err) : anet_h5md_create(path, &d, err);
+        if (t->h5 == NULL)
+            rc = err->status;
+    }
+    free(ba);
+    free(bb);
+    free(la);
+    free(lb);
+    free(text);
+    return rc;
+}
+
+static int bad_section(const char *ck_name, anet_error *err)
+{
+    return anet_error_set(err, ANET_EINPUT,
+                          "%s: checkpoint section 'TRAJ' does not fit the scene's trajectory",
+                          ck_name);
+}
+
 int run_trajectory_open(run_trajectory **out, const anet_scene *scene, const anet_sim *sim,
                         const char *dir, anet_blob_in *r, const char *ck_name, anet_observer *obs,
                         anet_error *err)
@@ -146,30 +227,33 @@ int run_trajectory_open(run_trajectory **out, const anet_scene *scene, const ane
         snprintf(path, sizeof path, "%s", st->file);
     else
         snprintf(path, sizeof path, "%s/%s", dir, st->file);
-    if (anet_scene_trajectory_format(st) != ANET_TRAJ_EXTXYZ)
-        return anet_error_set(err, ANET_EINPUT,
-                              "%s: outputs.trajectory: the format h5md is not built in this anet",
-                              scene->source);
-    if (r == NULL) {
+    const int h5 = anet_scene_trajectory_format(st) == ANET_TRAJ_H5MD;
+    if (r != NULL) {
+        t->last = anet_blob_get_i64(r);
+        t->frames = anet_blob_get_i64(r);
+        if (r->failed || t->last < -1 || t->last > sim->step || t->frames < 0)
+            return bad_section(ck_name, err);
+    }
+    if (h5) {
+        if (r != NULL && anet_blob_left(r) != 0)
+            return bad_section(ck_name, err);
+        int rc = open_h5md(t, scene, path, r != NULL, err);
+        if (rc != ANET_OK)
+            return rc;
+    } else if (r == NULL) {
         int rc = write_bonds(sim, path, err);
         if (rc != ANET_OK)
             return rc;
         t->xyz = anet_csv_open(path, NULL, err);
     } else {
-        t->last = anet_blob_get_i64(r);
-        t->frames = anet_blob_get_i64(r);
         anet_csv_cursor at;
         at.size = anet_blob_get_i64(r);
         at.crc = anet_blob_get_u32(r);
-        if (r->failed || anet_blob_left(r) != 0 || t->last < -1 || t->last > sim->step ||
-            t->frames < 0 || at.size < 0)
-            return anet_error_set(err, ANET_EINPUT,
-                                  "%s: checkpoint section 'TRAJ' does not fit the scene's "
-                                  "trajectory",
-                                  ck_name);
+        if (r->failed || anet_blob_left(r) != 0 || at.size < 0)
+            return bad_section(ck_name, err);
         t->xyz = anet_csv_resume(path, &at, err);
     }
-    if (t->xyz == NULL)
+    if (t->xyz == NULL && t->h5 == NULL)
         return err->status;
     unsigned needs = ANET_NEED_RG | ANET_NEED_ENERGY | (t->stress ? ANET_NEED_STRESS : 0);
     *obs = (anet_observer){t, needs, trajectory_next, trajectory_observe, NULL, 0, NULL};
@@ -178,15 +262,17 @@ int run_trajectory_open(run_trajectory **out, const anet_scene *scene, const ane
 
 int run_trajectory_checkpoint(run_trajectory *t, anet_blob *b, anet_error *err)
 {
-    anet_csv_cursor at;
-    int rc = anet_csv_sync(t->xyz, &at, err);
+    anet_csv_cursor at = {0, 0};
+    int rc = t->h5 != NULL ? anet_h5md_sync(t->h5, err) : anet_csv_sync(t->xyz, &at, err);
     if (rc != ANET_OK)
         return rc;
     anet_blob_begin(b, "TRAJ");
     anet_blob_i64(b, t->last);
     anet_blob_i64(b, t->frames);
-    anet_blob_i64(b, at.size);
-    anet_blob_u32(b, (uint32_t)at.crc);
+    if (t->h5 == NULL) { /* H5MD: the frames are its place */
+        anet_blob_i64(b, at.size);
+        anet_blob_u32(b, (uint32_t)at.crc);
+    }
     anet_blob_end(b);
     return ANET_OK;
 }
@@ -196,6 +282,10 @@ int run_trajectory_close(run_trajectory *t, anet_error *err)
     if (t == NULL)
         return ANET_OK;
     int rc = anet_csv_close(t->xyz, err);
+    int rc2 = anet_h5md_close(t->h5, err);
+    if (rc == ANET_OK)
+        rc = rc2;
+    free(t->on);
     free(t->buf);
     free(t->links_on);
     free(t);

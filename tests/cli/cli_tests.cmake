@@ -253,6 +253,23 @@ find_program(ANET_FFMPEG ffmpeg)
 # anet render: a run's pictures drawn again from its trajectory, the same
 # bytes and frames (render_check.sh; ffmpeg decodes the movies)
 anet_tool_test(render render_check.sh "${ANET_FFMPEG}" TRUE "ffmpeg")
+# the H5MD trajectory read with h5py (Debian's python3-h5py)
+set(ANET_HAVE_H5PY FALSE)
+if(ANET_DEBIAN_PYTHON)
+  execute_process(COMMAND ${ANET_DEBIAN_PYTHON} -c "import h5py, numpy"
+                  RESULT_VARIABLE h5py_missing OUTPUT_QUIET ERROR_QUIET)
+  if(h5py_missing EQUAL 0)
+    set(ANET_HAVE_H5PY TRUE)
+  endif()
+endif()
+if(ANET_HAVE_H5PY)
+  add_test(NAME cli_trajectory_h5md
+    COMMAND ${ANET_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/trajectory_h5md_check.py
+            $<TARGET_FILE:anet> ${CMAKE_CURRENT_BINARY_DIR}/cli_trajectory_h5md)
+else()
+  message(WARNING "anet: no python3 with h5py (python3-h5py): the test cli_trajectory_h5md is "
+                  "not built (scripts/install-deps.sh --test installs it)")
+endif()
 # movie runs stopped at random moments (SIGINT, kill -9) and resumed: every
 # CSV byte for byte, every frame once (resume_check.sh; ffmpeg decodes)
 anet_tool_test(resume resume_check.sh "${ANET_FFMPEG}" TRUE "ffmpeg")

@@ -12,8 +12,8 @@
 # - from a trajectory every 2.0, a movie of a frame every 0.5 takes the
 #   nearest frames, with a note saying so, and has the movie's frame count;
 # - bad input, each exit 2 naming the fault: a scene of another network,
-#   a trajectory cut short, no bonds file, a scene without pictures, no
-#   trajectory given.
+#   a trajectory cut short, no bonds file, a scene without pictures, an
+#   H5MD trajectory (render reads extended XYZ), no trajectory given.
 set -u
 anet=$1; ffmpeg=$2; work=$3
 ffprobe=$(dirname "$ffmpeg")/ffprobe
@@ -72,6 +72,9 @@ bad cut "cut.extxyz:300: the frame of 144 nodes begun at line 293 ends after 6" 
 cp "$work/run/trajectory.extxyz" "$work/alone.extxyz"
 bad nobonds "cannot open the trajectory's bonds file" "$work/alone.extxyz" "$work/run/resolved.scene"
 bad nopics "no pictures to draw" "$work/sparse/trajectory.extxyz"
+"$anet" run "$scene" -o "$work/h5" --quiet --set 'outputs.trajectory={ file = "t.h5"; every = 5.0; }' \
+    2> /dev/null || fail "the run with an H5MD trajectory failed"
+bad h5md "an H5MD (HDF5) trajectory: anet render draws from extended XYZ ones" "$work/h5/t.h5" --set "$movie"
 "$anet" render > /dev/null 2> "$work/none.err"; [ $? = 2 ] || fail "render without a trajectory did not exit 2"
 echo "bad input: another network, a cut trajectory, no bonds file, no pictures, no trajectory: exit 2"
 echo "render_check.sh: all checks passed"
