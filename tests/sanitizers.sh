@@ -5,7 +5,9 @@
 # behaviour aborts). The test `sanitizers` of the normal suite.
 set -eu
 src=$1; build=$2
-flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+# -O1: ASan's own advice (its checks are all kept; the suite runs about three
+# times as fast as at -O0)
+flags="-O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DANET_WERROR=ON -DANET_SANITIZED=ON \
     -DCMAKE_C_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" > /dev/null
 cmake --build "$build" -j2 > "$build.log" 2>&1 || { tail -n 30 "$build.log"; exit 1; }
