@@ -229,47 +229,34 @@ add_test(NAME cli_diff_onto_input
 # ffprobe comes with scripts/install-deps.sh --test)
 find_program(ANET_FFPROBE ffprobe)
 anet_tool_test(interrupt interrupt_check.sh "${ANET_FFPROBE}" TRUE "ffprobe (ffmpeg)")
-# the trajectory read with the field's own readers (Debian's python3 with
-# python3-ase; scripts/install-deps.sh --test installs it): ASE for
-# extended XYZ
+# The trajectories read with the field's own readers, under Debian's
+# python3 (/usr/bin: the python3-ase and python3-h5py packages are its;
+# scripts/install-deps.sh --test installs them). cli_NAME runs SCRIPT ANET
+# WORKDIR when the python imports MODULES; without them configuring warns.
 find_program(ANET_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
-set(ANET_HAVE_ASE FALSE)
-if(ANET_DEBIAN_PYTHON)
-  execute_process(COMMAND ${ANET_DEBIAN_PYTHON} -c "import ase.io"
-                  RESULT_VARIABLE ase_missing OUTPUT_QUIET ERROR_QUIET)
-  if(ase_missing EQUAL 0)
-    set(ANET_HAVE_ASE TRUE)
+function(anet_python_test name script modules package)
+  set(missing 1)
+  if(ANET_DEBIAN_PYTHON)
+    execute_process(COMMAND ${ANET_DEBIAN_PYTHON} -c "import ${modules}"
+                    RESULT_VARIABLE missing OUTPUT_QUIET ERROR_QUIET)
   endif()
-endif()
-if(ANET_HAVE_ASE)
-  add_test(NAME cli_trajectory_ase
-    COMMAND ${ANET_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/trajectory_check.py
-            $<TARGET_FILE:anet> ${CMAKE_CURRENT_BINARY_DIR}/cli_trajectory_ase)
-else()
-  message(WARNING "anet: no python3 with ASE (python3-ase): the test cli_trajectory_ase is not "
-                  "built (scripts/install-deps.sh --test installs it)")
-endif()
+  if(missing EQUAL 0)
+    add_test(NAME cli_${name}
+      COMMAND ${ANET_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}
+              $<TARGET_FILE:anet> ${CMAKE_CURRENT_BINARY_DIR}/cli_${name})
+  else()
+    message(WARNING "anet: no python3 with ${package}: the test cli_${name} is not built "
+                    "(scripts/install-deps.sh --test installs it)")
+  endif()
+endfunction()
+# extended XYZ read by ASE
+anet_python_test(trajectory_ase trajectory_check.py "ase.io" "python3-ase")
 find_program(ANET_FFMPEG ffmpeg)
 # anet render: a run's pictures drawn again from its trajectory, the same
 # bytes and frames (render_check.sh; ffmpeg decodes the movies)
 anet_tool_test(render render_check.sh "${ANET_FFMPEG}" TRUE "ffmpeg")
-# the H5MD trajectory read with h5py (Debian's python3-h5py)
-set(ANET_HAVE_H5PY FALSE)
-if(ANET_DEBIAN_PYTHON)
-  execute_process(COMMAND ${ANET_DEBIAN_PYTHON} -c "import h5py, numpy"
-                  RESULT_VARIABLE h5py_missing OUTPUT_QUIET ERROR_QUIET)
-  if(h5py_missing EQUAL 0)
-    set(ANET_HAVE_H5PY TRUE)
-  endif()
-endif()
-if(ANET_HAVE_H5PY)
-  add_test(NAME cli_trajectory_h5md
-    COMMAND ${ANET_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/trajectory_h5md_check.py
-            $<TARGET_FILE:anet> ${CMAKE_CURRENT_BINARY_DIR}/cli_trajectory_h5md)
-else()
-  message(WARNING "anet: no python3 with h5py (python3-h5py): the test cli_trajectory_h5md is "
-                  "not built (scripts/install-deps.sh --test installs it)")
-endif()
+# H5MD read by h5py
+anet_python_test(trajectory_h5md trajectory_h5md_check.py "h5py, numpy" "python3-h5py")
 # movie runs stopped at random moments (SIGINT, kill -9) and resumed: every
 # CSV byte for byte, every frame once (resume_check.sh; ffmpeg decodes)
 anet_tool_test(resume resume_check.sh "${ANET_FFMPEG}" TRUE "ffmpeg")
