@@ -657,6 +657,90 @@ static void test_no_stress_no_links(void **state)
 
 /* Failures: a folder that does not exist, a description that does not
  * hold together, a frame without its arrays, close(NULL). */
+/* anet_h5md_read gives back every frame as written (with or without
+ * stress in the file), of a killed writer's file too, and the reader
+ * refuses another network, a frame beyond the last and appends. */
+static void test_reader(void **state)
+{
+    (void)state;
+    anet_error err;
+    for (int stress = 0; stress <= 1; stress++) {
+        const char *path = tmp_path(stress ? "read_stress.h5" : "read.h5");
+        write_file(path, 4, stress);
+        anet_h5md_desc d = net_desc(!stress); /* the stress flag is not looked at */
+        anet_error_reset(&err);
+        anet_h5md *h = anet_h5md_open_read(path, &d, &err);
+        if (h == NULL)
+            fail_msg("open_read: %s", err.text);
+        assert_int_equal(anet_h5md_frames(h), 4);
+        for (int k = 3; k >= 0; k--) { /* in any order */
+            net_arrays a;
+            anet_h5md_frame want = net_frame(k, 0, &a), got;
+            assert_int_equal(anet_h5md_read(h, k, &got, &err), ANET_OK);
+            assert_int_equal(got.step, want.step);
+            assert_true(got.time == want.time && got.force == want.force);
+            assert_true(got.rg == want.rg && got.energy == want.energy);
+            assert_int_equal(got.n_on, want.n_on);
+            assert_null(got.sigma_mean);
+            for (int i = 0; i < NET_NODES; i++)
+                assert_true(got.x[i] == a.x[i] && got.y[i] == a.y[i]);
+            assert_memory_equal(got.on, a.on, NET_ACTIVE);
+        }
+        anet_h5md_frame f;
+        anet_error_reset(&err);
+        assert_int_equal(anet_h5md_read(h, 4, &f, &err), ANET_EINPUT);
+        assert_non_null(strstr(err.text, "no frame 4 (it holds 4)"));
+        net_arrays a;
+        anet_h5md_frame w = net_frame(9, 0, &a);
+        anet_error_reset(&err);
+        assert_int_equal(anet_h5md_append(h, &w, &err), ANET_EIO);
+        assert_int_equal(anet_h5md_close(h, &err), ANET_OK);
+        assert_no_open_ids();
+
+        /* another network: an active link moved */
+        d = net_desc(stress);
+        int moved[NET_ACTIVE];
+        memcpy(moved, d.active_b, sizeof moved);
+        moved[0] = moved[0] == d.active_a[0] + 1 ? d.active_a[0] + 2 : d.active_a[0] + 1;
+        d.active_b = moved;
+        anet_error_reset(&err);
+        assert_null(anet_h5md_open_read(path, &d, &err));
+        assert_int_equal(err.status, ANET_EINPUT);
+        assert_non_null(strstr(err.text, "another network"));
+        assert_no_open_ids();
+    }
+    /* a killed writer's file: its whole frames */
+    const char *killed = tmp_path("read_killed.h5");
+    write_killed(killed, 3);
+    anet_h5md_desc d = net_desc(1);
+    anet_error_reset(&err);
+    anet_h5md *h = anet_h5md_open_read(killed, &d, &err);
+    if (h == NULL)
+        fail_msg("open_read of a killed writer's file: %s", err.text);
+    assert_int_equal(anet_h5md_frames(h), 3);
+    net_arrays a;
+    anet_h5md_frame want = net_frame(2, 0, &a), got;
+    assert_int_equal(anet_h5md_read(h, 2, &got, &err), ANET_OK);
+    assert_int_equal(got.step, want.step);
+    assert_true(got.x[NET_NODES - 1] == a.x[NET_NODES - 1]);
+    assert_int_equal(anet_h5md_close(h, &err), ANET_OK);
+    /* not HDF5; missing */
+    const char *text = tmp_path("not.h5");
+    FILE *f = fopen(text, "w");
+    assert_non_null(f);
+    fputs("hello\n", f);
+    fclose(f);
+    anet_error_reset(&err);
+    assert_null(anet_h5md_open_read(text, &d, &err));
+    assert_int_equal(err.status, ANET_EINPUT);
+    assert_non_null(strstr(err.text, "cannot open as an H5MD trajectory"));
+    anet_error_reset(&err);
+    assert_null(anet_h5md_open_read(tmp_path("none.h5"), &d, &err));
+    assert_int_equal(err.status, ANET_EIO);
+    assert_non_null(strstr(err.text, "No such file"));
+    assert_no_open_ids();
+}
+
 static void test_failures(void **state)
 {
     (void)state;
@@ -708,6 +792,7 @@ int main(void)
         cmocka_unit_test(test_resume_refuses_other_layout),
         cmocka_unit_test(test_resume_killed_writer),
         cmocka_unit_test(test_no_stress_no_links),
+        cmocka_unit_test(test_reader),
         cmocka_unit_test(test_failures),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

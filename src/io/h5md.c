@@ -56,6 +56,9 @@ struct anet_h5md {
     int n_nodes, n_active, stress;
     int64_t frames, last_step;
     double *row; /* 3 n_nodes: a frame's positions or stress interleaved */
+    /* a reader's (anet_h5md_open_read): the frame read; NULL for a writer */
+    double *x, *y;
+    unsigned char *on;
     char path[1100];
 };
 
@@ -467,6 +470,9 @@ static void free_handle(anet_h5md *h)
     if (h->file >= 0)
         H5Fclose(h->file);
     free(h->row);
+    free(h->x);
+    free(h->y);
+    free(h->on);
     free(h);
 }
 
@@ -852,6 +858,31 @@ static int check_layout(const ctx *c, const anet_h5md_desc *d, int64_t *stored)
     return ANET_OK;
 }
 
+/* Reads rows r .. r + n - 1 of series i (dataset ds of c's file, rows of
+ * the shape dims[1..rank-1]) into buf, in the series' memory type. */
+static int read_rows(const ctx *c, hid_t ds, int i, int rank, const hsize_t dims[3], hsize_t r,
+                     hsize_t n, void *buf)
+{
+    hsize_t start[3] = {r, 0, 0}, count[3] = {n, 0, 0};
+    for (int k = 1; k < rank; k++)
+        count[k] = dims[k];
+    char path[128];
+    int rc = ANET_OK;
+    hid_t ms = H5Screate_simple(rank, count, NULL), fs = -1;
+    if (ms < 0 || (fs = H5Dget_space(ds)) < 0 ||
+        H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
+        H5Dread(ds, td_mem_type(i), ms, fs, H5P_DEFAULT, buf) < 0)
+        rc = n > 1 ? h5fail(c, "cannot read frames %llu to %llu of %s", (unsigned long long)r,
+                            (unsigned long long)(r + n - 1), td_path(i, path))
+                   : h5fail(c, "cannot read frame %llu of %s", (unsigned long long)r,
+                            td_path(i, path));
+    if (fs >= 0)
+        H5Sclose(fs);
+    if (ms >= 0)
+        H5Sclose(ms);
+    return rc;
+}
+
 /* Copies the first frames rows of every series of d from c's file (open
  * for reading) to the file to (with d's layout and no frames). */
 static int copy_frames(const ctx *c, hid_t to, const char *to_path, const anet_h5md_desc *d,
@@ -884,15 +915,8 @@ static int copy_frames(const ctx *c, hid_t to, const char *to_path, const anet_h
             for (int k = 0; k < rank; k++)
                 count[k] = k == 0 ? (dims[0] - r < block ? dims[0] - r : block) : dims[k];
             start[0] = r;
+            rc = read_rows(c, src, i, rank, dims, r, count[0], buf);
             hid_t ms = H5Screate_simple(rank, count, NULL), fs = -1;
-            if (ms < 0 || (fs = H5Dget_space(src)) < 0 ||
-                H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
-                H5Dread(src, td_mem_type(i), ms, fs, H5P_DEFAULT, buf) < 0)
-                rc = h5fail(c, "cannot read frames %llu to %llu of %s", (unsigned long long)r,
-                            (unsigned long long)(r + count[0] - 1), path);
-            if (fs >= 0)
-                H5Sclose(fs);
-            fs = -1;
             if (rc == ANET_OK &&
                 ((fs = H5Dget_space(dst)) < 0 ||
                  H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
@@ -971,18 +995,8 @@ static int cut_back(const ctx *c, const anet_h5md_desc *d, int64_t frames, int64
         hid_t ds = H5Dopen2(c->file, td_path(i, path), H5P_DEFAULT);
         if (ds < 0 || H5Dset_extent(ds, dims) < 0)
             rc = h5fail(c, "cannot cut %s back to %lld frames", path, (long long)frames);
-        hsize_t start = (hsize_t)frames - 1, one = 1;
-        hid_t fs = -1, ms = -1;
-        if (rc == ANET_OK && i == TD_STEP && frames > 0 &&
-            ((fs = H5Dget_space(ds)) < 0 ||
-             H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &one, NULL) < 0 ||
-             (ms = H5Screate_simple(1, &one, NULL)) < 0 ||
-             H5Dread(ds, H5T_NATIVE_INT64, ms, fs, H5P_DEFAULT, last) < 0))
-            rc = h5fail(c, "cannot read the step of frame %lld", (long long)frames - 1);
-        if (ms >= 0)
-            H5Sclose(ms);
-        if (fs >= 0)
-            H5Sclose(fs);
+        if (rc == ANET_OK && i == TD_STEP && frames > 0)
+            rc = read_rows(c, ds, i, 1, dims, (hsize_t)frames - 1, 1, last);
         if (ds >= 0)
             H5Dclose(ds);
     }
@@ -1070,4 +1084,89 @@ fail:
         H5Fclose(c.file);
     free_handle(h);
     return NULL;
+}
+
+/* ---- reading ----------------------------------------------------------- */
+
+anet_h5md *anet_h5md_open_read(const char *path, const anet_h5md_desc *d, anet_error *err)
+{
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    if (check_desc(path, d, err) != ANET_OK)
+        return NULL;
+    if (access(path, R_OK) != 0) {
+        anet_error_set(err, ANET_EIO, "%s: cannot open: %s", path, strerror(errno));
+        return NULL;
+    }
+    anet_h5md_desc rd = *d;
+    rd.stress = 0; /* the stress is not read: the reader takes either layout */
+    anet_h5md *h = new_handle(path, &rd, err);
+    if (h == NULL)
+        return NULL;
+    size_t n = (size_t)d->n_nodes, nl = d->n_active > 0 ? (size_t)d->n_active : 1;
+    if ((h->x = malloc(n * sizeof *h->x)) == NULL || (h->y = malloc(n * sizeof *h->y)) == NULL ||
+        (h->on = malloc(nl)) == NULL) {
+        anet_error_set(err, ANET_ENOMEM, "%s: out of memory", path);
+        free_handle(h);
+        return NULL;
+    }
+    ctx c = {-1, h->path, err};
+    hid_t fapl = latest_fapl();
+    if (fapl < 0) {
+        h5fail(&c, "cannot make a file access property list");
+        free_handle(h);
+        return NULL;
+    }
+    /* SWMR reading: a file a run is still writing, or a killed writer's,
+     * reads as the whole frames it holds */
+    c.file = H5Fopen(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
+    char reason[256] = "";
+    if (c.file < 0) /* before any other call clears HDF5's error stack */
+        H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, first_reason, reason);
+    H5Pclose(fapl);
+    if (c.file < 0) {
+        anet_error_set(err, ANET_EINPUT, "%s: cannot open as an H5MD trajectory: %s", path,
+                       reason[0] != '\0' ? reason : "not an HDF5 file, or one cut short");
+        free_handle(h);
+        return NULL;
+    }
+    h->file = c.file;
+    rd.stress = exists(c.file, td_names[TD_STRESS].element);
+    int64_t stored = 0;
+    if (check_layout(&c, &rd, &stored) != ANET_OK) {
+        free_handle(h);
+        return NULL;
+    }
+    h->frames = stored;
+    rd.stress = 0;
+    char p[128];
+    for (int i = 0; i < TD_COUNT; i++)
+        if (td_present(&rd, i) && (h->ds[i] = H5Dopen2(h->file, td_path(i, p), H5P_DEFAULT)) < 0) {
+            h5fail(&c, "cannot open %s", p);
+            free_handle(h);
+            return NULL;
+        }
+    return h;
+}
+
+int anet_h5md_read(anet_h5md *h, int64_t i, anet_h5md_frame *f, anet_error *err)
+{
+    if (h->x == NULL)
+        return anet_error_set(err, ANET_EINPUT, "%s: not open for reading", h->path);
+    if (i < 0 || i >= h->frames)
+        return anet_error_set(err, ANET_EINPUT, "%s: no frame %lld (it holds %lld)", h->path,
+                              (long long)i, (long long)h->frames);
+    ctx c = {h->file, h->path, err};
+    *f = (anet_h5md_frame){.x = h->x, .y = h->y, .on = h->n_active > 0 ? h->on : NULL};
+    void *into[TD_COUNT] = {[TD_POS] = h->row,    [TD_ON] = h->on,          [TD_FORCE] = &f->force,
+                            [TD_RG] = &f->rg,     [TD_ENERGY] = &f->energy, [TD_NON] = &f->n_on,
+                            [TD_TIME] = &f->time, [TD_STEP] = &f->step};
+    int rc = ANET_OK;
+    for (int k = 0; k < TD_COUNT && rc == ANET_OK; k++)
+        if (h->ds[k] >= 0 && into[k] != NULL)
+            rc = read_rows(&c, h->ds[k], k, h->rank[k], h->dims[k], (hsize_t)i, 1, into[k]);
+    for (int k = 0; rc == ANET_OK && k < h->n_nodes; k++) {
+        h->x[k] = h->row[2 * k];
+        h->y[k] = h->row[2 * k + 1];
+    }
+    return rc;
 }

@@ -101,6 +101,24 @@ int anet_h5md_sync(anet_h5md *h, anet_error *err);
 /* The frames in the trajectory (those kept by a resume included). */
 int64_t anet_h5md_frames(const anet_h5md *h);
 
+/* Opens the trajectory at path for reading (anet render), in HDF5's SWMR
+ * read mode: a file a run is still writing, or one a killed writer left,
+ * reads as the whole frames it holds when opened. It must be an anet
+ * trajectory of d's network (nodes, bonds, active links and active nodes,
+ * as anet_h5md_resume checks them; d->stress and d's other fields are not
+ * looked at: a trajectory with or without stress is read alike). NULL with
+ * err set: ANET_EINPUT (not an HDF5 file, not anet's, another network: what
+ * differs named), ANET_EIO, ANET_ENOMEM. anet_h5md_frames gives its frames,
+ * anet_h5md_close closes it; appending to it fails (ANET_EIO). */
+anet_h5md *anet_h5md_open_read(const char *path, const anet_h5md_desc *d, anet_error *err);
+
+/* Frame i (0 .. anet_h5md_frames - 1) of a trajectory open for reading into
+ * *f: step, time, force, rg, energy, n_on, the positions x, y and the
+ * active links' states on (NULL without active links); no stress (NULL).
+ * The arrays are the reader's, valid until the next read or the close.
+ * ANET_OK, ANET_EINPUT (no such frame; h not open for reading), ANET_EIO. */
+int anet_h5md_read(anet_h5md *h, int64_t i, anet_h5md_frame *f, anet_error *err);
+
 /* Closes the file and frees h; ANET_EIO if HDF5 could not close it (h is
  * freed all the same). NULL is a no-op. */
 int anet_h5md_close(anet_h5md *h, anet_error *err);

@@ -7,6 +7,7 @@
 
 #include "io/csv.h"
 #include "io/extxyz.h"
+#include "io/h5md.h"
 #include "run/images.h"
 #include "run/trajectory.h"
 #include "sim/lattice.h"
@@ -14,7 +15,6 @@
 /* A frame kept from the reader: its step, force and the state drawn. */
 typedef struct {
     int valid;
-    int line;
     int64_t step;
     double force;
     double *x, *y;
@@ -69,35 +69,125 @@ static int check_bonds(const anet_sim *sim, const char *traj, anet_error *err)
     return rc;
 }
 
-/* Copies the reader's frame fr into k, checked against the network. */
-static int keep(const anet_sim *sim, const char *traj, const anet_xyz_frame *fr, kept *k,
-                anet_error *err)
+/* A frame as either reader gives it; where names it in messages. */
+typedef struct {
+    char where[1300];
+    int n;
+    int64_t step;
+    double time, force;
+    const double *x, *y;
+    const char *links_on;    /* extended XYZ: "+" ON, "-" OFF per active link */
+    const unsigned char *on; /* H5MD: 1 ON, 0 OFF per active link (as many as the network's) */
+} src_frame;
+
+/* The trajectory being read: extended XYZ or H5MD. */
+typedef struct {
+    const char *path;
+    anet_xyz_reader *xyz;
+    anet_h5md *h5;
+    int64_t next; /* H5MD: the next frame */
+} source;
+
+/* Whether the file at path starts with HDF5's signature. */
+static int is_hdf5(const char *path)
+{
+    unsigned char sig[8] = {0};
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        return 0;
+    size_t got = fread(sig, 1, sizeof sig, f);
+    fclose(f);
+    return got == sizeof sig && memcmp(sig, "\x89HDF\r\n\x1a\n", 8) == 0;
+}
+
+/* Opens the trajectory desc names and checks it is of the scene's network
+ * (extended XYZ: its bonds file; H5MD: its connectivity). */
+static int source_open(source *src, const anet_scene *scene, const anet_sim *sim, const char *path,
+                       anet_error *err)
+{
+    *src = (source){.path = path};
+    if (!is_hdf5(path)) {
+        int rc = check_bonds(sim, path, err);
+        if (rc == ANET_OK && (src->xyz = anet_xyz_open(path, err)) == NULL)
+            rc = err->status;
+        return rc;
+    }
+    run_h5md_layout l;
+    int rc = run_h5md_layout_make(&l, scene, sim, 0, err);
+    if (rc == ANET_OK && (src->h5 = anet_h5md_open_read(path, &l.d, err)) == NULL)
+        rc = err->status;
+    run_h5md_layout_free(&l);
+    return rc;
+}
+
+/* The next frame into *f: 1, 0 at the end, or -1 with err set. */
+static int source_next(source *src, src_frame *f, anet_error *err)
+{
+    if (src->xyz != NULL) {
+        anet_xyz_frame fr;
+        int got = anet_xyz_next(src->xyz, &fr, err);
+        if (got <= 0)
+            return got;
+        *f = (src_frame){.n = fr.n,
+                         .step = fr.step,
+                         .time = fr.time,
+                         .force = fr.force,
+                         .x = fr.x,
+                         .y = fr.y,
+                         .links_on = fr.links_on};
+        snprintf(f->where, sizeof f->where, "%s:%d", src->path, fr.line);
+        return 1;
+    }
+    if (src->next >= anet_h5md_frames(src->h5))
+        return 0;
+    anet_h5md_frame fr;
+    if (anet_h5md_read(src->h5, src->next, &fr, err) != ANET_OK)
+        return -1;
+    *f = (src_frame){.n = -1,
+                     .step = fr.step,
+                     .time = fr.time,
+                     .force = fr.force,
+                     .x = fr.x,
+                     .y = fr.y,
+                     .on = fr.on};
+    snprintf(f->where, sizeof f->where, "%s: frame %lld", src->path, (long long)src->next);
+    src->next++;
+    return 1;
+}
+
+static void source_close(source *src)
+{
+    anet_xyz_close(src->xyz);
+    anet_h5md_close(src->h5, NULL);
+}
+
+/* Copies frame fr into k, checked against the network (an H5MD reader
+ * has checked its size and links already: n < 0). */
+static int keep(const anet_sim *sim, const src_frame *fr, kept *k, anet_error *err)
 {
     const int n = sim->lat->n_nodes;
-    if (fr->n != n)
+    if (fr->n >= 0 && fr->n != n)
         return anet_error_set(err, ANET_EINPUT,
-                              "%s:%d: a frame of %d nodes; the scene's network has %d", traj,
-                              fr->line, fr->n, n);
-    if (fr->links_on == NULL || strlen(fr->links_on) != (size_t)sim->n_links)
+                              "%s: a frame of %d nodes; the scene's network has %d", fr->where,
+                              fr->n, n);
+    if (fr->on == NULL && (fr->links_on == NULL || strlen(fr->links_on) != (size_t)sim->n_links))
         return anet_error_set(err, ANET_EINPUT,
-                              "%s:%d: links_on holds %zu links; the scene's network has %d active "
+                              "%s: links_on holds %zu links; the scene's network has %d active "
                               "links",
-                              traj, fr->line, fr->links_on ? strlen(fr->links_on) : 0,
-                              sim->n_links);
+                              fr->where, fr->links_on ? strlen(fr->links_on) : 0, sim->n_links);
     int64_t step = fr->step >= 0        ? fr->step
                    : isfinite(fr->time) ? anet_sim_time_to_step(sim, fr->time)
                                         : -1;
     if (step < 0 || step > sim->total_steps || (k->valid && step <= k->step))
         return anet_error_set(err, ANET_EINPUT,
-                              "%s:%d: a frame at step %lld: frames must come in order, within "
+                              "%s: a frame at step %lld: frames must come in order, within "
                               "the scene's run (steps 0 to %lld; Time or step missing?)",
-                              traj, fr->line, (long long)step, (long long)sim->total_steps);
+                              fr->where, (long long)step, (long long)sim->total_steps);
     memcpy(k->x, fr->x, (size_t)n * sizeof *k->x);
     memcpy(k->y, fr->y, (size_t)n * sizeof *k->y);
     for (int l = 0; l < sim->n_links; l++)
-        k->on[l] = fr->links_on[l] == '+';
+        k->on[l] = fr->on != NULL ? fr->on[l] != 0 : fr->links_on[l] == '+';
     k->step = step;
-    k->line = fr->line;
     k->force = fr->force;
     k->valid = 1;
     return ANET_OK;
@@ -135,24 +225,10 @@ int anet_rerender(const anet_scene *scene, anet_sim *sim, anet_rerender_desc *de
                               "%s: no pictures to draw: the scene has no outputs.snapshot, "
                               "outputs.heatmap or outputs.movie",
                               scene->source);
-    /* an H5MD file (HDF5's signature) is not one this reader takes */
-    unsigned char sig[8] = {0};
-    FILE *probe = fopen(desc->trajectory, "rb");
-    if (probe != NULL) {
-        size_t got = fread(sig, 1, sizeof sig, probe);
-        fclose(probe);
-        if (got == sizeof sig && memcmp(sig, "\x89HDF\r\n\x1a\n", 8) == 0)
-            return anet_error_set(err, ANET_EINPUT,
-                                  "%s: an H5MD (HDF5) trajectory: anet render draws from "
-                                  "extended XYZ ones; write the run's trajectory with "
-                                  "outputs.trajectory.format = \"extxyz\" to draw from it",
-                                  desc->trajectory);
-    }
-    int rc = check_bonds(sim, desc->trajectory, err);
+    source src;
+    int rc = source_open(&src, scene, sim, desc->trajectory, err);
     if (rc == ANET_OK)
         rc = anet_mkdirs(desc->outdir, err);
-    if (rc != ANET_OK)
-        return rc;
     const int n = sim->lat->n_nodes, nl = sim->n_links > 0 ? sim->n_links : 1;
     kept a = {0}, b = {0}, *prev = &a, *next = &b;
     for (kept *k = &a; k != NULL; k = k == &a ? &b : NULL) {
@@ -161,20 +237,17 @@ int anet_rerender(const anet_scene *scene, anet_sim *sim, anet_rerender_desc *de
         k->on = malloc((size_t)nl);
     }
     anet_images *im = NULL;
-    anet_xyz_reader *r = NULL;
-    anet_xyz_frame fr;
+    src_frame fr;
     if (!a.x || !a.y || !a.on || !b.x || !b.y || !b.on)
         rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
     if (rc == ANET_OK &&
         (im = anet_images_alloc(scene, sim, desc->outdir, desc->gl_backend, err)) == NULL)
         rc = err->status;
-    if (rc == ANET_OK && (r = anet_xyz_open(desc->trajectory, err)) == NULL)
-        rc = err->status;
     int got = 0;
-    if (rc == ANET_OK && (got = anet_xyz_next(r, &fr, err)) <= 0)
+    if (rc == ANET_OK && (got = source_next(&src, &fr, err)) <= 0)
         rc = got < 0 ? err->status
                      : anet_error_set(err, ANET_EINPUT, "%s: no frames", desc->trajectory);
-    if (rc == ANET_OK && (rc = keep(sim, desc->trajectory, &fr, next, err)) == ANET_OK)
+    if (rc == ANET_OK && (rc = keep(sim, &fr, next, err)) == ANET_OK)
         desc->frames_read = 1;
     anet_observer obs[2];
     int n_obs = 0;
@@ -198,12 +271,12 @@ int anet_rerender(const anet_scene *scene, anet_sim *sim, anet_rerender_desc *de
             prev = next;
             next = t;
             next->valid = 0;
-            if ((got = anet_xyz_next(r, &fr, err)) < 0)
+            if ((got = source_next(&src, &fr, err)) < 0)
                 rc = err->status;
             else if (got > 0) {
                 next->valid = 1; /* ordered after prev */
                 next->step = prev->step;
-                rc = keep(sim, desc->trajectory, &fr, next, err);
+                rc = keep(sim, &fr, next, err);
                 next->valid = rc == ANET_OK;
                 desc->frames_read += rc == ANET_OK;
             }
@@ -234,7 +307,7 @@ int anet_rerender(const anet_scene *scene, anet_sim *sim, anet_rerender_desc *de
     if (rc == ANET_OK)
         rc = anet_images_finish(im, err);
     anet_images_free(im);
-    anet_xyz_close(r);
+    source_close(&src);
     free(a.x);
     free(a.y);
     free(a.on);

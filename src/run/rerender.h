@@ -3,7 +3,9 @@
  * simulating.
  *
  * The network is built from the scene as the run built it (anet_sim_alloc)
- * and checked against the trajectory's bonds file; each picture then takes
+ * and checked against the trajectory's (an extended XYZ file's bonds file
+ * beside it; an H5MD file's connectivity, read in SWMR mode, so a run's
+ * trajectory can be drawn while the run goes on); each picture then takes
  * the trajectory's frame nearest its time: the positions, the active
  * links' states and the force of that frame (the stress, when a picture
  * shows it, computed from them as the run computes it).
@@ -16,7 +18,7 @@
 #include "sim/sim.h"
 
 typedef struct {
-    const char *trajectory; /* the extended XYZ file */
+    const char *trajectory; /* extended XYZ (its bonds file beside it) or H5MD */
     const char *outdir;     /* created if missing */
     const char *gl_backend; /* NULL: the default */
     /* out: the pictures' times no frame fell on, and the largest distance

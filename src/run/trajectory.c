@@ -156,45 +156,63 @@ static int write_bonds(const anet_sim *sim, const char *path, anet_error *err)
     return anet_atomic_commit(&a, err);
 }
 
-/* The H5MD trajectory's description: the network (its bonds kept and its
- * active links, in the order of the link states), fresh or resumed at
- * `frames`. */
+void run_h5md_layout_free(run_h5md_layout *l)
+{
+    free(l->ba);
+    free(l->bb);
+    free(l->la);
+    free(l->lb);
+    free(l->text);
+    *l = (run_h5md_layout){0};
+}
+
+int run_h5md_layout_make(run_h5md_layout *l, const anet_scene *scene, const anet_sim *sim,
+                         int stress, anet_error *err)
+{
+    const anet_lattice *lat = sim->lat;
+    int nb = lat->n_bonds > 0 ? lat->n_bonds : 1, nl = sim->n_links > 0 ? sim->n_links : 1;
+    *l = (run_h5md_layout){0};
+    l->ba = malloc((size_t)nb * sizeof *l->ba);
+    l->bb = malloc((size_t)nb * sizeof *l->bb);
+    l->la = malloc((size_t)nl * sizeof *l->la);
+    l->lb = malloc((size_t)nl * sizeof *l->lb);
+    l->text = anet_scene_text(scene);
+    if (!l->ba || !l->bb || !l->la || !l->lb || !l->text) {
+        run_h5md_layout_free(l);
+        return anet_error_set(err, ANET_ENOMEM, "out of memory");
+    }
+    int n_bonds = 0, n_links = 0;
+    for (int s = 0; s < lat->n_slots; s++) {
+        if (lat->slot_kind[s] == ANET_SLOT_PAD || !lat->slot_kept[s])
+            continue;
+        l->ba[n_bonds] = lat->slot_a[s];
+        l->bb[n_bonds++] = lat->slot_b[s];
+        if (sim->slot_active[s]) {
+            l->la[n_links] = lat->slot_a[s];
+            l->lb[n_links++] = lat->slot_b[s];
+        }
+    }
+    l->d = (anet_h5md_desc){lat->n_nodes, n_bonds,          l->ba,  l->bb,   n_links,      l->la,
+                            l->lb,        sim->node_active, stress, sim->dt, ANET_VERSION, l->text};
+    return ANET_OK;
+}
+
+/* The H5MD trajectory, fresh or resumed at `frames`. */
 static int open_h5md(run_trajectory *t, const anet_scene *scene, const char *path, int resume,
                      anet_error *err)
 {
-    const anet_sim *sim = t->sim;
-    const anet_lattice *lat = sim->lat;
-    int nb = lat->n_bonds > 0 ? lat->n_bonds : 1, nl = sim->n_links > 0 ? sim->n_links : 1;
-    int *ba = malloc((size_t)nb * sizeof *ba), *bb = malloc((size_t)nb * sizeof *bb);
-    int *la = malloc((size_t)nl * sizeof *la), *lb = malloc((size_t)nl * sizeof *lb);
-    char *text = anet_scene_text(scene);
-    t->on = malloc((size_t)nl);
-    int rc = ANET_OK, n_bonds = 0, n_links = 0;
-    if (!ba || !bb || !la || !lb || !text || !t->on)
-        rc = anet_error_set(err, ANET_ENOMEM, "%s: out of memory", path);
-    for (int s = 0; rc == ANET_OK && s < lat->n_slots; s++) {
-        if (lat->slot_kind[s] == ANET_SLOT_PAD || !lat->slot_kept[s])
-            continue;
-        ba[n_bonds] = lat->slot_a[s];
-        bb[n_bonds++] = lat->slot_b[s];
-        if (sim->slot_active[s]) {
-            la[n_links] = lat->slot_a[s];
-            lb[n_links++] = lat->slot_b[s];
-        }
-    }
-    anet_h5md_desc d = {lat->n_nodes, n_bonds,          ba,        bb,      n_links,      la,
-                        lb,           sim->node_active, t->stress, sim->dt, ANET_VERSION, text};
+    t->on = malloc(t->sim->n_links > 0 ? (size_t)t->sim->n_links : 1);
+    if (t->on == NULL)
+        return anet_error_set(err, ANET_ENOMEM, "%s: out of memory", path);
+    run_h5md_layout l;
+    int rc = run_h5md_layout_make(&l, scene, t->sim, t->stress, err);
     if (rc == ANET_OK) {
-        t->h5 =
-            resume ? anet_h5md_resume(path, &d, t->frames, err) : anet_h5md_create(path, &d, err);
+        t->h5 = resume ? anet_h5md_resume(path, &l.d, t->frames, err)
+                       : anet_h5md_create(path, &l.d, err);
         if (t->h5 == NULL)
             rc = err->status;
     }
-    free(ba);
-    free(bb);
-    free(la);
-    free(lb);
-    free(text);
+    run_h5md_layout_free(&l);
     return rc;
 }
 

@@ -17,6 +17,7 @@
 
 #include "core/blob.h"
 #include "core/error.h"
+#include "io/h5md.h"
 #include "scene/scene.h"
 #include "sim/sim.h"
 
@@ -24,6 +25,20 @@ typedef struct run_trajectory run_trajectory;
 
 /* The bonds file beside the trajectory at path: <stem>_bonds.csv. */
 void run_trajectory_bonds_path(const char *path, char *out, size_t cap);
+
+/* The network as an H5MD trajectory describes it (io/h5md.h): its bonds
+ * kept and its active links, in the order of the link states. */
+typedef struct {
+    anet_h5md_desc d;
+    int *ba, *bb, *la, *lb;
+    char *text;
+} run_h5md_layout;
+
+/* Fills l for the scene's network (stress: the frames carry it). ANET_OK
+ * or ANET_ENOMEM; run_h5md_layout_free frees it (either way). */
+int run_h5md_layout_make(run_h5md_layout *l, const anet_scene *scene, const anet_sim *sim,
+                         int stress, anet_error *err);
+void run_h5md_layout_free(run_h5md_layout *l);
 
 /* Opens the scene's trajectory under dir, fresh (r NULL: the bonds file
  * written too) or resumed from the checkpoint's section r (ck_name for

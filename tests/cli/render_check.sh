@@ -12,8 +12,11 @@
 # - from a trajectory every 2.0, a movie of a frame every 0.5 takes the
 #   nearest frames, with a note saying so, and has the movie's frame count;
 # - bad input, each exit 2 naming the fault: a scene of another network,
-#   a trajectory cut short, no bonds file, a scene without pictures, an
-#   H5MD trajectory (render reads extended XYZ), no trajectory given.
+#   a trajectory cut short, no bonds file, a scene without pictures, a
+#   file with HDF5's signature and nothing else, no trajectory given;
+# - the same run with its trajectory in H5MD: the same PNGs byte for byte
+#   and the same decoded movie frames; another network and a file cut short
+#   refused (exit 2); a killed writer's file (read in SWMR mode) drawn from.
 set -u
 anet=$1; ffmpeg=$2; work=$3
 ffprobe=$(dirname "$ffmpeg")/ffprobe
@@ -72,9 +75,44 @@ bad cut "cut.extxyz:300: the frame of 144 nodes begun at line 293 ends after 6" 
 cp "$work/run/trajectory.extxyz" "$work/alone.extxyz"
 bad nobonds "cannot open the trajectory's bonds file" "$work/alone.extxyz" "$work/run/resolved.scene"
 bad nopics "no pictures to draw" "$work/sparse/trajectory.extxyz"
-"$anet" run "$scene" -o "$work/h5" --quiet --set 'outputs.trajectory={ file = "t.h5"; every = 5.0; }' \
-    2> /dev/null || fail "the run with an H5MD trajectory failed"
-bad h5md "an H5MD (HDF5) trajectory: anet render draws from extended XYZ ones" "$work/h5/t.h5" --set "$movie"
+printf '\211HDF\r\n\032\nnot a superblock' > "$work/fake.h5"
+bad fakeh5 "fake.h5: cannot open as an H5MD trajectory" "$work/fake.h5" "$work/run/resolved.scene"
 "$anet" render > /dev/null 2> "$work/none.err"; [ $? = 2 ] || fail "render without a trajectory did not exit 2"
-echo "bad input: another network, a cut trajectory, no bonds file, no pictures, no trajectory: exit 2"
+echo "bad input: another network, a cut trajectory, no bonds file, no pictures, not HDF5, no trajectory: exit 2"
+
+# H5MD: the same run with its trajectory in H5MD draws the same pictures
+"$anet" run "$scene" -o "$work/h5" --quiet --set 'outputs.trajectory={ file = "t.h5"; every = 0.5; }' \
+    --set "$pics" --set "$heat" --set "$movie" --set outputs.checkpoint.enabled=false \
+    2> /dev/null || fail "the run with an H5MD trajectory failed"
+"$anet" render "$work/h5/t.h5" -o "$work/rh" 2> "$work/rh.err" || fail "render of H5MD failed: $(cat "$work/rh.err")"
+grep -q "drew from 71 frames" "$work/rh.err" || fail "render's report (H5MD): $(cat "$work/rh.err")"
+for f in s.png e.png h.png; do
+    cmp -s "$work/h5/$f" "$work/rh/$f" || fail "$f from H5MD differs from the run's"
+done
+for d in h5 rh; do
+    "$ffmpeg" -v error -i "$work/$d/m.mp4" -f framemd5 - | grep -v '^#' > "$work/$d.md5"
+done
+cmp -s "$work/h5.md5" "$work/rh.md5" || fail "the movie from H5MD differs from the run's"
+bad h5other "another network" "$work/h5/t.h5" "$work/h5/resolved.scene" --set network.rows=10
+head -c 4000 "$work/h5/t.h5" > "$work/cut.h5"
+bad h5cut "cut.h5: cannot open as an H5MD trajectory: truncated file" "$work/cut.h5" "$work/h5/resolved.scene"
+echo "from H5MD: the same snapshots, heat map and movie frames; another network, a cut file: exit 2"
+
+# a killed writer's H5MD file (read in SWMR mode): every frame it holds
+"$anet" run "$scene" -o "$work/killed" --quiet --set 'protocol.[0].time=1.0e6' \
+    --set 'outputs.trajectory={ file = "t.h5"; every = 0.5; }' --set outputs.checkpoint.enabled=false \
+    > /dev/null 2>&1 &
+pid=$!
+i=0
+while [ $i -lt 300 ]; do
+    [ -s "$work/killed/t.h5" ] && [ "$(stat -c %s "$work/killed/t.h5")" -gt 200000 ] && break
+    sleep 0.1; i=$((i + 1))
+done
+kill -9 $pid; wait $pid 2> /dev/null
+"$anet" render "$work/killed/t.h5" "$work/killed/resolved.scene" -o "$work/rk" \
+    --set 'outputs.snapshot=({ file = "k.png"; at = 5.0; width = 320; height = 240; })' \
+    2> "$work/rk.err" || fail "render of a killed writer's H5MD failed: $(cat "$work/rk.err")"
+grep -q "drew from [1-9][0-9]* frames" "$work/rk.err" && [ -s "$work/rk/k.png" ] ||
+    fail "render of a killed writer's H5MD: $(cat "$work/rk.err")"
+echo "a killed writer's H5MD trajectory: $(sed -n 's/.*drew from \([0-9]*\) frames.*/\1/p' "$work/rk.err") frames drawn from"
 echo "render_check.sh: all checks passed"
