@@ -150,6 +150,13 @@ add_executable(anet
 )
 target_link_libraries(anet PRIVATE anet_core)
 
+# The x264 preset and crf study (scripts/movie_presets.sh, docs/movies.md
+# "Presets and crf"): the movie encoder's calls wrapped by the linker, so
+# the tool keeps the frames a run hands to it (tools/movie_presets.c).
+add_executable(movie_presets tools/movie_presets.c)
+target_link_libraries(movie_presets PRIVATE anet_core)
+target_link_options(movie_presets PRIVATE "LINKER:--wrap=anet_movie_open,--wrap=anet_movie_frame")
+
 # libFuzzer targets (tests/fuzz/, tests/fuzz.sh): a build of their own with
 # clang, the library instrumented for coverage and ASan/UBSan.
 option(ANET_FUZZ "Build the libFuzzer targets (needs clang)" OFF)

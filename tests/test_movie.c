@@ -328,16 +328,16 @@ static void test_round_trip(void **state)
                   dec.stream_duration, dec.time_base.den);
 
     /* the first frame, converted back. Against the input: the mean error
-     * is small (flat white and a flat square survive crf 20 nearly
-     * exactly), but single pixels at the square's edges are off by up to
-     * ~90 through 4:2:0 itself, which averages the square's chroma with
-     * white's over 2x2 blocks (the square starts at odd x and y). So the
-     * largest error is taken against the input passed through yuv420p
+     * is small (flat white and a flat square survive the default crf
+     * nearly exactly), but single pixels at the square's edges are off by
+     * up to ~90 through 4:2:0 itself, which averages the square's chroma
+     * with white's over 2x2 blocks (the square starts at odd x and y). So
+     * the largest error is taken against the input passed through yuv420p
      * alone (no encoder): what x264 adds. At crf 20 that is a row of
-     * ringing (43 here, 0 at crf 0, 3 at crf 10) along the square's lower
-     * edge, a 143-level luma step from a saturated blue to white, the
-     * hardest edge there is (the renderer's lines are anti-aliased): the
-     * bound is 64, about a quarter of the step. The mean also picks frame 0
+     * ringing (43 here; 5 at the default crf 9, 0 at crf 0) along the
+     * square's lower edge, a 143-level luma step from a saturated blue to
+     * white, the hardest edge there is (the renderer's lines are
+     * anti-aliased): the bound is 64, about a quarter of the step. The mean also picks frame 0
      * over frame 1 (the square one pixel further). */
     unsigned char *want = malloc((size_t)w * h * 4);
     assert_non_null(want);
@@ -653,7 +653,7 @@ static double seconds_since(const struct timespec *t0)
 
 #define LATTICE_RING 15 /* frames drawn before the timing */
 
-/* 300 frames of 1280x720 with the default settings (veryfast, crf 20, all
+/* 300 frames of 1280x720 with the default settings (veryfast, crf 9, all
  * threads); prints frames per second (wall time) and the CPU time of the
  * process per frame. Not asserted. The frames are drawn before the clock
  * starts, LATTICE_RING of them played forwards and backwards (0..14..1..),
@@ -694,9 +694,10 @@ static void test_speed_720p(void **state)
     double cpu = (c1.tv_sec - c0.tv_sec) + 1e-9 * (c1.tv_nsec - c0.tv_nsec);
     struct stat st;
     assert_int_equal(stat(path, &st), 0);
-    print_message("%d frames of %dx%d, veryfast crf 20, all threads: %.1f frames/s "
+    print_message("%d frames of %dx%d, %s crf %d, all threads: %.1f frames/s "
                   "(%.2f s wall, %.1f ms CPU a frame), %.0f kB\n",
-                  n, w, h, n / wall, wall, 1000 * cpu / n, st.st_size / 1000.0);
+                  n, w, h, ANET_MOVIE_DEFAULT_PRESET, ANET_MOVIE_DEFAULT_CRF, n / wall, wall,
+                  1000 * cpu / n, st.st_size / 1000.0);
     for (int k = 0; k < LATTICE_RING; k++)
         free(ring[k]);
     assert_int_equal(remove(path), 0);

@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/status.h"
+#include "io/movie.h"
 #include "render/text.h"
 #include "scene/scene.h"
 #include "sim/stepper.h"
@@ -135,8 +136,12 @@ static void check_movie_defaults(const anet_scene_movie *mv)
     assert_int_equal(mv->pic.width, 1280);
     assert_int_equal(mv->pic.height, 720);
     assert_int_equal(mv->color, 0);
-    assert_int_equal(mv->crf, 20);
+    /* the study's choice (docs/movies.md "Presets and crf"), the same as
+     * the movie library's own defaults */
+    assert_int_equal(mv->crf, 9);
     assert_string_equal(mv->preset, "veryfast");
+    assert_int_equal(mv->crf, ANET_MOVIE_DEFAULT_CRF);
+    assert_string_equal(mv->preset, ANET_MOVIE_DEFAULT_PRESET);
     check_picture_defaults(&mv->pic, "t = {t}   f = {f}   Rg = {rg}");
 }
 
@@ -611,7 +616,7 @@ static void test_movie(void **state)
 
     /* every key given, at the values of the defaults */
     s = load_ok("outputs = { movie = { file = \"movie.mp4\"; every = 5.0; fps = 30; width = 1280;\n"
-                "  height = 720; color = \"links\"; crf = 20; preset = \"veryfast\";\n"
+                "  height = 720; color = \"links\"; crf = 9; preset = \"veryfast\";\n"
                 "  link_width = 2.0; node_radius = 0.0; view = \"sheet\"; margin = 0.05;\n"
                 "  from = 0.0; to = \"end\"; }; };\n",
                 NULL, 0);
@@ -1592,7 +1597,7 @@ static void test_write_round_trip(void **state)
                                      "        width = 1280;\n"
                                      "        height = 720;\n"
                                      "        color = \"links\";\n"
-                                     "        crf = 20;\n"
+                                     "        crf = 9;\n"
                                      "        preset = \"veryfast\";\n"
                                      "        link_width = 2.0;\n"
                                      "        node_radius = 0.0;\n"

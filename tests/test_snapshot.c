@@ -283,7 +283,7 @@ static void read_png(const char *dir, const char *file, anet_png_image *img)
  * frame the snapshot at t = 0 drawn with the same settings: closer to it
  * than to the last snapshot, and within the loss of 4:2:0 chroma
  * subsampling (measured on the snapshot itself) plus 3/255 for the encoder
- * at crf 20. Thin coloured lines on white make 4:2:0 lossy. The snapshots
+ * at the default crf. Thin coloured lines on white make 4:2:0 lossy. The snapshots
  * carry the movie's default overlay text, so its frames and they match. */
 static void movie_written(void **state)
 {

@@ -4,8 +4,8 @@
  *       the study's Heun step (or NAME) on the R x C uniform sheet
  *   anet bench --movie
  *       filming the default scene (Mov1, 50 x 50 active core): 300 frames of
- *       the movie's 1280 x 720 at its settings (crf 20, veryfast, encoder
- *       threads 0), wall clock, best of 3: render_fps (a frame drawn as
+ *       the movie's 1280 x 720 at its settings (by default crf 9, veryfast;
+ *       encoder threads 0), wall clock, best of 3: render_fps (a frame drawn as
  *       the movie draws it: anet_renderer_draw at the movie's samples, "auto"
  *       = 1 for links, and the overlay text), encode_fps (anet_movie_frame on the pre-rendered
  * frames, open to close), movie_fps (the pipeline: 10 steps of the simulation, draw,
@@ -156,9 +156,12 @@ static int movie_bench_setup(movie_bench *mb, anet_error *err)
     int on = mv->enabled;
     mb->width = on ? mv->pic.width : 1280;
     mb->height = on ? mv->pic.height : 720;
-    mb->md = (anet_movie_desc){
-        mb->width, mb->height, on ? mv->fps : 30, on ? mv->crf : 20, on ? mv->preset : "veryfast",
-        0};
+    mb->md = (anet_movie_desc){mb->width,
+                               mb->height,
+                               on ? mv->fps : 30,
+                               on ? mv->crf : ANET_MOVIE_DEFAULT_CRF,
+                               on ? mv->preset : ANET_MOVIE_DEFAULT_PRESET,
+                               0};
     snprintf(mb->path, sizeof mb->path, "/tmp/anet-bench-movie-%ld.mp4", (long)getpid());
 
     size_t m = (size_t)(lat->n_bonds > 0 ? lat->n_bonds : 1), pix = (size_t)mb->width * mb->height;

@@ -550,9 +550,9 @@ static const char bench_help[] =
     "sheet, phi = 0.2, telegraph switching on, single thread, and prints\n"
     "us_per_step, us_per_force_eval, us_per_switching_step and steps_per_second.\n"
     "\n"
-    "--movie times filming the default scene: 300 frames of 1280 x 720 (crf 20,\n"
-    "veryfast), wall clock, best of 3; prints render_fps, encode_fps, movie_fps and\n"
-    "pipeline_over_encoder (pipeline time / encoder-alone time).\n";
+    "--movie times filming the default scene: 300 frames of 1280 x 720 at its movie\n"
+    "settings (crf 9, veryfast), wall clock, best of 3; prints render_fps, encode_fps,\n"
+    "movie_fps and pipeline_over_encoder (pipeline time / encoder-alone time).\n";
 
 static const char render_help[] =
     "usage: anet render TRAJ [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet] [--gl osmesa|egl]\n"

@@ -261,10 +261,10 @@ static AVCodecContext *encoder_context(const AVCodec *codec, int width, int heig
     return enc;
 }
 
-/* x264's rate factor for desc (its crf, or 20). */
+/* x264's rate factor for desc (its crf, or ANET_MOVIE_DEFAULT_CRF). */
 static double crf_of(const anet_movie_desc *desc)
 {
-    return desc->crf < 0 ? 20.0 : desc->crf;
+    return desc->crf < 0 ? ANET_MOVIE_DEFAULT_CRF : desc->crf;
 }
 
 /* Whether desc's preset is why an encoder of desc failed to open: one of
@@ -300,8 +300,8 @@ static int open_encoder(anet_movie *m, const AVCodec *codec, const anet_movie_de
     if (m->enc == NULL || (m->pkt = av_packet_alloc()) == NULL)
         goto fail;
     what = "cannot set the x264 options";
-    if ((rc = av_opt_set(m->enc->priv_data, "preset", desc->preset ? desc->preset : "veryfast",
-                         0)) < 0 ||
+    if ((rc = av_opt_set(m->enc->priv_data, "preset",
+                         desc->preset ? desc->preset : ANET_MOVIE_DEFAULT_PRESET, 0)) < 0 ||
         (rc = av_opt_set_double(m->enc->priv_data, "crf", crf_of(desc), 0)) < 0)
         goto fail;
     what = "cannot open the x264 encoder";

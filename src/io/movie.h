@@ -27,11 +27,19 @@
 /* Frames anet_movie_frame can queue ahead of the encoder. */
 #define ANET_MOVIE_SLOTS 4
 
+/* The default x264 settings, anet's (outputs.movie.crf and .preset, whose
+ * defaults in src/scene/schema.c are the same; tests/test_scene.c checks
+ * it): the cheapest measured to keep the project's frames at a luma PSNR
+ * of 45 dB or more against the lossless movie (docs/movies.md "Presets
+ * and crf"). */
+#define ANET_MOVIE_DEFAULT_CRF    9
+#define ANET_MOVIE_DEFAULT_PRESET "veryfast"
+
 typedef struct {
     int width, height;  /* of the frames given, 2..16384 */
     int fps;            /* frames per second, 1..240 */
-    int crf;            /* x264 constant rate factor 0..51; < 0: default 20 */
-    const char *preset; /* x264 preset, as libx264 knows them; NULL: "veryfast" */
+    int crf;            /* x264 constant rate factor 0..51; < 0: ANET_MOVIE_DEFAULT_CRF */
+    const char *preset; /* x264 preset, as libx264 knows them; NULL: ANET_MOVIE_DEFAULT_PRESET */
     int threads;        /* encoder threads 0..128; 0: x264's choice (all cores) */
 } anet_movie_desc;
 

@@ -744,17 +744,20 @@ const key sc_schema[] = {
     {.path = "outputs.movie.crf",
      .kind = K_INT,
      SC(outputs.movie.crf),
-     .def = 20,
+     .def = 9, /* ANET_MOVIE_DEFAULT_CRF (io/movie.h; docs/movies.md "Presets and crf") */
      .range = R_LO | R_HI,
      .lo = 0,
      .hi = 51,
-     .meaning = "x264 constant rate factor: 0 is lossless, larger is smaller and coarser"},
+     .meaning = "x264 constant rate factor: 0 is lossless, larger is smaller and coarser; the "
+                "default keeps the movies' line art at a luma PSNR of 45 dB or more against "
+                "lossless (docs/movies.md)"},
     {.path = "outputs.movie.preset",
      .kind = K_CHOICE,
      SC(outputs.movie.preset),
-     .sdef = "veryfast",
+     .sdef = "veryfast", /* ANET_MOVIE_DEFAULT_PRESET */
      .choices = preset_names,
-     .meaning = "x264 preset: slower presets give smaller files at the same quality"},
+     .meaning = "x264 preset: slower presets give smaller files at the same quality (on "
+                "anet's frames at most 15% smaller than veryfast, for 1.7 to 4 times the time)"},
     IMAGE_DRAWING_KEYS("outputs.movie", MV, RANGE_FROM_FORCE, "t = {t}   f = {f}   Rg = {rg}"),
     IMAGE_COLOR_KEYS("outputs.movie", MV),
 

@@ -260,6 +260,10 @@ anet_python_test(trajectory_h5md trajectory_h5md_check.py "h5py, numpy" "python3
 # movie runs stopped at random moments (SIGINT, kill -9) and resumed: every
 # CSV byte for byte, every frame once (resume_check.sh; ffmpeg decodes)
 anet_tool_test(resume resume_check.sh "${ANET_FFMPEG}" TRUE "ffmpeg")
+# the default movie settings keep the study's fidelity: 120 frames of Mov1
+# within 45 dB (luma PSNR) of the lossless movie (movie_fidelity_check.sh,
+# docs/movies.md "Presets and crf"; ffmpeg's psnr filter)
+anet_tool_test(movie_fidelity movie_fidelity_check.sh "${ANET_FFMPEG}" TRUE "ffmpeg")
 # a file size limit (ulimit -f: EFBIG, SIGXFSZ ignored): exit 4, the CSV cut
 # back to its last whole row, no temporary left
 add_test(NAME cli_file_size_limit
