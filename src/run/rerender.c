@@ -120,6 +120,13 @@ static int source_open(source *src, const anet_scene *scene, const anet_sim *sim
     return rc;
 }
 
+/* *f with the values both readers give (no link states yet). */
+static void frame_of(src_frame *f, int n, int64_t step, double time, double force, const double *x,
+                     const double *y)
+{
+    *f = (src_frame){.n = n, .step = step, .time = time, .force = force, .x = x, .y = y};
+}
+
 /* The next frame into *f: 1, 0 at the end, or -1 with err set. */
 static int source_next(source *src, src_frame *f, anet_error *err)
 {
@@ -128,13 +135,8 @@ static int source_next(source *src, src_frame *f, anet_error *err)
         int got = anet_xyz_next(src->xyz, &fr, err);
         if (got <= 0)
             return got;
-        *f = (src_frame){.n = fr.n,
-                         .step = fr.step,
-                         .time = fr.time,
-                         .force = fr.force,
-                         .x = fr.x,
-                         .y = fr.y,
-                         .links_on = fr.links_on};
+        frame_of(f, fr.n, fr.step, fr.time, fr.force, fr.x, fr.y);
+        f->links_on = fr.links_on;
         snprintf(f->where, sizeof f->where, "%s:%d", src->path, fr.line);
         return 1;
     }
@@ -143,13 +145,8 @@ static int source_next(source *src, src_frame *f, anet_error *err)
     anet_h5md_frame fr;
     if (anet_h5md_read(src->h5, src->next, &fr, err) != ANET_OK)
         return -1;
-    *f = (src_frame){.n = -1,
-                     .step = fr.step,
-                     .time = fr.time,
-                     .force = fr.force,
-                     .x = fr.x,
-                     .y = fr.y,
-                     .on = fr.on};
+    frame_of(f, -1, fr.step, fr.time, fr.force, fr.x, fr.y);
+    f->on = fr.on;
     snprintf(f->where, sizeof f->where, "%s: frame %lld", src->path, (long long)src->next);
     src->next++;
     return 1;

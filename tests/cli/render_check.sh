@@ -27,26 +27,36 @@ rm -rf "$work"; mkdir -p "$work"
 pics='outputs.snapshot=({ file = "s.png"; at = 5.0; width = 320; height = 240; }, { file = "e.png"; width = 320; height = 240; color = "both"; })'
 heat='outputs.heatmap=({ file = "h.png"; layout = "lattice"; })'
 movie='outputs.movie={ file = "m.mp4"; every = 0.5; width = 160; height = 120; }'
-"$anet" run "$scene" -o "$work/run" --quiet --set 'outputs.trajectory={ every = 0.5; }' \
-    --set "$pics" --set "$heat" --set "$movie" --set outputs.checkpoint.enabled=false \
-    2> /dev/null || fail "the run failed"
-"$anet" render "$work/run/trajectory.extxyz" -o "$work/r" 2> "$work/r.err" || fail "render failed: $(cat "$work/r.err")"
-grep -q "drew from 71 frames" "$work/r.err" || fail "render's report: $(cat "$work/r.err")"
-for f in s.png e.png h.png; do
-    cmp -s "$work/run/$f" "$work/r/$f" || fail "$f differs from the run's"
-    "$anet" compare "$work/run/$f" "$work/r/$f" > /dev/null || fail "anet compare: $f differs"
-done
 frames() { "$ffprobe" -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 "$1"; }
-[ "$(frames "$work/r/m.mp4")" = 71 ] || fail "the movie has $(frames "$work/r/m.mp4") frames, expected 71"
-for d in run r; do
-    "$ffmpeg" -v error -i "$work/$d/m.mp4" -f framemd5 - | grep -v '^#' > "$work/$d.md5"
-    "$ffmpeg" -v error -y -i "$work/$d/m.mp4" -vf 'select=eq(n\,0)' -vframes 1 "$work/$d-first.png"
-    "$ffmpeg" -v error -y -i "$work/$d/m.mp4" -vf 'select=eq(n\,70)' -vframes 1 "$work/$d-last.png"
-done
-cmp -s "$work/run.md5" "$work/r.md5" || fail "the movie's decoded frames differ from the run's"
-for f in first last; do
-    "$anet" compare "$work/run-$f.png" "$work/r-$f.png" > /dev/null || fail "the movie's $f frame differs"
-done
+# drawn_again RUN TRAJECTORY FILE R: a run into RUN with the pictures and
+# outputs.trajectory = TRAJECTORY, drawn again from RUN/FILE into R: the
+# PNGs byte for byte (and anet compare finds them the same), the movie's 71
+# frames, every one decoded the same, the first and last compared by anet
+# compare too
+drawn_again() {
+    run=$1; r=$4
+    "$anet" run "$scene" -o "$work/$run" --quiet --set "outputs.trajectory=$2" \
+        --set "$pics" --set "$heat" --set "$movie" --set outputs.checkpoint.enabled=false \
+        2> /dev/null || fail "the run into $run failed"
+    "$anet" render "$work/$run/$3" -o "$work/$r" 2> "$work/$r.err" ||
+        fail "render of $run/$3 failed: $(cat "$work/$r.err")"
+    grep -q "drew from 71 frames" "$work/$r.err" || fail "render's report: $(cat "$work/$r.err")"
+    for f in s.png e.png h.png; do
+        cmp -s "$work/$run/$f" "$work/$r/$f" || fail "$r/$f differs from the run's"
+        "$anet" compare "$work/$run/$f" "$work/$r/$f" > /dev/null || fail "anet compare: $r/$f differs"
+    done
+    [ "$(frames "$work/$r/m.mp4")" = 71 ] || fail "$r/m.mp4 has $(frames "$work/$r/m.mp4") frames, expected 71"
+    for d in $run $r; do
+        "$ffmpeg" -v error -i "$work/$d/m.mp4" -f framemd5 - | grep -v '^#' > "$work/$d.md5"
+        "$ffmpeg" -v error -y -i "$work/$d/m.mp4" -vf 'select=eq(n\,0)' -vframes 1 "$work/$d-first.png"
+        "$ffmpeg" -v error -y -i "$work/$d/m.mp4" -vf 'select=eq(n\,70)' -vframes 1 "$work/$d-last.png"
+    done
+    cmp -s "$work/$run.md5" "$work/$r.md5" || fail "$r/m.mp4: the decoded frames differ from the run's"
+    for f in first last; do
+        "$anet" compare "$work/$run-$f.png" "$work/$r-$f.png" > /dev/null || fail "$r/m.mp4: the $f frame differs"
+    done
+}
+drawn_again run '{ every = 0.5; }' trajectory.extxyz r
 echo "from the trajectory: the snapshots and heat map byte for byte, the movie's 71 frames the same"
 
 "$anet" render "$work/run/trajectory.extxyz" -o "$work/recoloured" --quiet \
@@ -81,18 +91,7 @@ bad fakeh5 "fake.h5: cannot open as an H5MD trajectory" "$work/fake.h5" "$work/r
 echo "bad input: another network, a cut trajectory, no bonds file, no pictures, not HDF5, no trajectory: exit 2"
 
 # H5MD: the same run with its trajectory in H5MD draws the same pictures
-"$anet" run "$scene" -o "$work/h5" --quiet --set 'outputs.trajectory={ file = "t.h5"; every = 0.5; }' \
-    --set "$pics" --set "$heat" --set "$movie" --set outputs.checkpoint.enabled=false \
-    2> /dev/null || fail "the run with an H5MD trajectory failed"
-"$anet" render "$work/h5/t.h5" -o "$work/rh" 2> "$work/rh.err" || fail "render of H5MD failed: $(cat "$work/rh.err")"
-grep -q "drew from 71 frames" "$work/rh.err" || fail "render's report (H5MD): $(cat "$work/rh.err")"
-for f in s.png e.png h.png; do
-    cmp -s "$work/h5/$f" "$work/rh/$f" || fail "$f from H5MD differs from the run's"
-done
-for d in h5 rh; do
-    "$ffmpeg" -v error -i "$work/$d/m.mp4" -f framemd5 - | grep -v '^#' > "$work/$d.md5"
-done
-cmp -s "$work/h5.md5" "$work/rh.md5" || fail "the movie from H5MD differs from the run's"
+drawn_again h5 '{ file = "t.h5"; every = 0.5; }' t.h5 rh
 bad h5other "another network" "$work/h5/t.h5" "$work/h5/resolved.scene" --set network.rows=10
 head -c 4000 "$work/h5/t.h5" > "$work/cut.h5"
 bad h5cut "cut.h5: cannot open as an H5MD trajectory: truncated file" "$work/cut.h5" "$work/h5/resolved.scene"
