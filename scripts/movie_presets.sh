@@ -413,6 +413,8 @@ awk -F, 'NR > 1 { printf "%-7s PSNR RGB %s dB (r %s, g %s, b %s)\n", $1, $5, $2,
 echo
 echo "frontier at PSNR Y >= $threshold dB on every movie (fps, CPU ms a frame, bytes: the three movies):"
 cat "$out/frontier.csv"
+[ "$(wc -l < "$out/frontier.csv")" -gt 1 ] ||
+    echo "(none: no setting reached $threshold dB on every movie; lower crf, or -T)"
 echo
 echo "took $(($(date +%s) - start)) s; wrote $out/movie_presets.csv, frontier.csv, fidelity.csv," \
     "floor.csv, movie_presets.png and .svg"
