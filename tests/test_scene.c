@@ -331,6 +331,25 @@ static void test_error_syntax(void **state)
     expect_error("network = {\n  rows = 5 0;\n};\n", "t.scene:2: ", "syntax error", NULL);
     expect_error("network = { rows = 5; rows = 6; };\n", "t.scene:1: ", "duplicate", NULL);
     expect_error("@include \"other.scene\"\n", "t.scene:1: ", "@include", NULL);
+    /* the key at fault named, and a hint: a bare word is quoted */
+    expect_error("activity = {\n  pattern = core;\n};\n",
+                 "t.scene:2: activity.pattern: syntax error; words are written in quotes: "
+                 "pattern = \"core\";",
+                 NULL);
+    /* an array of one type: floats with a point, or a list to mix */
+    const char *mixed = "the items of an array [ ] must all be of one type: write floats with a "
+                        "point (1.0, not 1), or use a list ( ) to mix numbers and words";
+    expect_error("outputs = { state = { at = [1, 2.5]; }; };\n",
+                 "t.scene:1: outputs.state.at: mismatched element type in array", mixed, NULL);
+    expect_error(
+        "# c { (\noutputs = {\n  state = {\n    file = \"a;b\";\n    at = [1.0, \"end\"];\n"
+        "  };\n};\n",
+        "t.scene:5: outputs.state.at: mismatched", mixed, NULL);
+    expect_error("protocol = (\n  { time = 5.0; },\n  { time = 6.0; force = [1, 2.5]; }\n);\n",
+                 "t.scene:3: protocol.[1].force: mismatched", mixed, NULL);
+    /* and for --set */
+    expect_set_error(NULL, "outputs.state.at=[1, 2.5]", "outputs.state.at: cannot read the value",
+                     mixed, NULL);
 }
 
 static void test_error_missing_file(void **state)
@@ -1084,6 +1103,41 @@ static void test_set_scalar(void **state)
     assert_false(s->outputs.observables.enabled);
     assert_int_equal(s->outputs.state.n_at, 2);
     assert_true(s->outputs.state.at[0] == 5.0 && s->outputs.state.at[1] == -1.0);
+    anet_scene_free(s);
+
+    /* a list of one item takes the bare item, "end" unquoted as other time keys do */
+    const char *bare[][2] = {{"outputs.state.at=end", NULL}, {"outputs.state.at=7.5", NULL}};
+    const double bare_at[] = {-1.0, 7.5};
+    for (int k = 0; k < 2; k++) {
+        s = load_ok(NULL, bare[k], 1);
+        assert_int_equal(s->outputs.state.n_at, 1);
+        assert_true(s->outputs.state.at[0] == bare_at[k]);
+        anet_scene_free(s);
+    }
+
+    /* the description notes the overrides (it may describe what they changed) */
+    const char *rows[] = {"network.rows=12", "activity.force=1.5"};
+    s = load_ok("description = \"a 50 x 50 sheet\";\n", rows, 2);
+    assert_string_equal(s->description,
+                        "a 50 x 50 sheet (with --set network.rows=12, activity.force=1.5)");
+    anet_scene_free(s);
+    const char *own[] = {"network.rows=12", "description=\"12 x 12\""};
+    s = load_ok("description = \"a 50 x 50 sheet\";\n", own, 2);
+    assert_string_equal(s->description, "12 x 12");
+    anet_scene_free(s);
+    s = load_ok("network = { rows = 4; };\n", rows, 1); /* no description: none noted */
+    assert_string_equal(s->description, "");
+    anet_scene_free(s);
+    const char *many[64];
+    char item[64][40];
+    for (int k = 0; k < 64; k++) {
+        snprintf(item[k], sizeof item[k], "activity.force=%d.000000000000000", k + 1);
+        many[k] = item[k];
+    }
+    s = load_ok("description = \"d\";\n", many, 64);
+    assert_int_equal(strlen(s->description), ANET_DESC_MAX - 1);
+    assert_string_equal(s->description + ANET_DESC_MAX - 5, "...)");
+    assert_true(strncmp(s->description, "d (with --set activity.force=1.0", 32) == 0);
     anet_scene_free(s);
 
     /* a whole group replaces the group */

@@ -139,6 +139,34 @@ anet_scene *anet_scene_load(const char *path, const char *const *sets, int n_set
     return sc;
 }
 
+/* The description of a scene loaded with overrides says so, since it may
+ * describe what they changed ("50 x 50" after --set network.rows=12): the
+ * overrides are noted after it, "... (with --set network.rows=12)". Not when
+ * an override sets the description itself, or there is none. The note is
+ * part of the text, so the resolved scene keeps it and a run of that (with
+ * no overrides) writes it again unchanged. */
+static void note_overrides(anet_scene *sc, const char *const *sets, int n_sets)
+{
+    if (n_sets == 0 || sc->description[0] == '\0')
+        return;
+    for (int i = 0; i < n_sets; i++) {
+        const char *key;
+        size_t len;
+        if (anet_scene_set_key(sets[i], &key, &len) == ANET_OK && len == strlen("description") &&
+            strncmp(key, "description", len) == 0)
+            return;
+    }
+    char *d = sc->description;
+    const size_t cap = sizeof sc->description;
+    size_t n = strlen(d);
+    for (int i = 0; i < n_sets && n < cap; i++)
+        n += (size_t)snprintf(d + n, cap - n, "%s%s", i == 0 ? " (with --set " : ", ", sets[i]);
+    if (n < cap)
+        n += (size_t)snprintf(d + n, cap - n, ")");
+    if (n >= cap) /* cut short: say so */
+        memcpy(d + cap - 5, "...)", 5);
+}
+
 anet_scene *anet_scene_load_text(const char *name, const char *src, size_t len,
                                  const char *const *sets, int n_sets, anet_error *err)
 {
@@ -179,6 +207,7 @@ anet_scene *anet_scene_load_text(const char *name, const char *src, size_t len,
         goto fail;
     if (sc_cross_checks(&c) != ANET_OK)
         goto fail;
+    note_overrides(sc, sets, n_sets);
     config_destroy(&cfg);
     free(origins);
     return sc;

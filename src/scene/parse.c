@@ -193,6 +193,102 @@ static int prescan(const char *text, size_t len, buf *out, const char **what)
     return 0;
 }
 
+/* The dotted key path (list items as [N]) of what line `at` sets, up to
+ * its first array (array) or else its first ';', into out: the groups { }, lists ( ) and arrays
+ * [ ] open there, and the name being set, as libconfig reads them (strings
+ * and comments skipped). "" when the line names nothing. */
+static void key_path_at(const char *text, size_t len, int at, int array, char *out, size_t cap)
+{
+    enum { DEPTH = 16 };
+    char names[DEPTH][64];
+    int item[DEPTH], in_list[DEPTH], depth = 0, line = 1;
+    char pending[64] = "";
+    for (size_t i = 0; i < len; i++) {
+        unsigned char ch = (unsigned char)text[i];
+        if ((ch == '\n' && ++line > at) || (line == at && ch == (array ? '[' : ';'))) {
+            break; /* on the line: up to its array (array), else its first ';' */
+        } else if (ch == '"') {
+            for (i++; i < len && text[i] != '"'; i++)
+                i += text[i] == '\\' && i + 1 < len;
+        } else if (ch == '#' || (ch == '/' && i + 1 < len && text[i + 1] == '/')) {
+            while (i + 1 < len && text[i + 1] != '\n')
+                i++;
+        } else if (ch == '/' && i + 1 < len && text[i + 1] == '*') {
+            for (i += 2; i + 1 < len && !(text[i] == '*' && text[i + 1] == '/'); i++)
+                line += text[i] == '\n';
+            i++;
+        } else if (is_name_start(ch) && (i == 0 || !is_name_char((unsigned char)text[i - 1]))) {
+            size_t j = i, k;
+            while (j < len && is_name_char((unsigned char)text[j]))
+                j++;
+            for (k = j; k < len && (text[k] == ' ' || text[k] == '\t'); k++)
+                ;
+            if (k < len && (text[k] == '=' || text[k] == ':')) /* a name, not a word */
+                snprintf(pending, sizeof pending, "%.*s", (int)(j - i), text + i);
+            i = j - 1;
+        } else if (ch == '{' || ch == '(' || ch == '[') {
+            if (depth < DEPTH) {
+                if (depth > 0 && in_list[depth - 1])
+                    snprintf(names[depth], sizeof names[depth], "[%d]", item[depth - 1]);
+                else
+                    snprintf(names[depth], sizeof names[depth], "%s", pending);
+                item[depth] = 0;
+                in_list[depth] = ch != '{';
+            }
+            depth++;
+            pending[0] = '\0';
+        } else if (ch == '}' || ch == ')' || ch == ']') {
+            depth -= depth > 0;
+            pending[0] = '\0';
+        } else if (ch == ',' && depth > 0 && depth <= DEPTH && in_list[depth - 1]) {
+            item[depth - 1]++;
+        } else if (ch == ';') {
+            pending[0] = '\0';
+        }
+    }
+    char path[256] = "", up[256];
+    for (int d = 0; d <= depth && d <= DEPTH; d++) {
+        const char *name = d < depth ? names[d] : pending;
+        snprintf(up, sizeof up, "%s", path);
+        if (name[0] != '\0')
+            sc_join(path, sizeof path, up, name);
+    }
+    snprintf(out, cap, "%s", path);
+}
+
+void sc_syntax_hint(const char *msg, const char *line, size_t n, char *out, size_t cap)
+{
+    out[0] = '\0';
+    if (strstr(msg, "mismatched element type") != NULL) {
+        snprintf(out, cap,
+                 ": the items of an array [ ] must all be of one type: write floats with a "
+                 "point (1.0, not 1), or use a list ( ) to mix numbers and words, as in "
+                 "( 5.0, \"end\" )");
+        return;
+    }
+    /* NAME = WORD; with WORD a bare word: libconfig has no unquoted strings */
+    size_t i = 0, name, word, word_end;
+    while (i < n && is_name_char((unsigned char)line[i]))
+        i++;
+    name = i;
+    while (i < n && (line[i] == ' ' || line[i] == '\t'))
+        i++;
+    if (name == 0 || i >= n || (line[i] != '=' && line[i] != ':'))
+        return;
+    for (i++; i < n && (line[i] == ' ' || line[i] == '\t'); i++)
+        ;
+    word = i;
+    while (i < n && is_name_char((unsigned char)line[i]))
+        i++;
+    word_end = i;
+    if (word_end == word || !is_name_start((unsigned char)line[word]) ||
+        (word_end - word == 4 && strncmp(line + word, "true", 4) == 0) ||
+        (word_end - word == 5 && strncmp(line + word, "false", 5) == 0))
+        return;
+    snprintf(out, cap, "; words are written in quotes: %.*s = \"%.*s\";", (int)name, line,
+             (int)(word_end - word), line + word);
+}
+
 /* Reads text into a fresh libconfig tree; reports syntax errors as
  * "FILE:LINE: message". */
 int sc_parse_text(const char *name, const char *text, size_t len, config_t *cfg, anet_error *err,
@@ -226,18 +322,23 @@ int sc_parse_text(const char *name, const char *text, size_t len, config_t *cfg,
         if (p != NULL)
             p++;
     }
-    char ctxt[96] = "";
+    const char *msg = config_error_text(cfg) ? config_error_text(cfg) : "syntax error";
+    char ctxt[96] = "", hint[200] = "", key[256] = "", at[260] = "";
     if (p != NULL && eline > 0) {
         while (*p == ' ' || *p == '\t')
             p++;
         size_t n = strcspn(p, "\r\n");
         if (n > 0) {
+            sc_syntax_hint(msg, p, n, hint, sizeof hint);
             if (n > 60)
                 n = 60;
             snprintf(ctxt, sizeof ctxt, " (the line reads: %.*s%s)", (int)n, p,
                      strcspn(p, "\r\n") > 60 ? "..." : "");
         }
+        key_path_at(text, len, eline, strstr(msg, "mismatched element type") != NULL, key,
+                    sizeof key);
+        if (key[0] != '\0')
+            snprintf(at, sizeof at, " %s:", key);
     }
-    return sc_report(err, ANET_EINPUT, "%s:%d: %s%s", name, eline,
-                     config_error_text(cfg) ? config_error_text(cfg) : "syntax error", ctxt);
+    return sc_report(err, ANET_EINPUT, "%s:%d:%s %s%s%s", name, eline, at, msg, hint, ctxt);
 }

@@ -932,7 +932,7 @@ const word_kind *sc_word_of(key_kind kind)
 
 int sc_is_word_kind(key_kind kind)
 {
-    return kind == K_TIME || kind == K_AUTO;
+    return kind == K_TIME || kind == K_AUTO || kind == K_TIMES; /* K_TIMES: a bare "end" item */
 }
 
 const list_desc sc_lists[N_IN] = {

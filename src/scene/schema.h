@@ -259,6 +259,10 @@ const config_setting_t *sc_blame_of(const config_setting_t *main, const config_s
  * (set_item: the item) a problem the pre-scan finds reads "--set 'ITEM':
  * ...", and a syntax error returns ANET_EINPUT with no message: the caller
  * words it. */
+/* A hint for libconfig's message msg about the line (its text, n bytes)
+ * into out ("" when there is none), to follow the message: an array of
+ * mixed types, a bare word where a quoted string belongs. */
+void sc_syntax_hint(const char *msg, const char *line, size_t n, char *out, size_t cap);
 int sc_parse_text(const char *name, const char *text, size_t len, config_t *cfg, anet_error *err,
                   const char *set_item);
 

@@ -132,6 +132,20 @@ static int split_key(const char *key, size_t len, component *comp, int *n)
     return *n > 0 ? 0 : -1;
 }
 
+/* Whether s is one word (letters, digits, '-', '_'), spaces around it. */
+static int is_bare_word(const char *s)
+{
+    while (isspace((unsigned char)*s))
+        s++;
+    const char *w = s;
+    while (isalnum((unsigned char)*s) || *s == '-' || *s == '_')
+        s++;
+    const char *e = s;
+    while (isspace((unsigned char)*s))
+        s++;
+    return e > w && *s == '\0';
+}
+
 /* The --set VALUE as a setting "value" of tmp; literal strings for string
  * keys that do not parse as one. tmp is initialised in every case: the
  * caller destroys it. */
@@ -159,12 +173,15 @@ static int parse_value(ctx *c, const origin *o, const char *kpath, const key *k,
         return sc_report(c->err, rc, "%s", perr.text);
     if (rc == ANET_EINPUT && perr.text[0] != '\0' && !is_string_kind(k->kind))
         return sc_report(c->err, rc, "%s", perr.text);
-    char why[160] = "";
-    if (v == NULL && rc == ANET_EINPUT && config_error_text(tmp) != NULL)
-        snprintf(why, sizeof why, "%s; ", config_error_text(tmp));
+    char why[400] = "", hint[200] = "";
+    if (v == NULL && rc == ANET_EINPUT && config_error_text(tmp) != NULL) {
+        sc_syntax_hint(config_error_text(tmp), "", 0, hint, sizeof hint);
+        snprintf(why, sizeof why, "%s%s; ", config_error_text(tmp), hint);
+    }
     /* a bare word where a string is expected, or for a word kind ("end", "auto") */
     if ((is_string_kind(k->kind) && (v == NULL || config_setting_type(v) != CONFIG_TYPE_STRING)) ||
-        (sc_is_word_kind(k->kind) && v == NULL && rc == ANET_EINPUT && perr.text[0] == '\0')) {
+        (sc_is_word_kind(k->kind) && v == NULL && rc == ANET_EINPUT && perr.text[0] == '\0' &&
+         is_bare_word(value))) {
         config_destroy(tmp);
         config_init(tmp);
         v = config_setting_add(config_root_setting(tmp), "value", CONFIG_TYPE_STRING);
