@@ -81,11 +81,14 @@ void anet_cli_deterministic_env(void);
 int anet_cli_build(const char *path, const char *const *sets, int n_sets, anet_scene **scene,
                    anet_sim **sim, anet_error *err);
 
-/* For the commands that run studies: the scene options among args[0..n-1]
- * (as anet_cli_parse_scene_opts with run = 1) into o, the output folder
- * dir unless -o names one, and the scene loaded once. The scene (free
- * with anet_scene_free), or NULL with err set. */
-anet_scene *anet_cli_study_scene(int n, char **args, const char *dir, anet_cli_scene_opts *o,
+/* For the commands that run studies (command: "accuracy", "limits",
+ * "sweep", also their default output folder): the scene options among
+ * args[0..n-1] (as anet_cli_parse_scene_opts with run = 1) into o, the
+ * output folder command unless -o names one, and the scene loaded once.
+ * The options only `anet run` takes (--compare-to, --update-golden,
+ * --resume, --restart, --gl, --deterministic) are ANET_EUSAGE. The scene
+ * (free with anet_scene_free), or NULL with err set. */
+anet_scene *anet_cli_study_scene(int n, char **args, const char *command, anet_cli_scene_opts *o,
                                  anet_error *err);
 
 /* Whether one of o's --set items sets key. */

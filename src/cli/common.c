@@ -93,13 +93,27 @@ int anet_cli_number_list(const char *opt, const char *s, const anet_cli_list_rul
     return ANET_OK;
 }
 
-anet_scene *anet_cli_study_scene(int n, char **args, const char *dir, anet_cli_scene_opts *o,
+anet_scene *anet_cli_study_scene(int n, char **args, const char *command, anet_cli_scene_opts *o,
                                  anet_error *err)
 {
     if (anet_cli_parse_scene_opts(n, args, 1, o, err) != ANET_OK)
         return NULL;
+    /* the options of a run that a study does not take: refused, not ignored */
+    const char *run_only = o->compare_to      ? "--compare-to"
+                           : o->update_golden ? "--update-golden"
+                           : o->resume        ? "--resume"
+                           : o->restart       ? "--restart"
+                           : o->gl            ? "--gl"
+                           : o->deterministic ? "--deterministic"
+                                              : NULL;
+    if (run_only != NULL) {
+        anet_error_set(err, ANET_EUSAGE,
+                       "%s takes no %s: it is an option of `anet run` (see `anet help %s`)",
+                       command, run_only, command);
+        return NULL;
+    }
     if (o->outdir[0] == '.' && o->outdir[1] == '\0')
-        o->outdir = dir;
+        o->outdir = command;
     return anet_scene_load(o->scene_path, o->sets, o->n_sets, err);
 }
 
@@ -329,37 +343,48 @@ const char *anet_cli_command_line(int argc, char **argv)
 static const char general_help[] =
     "anet " ANET_VERSION " - simulate active elastic networks\n"
     "\n"
-    "usage: anet COMMAND [ARGS]\n"
+    "usage: anet COMMAND [ARGS]   (`anet help COMMAND` explains each option)\n"
     "\n"
     "commands:\n"
-    "  run [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet] [--compare-to DIR]\n"
+    "  run [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet] [--gl osmesa|egl]\n"
+    "      [--deterministic] [--compare-to DIR [--update-golden]] [tolerances] [--restart]\n"
     "                      run a scene (default: the built-in active-core sheet)\n"
-    "  run --resume DIR    go on with a run that was stopped, from its checkpoint\n"
+    "  run [SCENE [--set KEY=VALUE]...] --resume DIR [--quiet] [--gl ...] [--deterministic]\n"
+    "                      go on with a run that was stopped, from its checkpoint\n"
     "  info [SCENE] [--set KEY=VALUE]...\n"
     "                      what a scene builds, its stability limits and what it will compute\n"
-    "  bench [--steps N]   speed of the force kernel and the study's Heun step\n"
+    "  bench [--steps N] [--rows R] [--cols C] [--method NAME]\n"
+    "                      speed of the force kernel and of a method's step\n"
     "  bench --movie       speed of filming: render, encode and the pipeline at 720p\n"
     "  compare EXPECTED.png ACTUAL.png [--diff OUT.png] [--json] [tolerances]\n"
     "                      compare two images for CI (exit 0 same, 1 different, 2 error)\n"
-    "  accuracy [SCENE] [-o DIR] [--time T] [--frozen]\n"
+    "  accuracy [SCENE] [-o DIR] [--set KEY=VALUE]... [--time T] [--frozen] [--budget N]\n"
     "                      work-precision of every method on the scene's sheet: CSV, charts\n"
-    "  accuracy [SCENE] --steady [--seeds N] [--forces F1,F2,...]\n"
+    "  accuracy [SCENE] --steady [-o DIR] [--set KEY=VALUE]... [--seeds N] [--time T]\n"
+    "      [--average-from T0] [--forces F1,F2,...] [--budget N]\n"
     "                      the same for the steady-state Rg, with confidence intervals\n"
-    "  limits [SCENE] [-o DIR] [--forces F,..] [--times T,..] [--steps N]\n"
-    "                      measured against predicted stability limits of the explicit\n"
+    "  limits [SCENE] [-o DIR] [--set KEY=VALUE]... [--forces F,..] [--times T,..]\n"
+    "      [--steps N]     measured against predicted stability limits of the explicit\n"
     "                      methods, against force and folding: CSV, charts\n"
-    "  sweep [SCENE] -o DIR --vary KEY=VALUES... [--samples N] [--jobs N]\n"
+    "  sweep [SCENE] [-o DIR] [--set KEY=VALUE]... [--vary KEY=VALUES]... [--zip]\n"
+    "      [--samples N] [--seed-key KEY] [--shape-from KEY=VALUE] [--jobs N] [--quiet]\n"
     "                      the scene at every point of a grid of keys, each sampled over\n"
     "                      seeds, on every core; resumable; combined into CSV tables\n"
-    "  render TRAJ [SCENE] [-o DIR] [--set KEY=VALUE]...\n"
+    "  render TRAJ [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet] [--gl osmesa|egl]\n"
+    "      [--deterministic]\n"
     "                      the scene's snapshots, heat maps and movie drawn again from a\n"
-    "                      run's trajectory, without simulating\n"
+    "                      run's trajectory (extended XYZ or H5MD), without simulating\n"
     "  help [COMMAND]      help on a command; `anet help scene` prints the scene keys\n"
     "\n"
+    "  tolerances: [--threshold T] [--no-aa] [--max-diff-pixels N]\n"
+    "              [--max-diff-fraction F] [--min-psnr DB]   (`anet help compare`)\n"
+    "  short forms: -o = --out, -s = --set, -q = --quiet\n"
     "  --version, --help\n"
     "\n"
     "exit codes: 0 success, 1 a comparison found a difference, 2 bad input (scene,\n"
-    "command line, files read), 3 numerical failure, 4 system or I/O failure.\n";
+    "command line, the content of a file read), 3 numerical failure, 4 system or I/O\n"
+    "failure (a file that cannot be read or written, out of memory); 128 + the signal\n"
+    "when a run or sweep is stopped by one (README.md).\n";
 
 static const char run_help[] =
     "usage: anet run [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet] [--gl osmesa|egl]\n"

@@ -159,6 +159,11 @@ anet_cli_test(limits_scene_unstable 3
 anet_cli_test(limits_unknown_option 2 "unknown option '--frob'" limits tiny.scene --frob)
 anet_cli_test(gl_needs_value 2 "--gl needs a value" run tiny.scene --gl)
 anet_cli_test(compare_to_needs_value 2 "--compare-to needs a value" run tiny.scene --compare-to)
+# `anet help` lists every option the parsers take, each command's help
+# explains its own, and the study commands refuse a run's options
+add_test(NAME cli_help_complete
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/help_check.sh $<TARGET_FILE:anet>
+          ${PROJECT_SOURCE_DIR}/src)
 add_test(NAME cli_reproducible
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/repro.sh $<TARGET_FILE:anet>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_repro
