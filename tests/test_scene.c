@@ -1161,6 +1161,28 @@ static void test_set_protocol(void **state)
     assert_true(s->stages[0].average_from == 4.5);
     anet_scene_free(s);
 
+    /* [*]: every stage; a list the scene lacks refused */
+    const char *every[] = {"protocol.[*].time=5.0", "protocol.[*].average_from=4.0"};
+    s = load_ok(
+        "protocol = ( { time = 10.0; }, { force = 2.0; time = 20.0; average_from = 0.0; },\n"
+        "  { time = 30.0; } );\n",
+        every, 2);
+    assert_int_equal(s->n_stages, 3);
+    for (int k = 0; k < 3; k++)
+        assert_true(s->stages[k].time == 5.0 && s->stages[k].average_from == 4.0);
+    assert_true(s->stages[1].value == 2.0);
+    anet_scene_free(s);
+    s = load_ok("network = { rows = 4; };\n", every, 1); /* the default one stage */
+    assert_int_equal(s->n_stages, 1);
+    assert_true(s->stages[0].time == 5.0);
+    anet_scene_free(s);
+    expect_set_error("network = { rows = 4; };\n", "outputs.snapshot.[*].width=64",
+                     "outputs.snapshot: the scene has no list outputs.snapshot to set every item",
+                     NULL);
+    expect_set_error(NULL, "protocol.[*].list.[*]=1.0", "[*] stands for every item of a list",
+                     NULL);
+    expect_set_error(NULL, "protocol.[*].tme=1.0", "protocol.[0].tme: unknown key", NULL);
+
     /* a file without a protocol: the default protocol is materialised */
     s = load_ok("network = { rows = 4; };\n", time5, 1);
     assert_int_equal(s->n_stages, 1);

@@ -88,6 +88,12 @@ int anet_cli_build(const char *path, const char *const *sets, int n_sets, anet_s
  * The options only `anet run` takes (--compare-to, --update-golden,
  * --resume, --restart, --gl, --deterministic) are ANET_EUSAGE. The scene
  * (free with anet_scene_free), or NULL with err set. */
+/* Whether o's overrides changed the time of some stages of a multi-stage
+ * protocol but not of others (a quick version that left stages at full
+ * length): the warning into buf, naming them and the steps they keep. */
+int anet_cli_stage_warning(const anet_cli_scene_opts *o, const anet_sim *sim, char *buf,
+                           size_t cap);
+
 anet_scene *anet_cli_study_scene(int n, char **args, const char *command, anet_cli_scene_opts *o,
                                  anet_error *err);
 

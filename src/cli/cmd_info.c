@@ -363,6 +363,9 @@ int anet_cmd_info(int argc, char **argv)
         print_run(sim, &s);
         print_outputs(scene, sim);
         print_warning(sim, &s);
+        char w[600];
+        if (anet_cli_stage_warning(&o, sim, w, sizeof w))
+            printf("warning: %s\n", w);
         rc = print_sweep(&o, scene, sim, &err);
     }
     anet_cli_release(scene, sim);

@@ -190,7 +190,9 @@ int anet_cmd_run(int argc, char **argv)
                           o.resume != NULL,
                           o.restart,
                           &resumed_at};
-    char note[256];
+    char note[600];
+    if (anet_cli_stage_warning(&o, sim, note, sizeof note))
+        fprintf(stderr, "anet: warning: %s\n", note);
     if (!o.quiet && anet_images_movie_note(scene, note, sizeof note))
         fprintf(stderr, "anet: note: %s\n", note);
     if (!o.quiet && sim->auto_reason[0] != '\0')

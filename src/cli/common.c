@@ -117,6 +117,49 @@ anet_scene *anet_cli_study_scene(int n, char **args, const char *command, anet_c
     return anet_scene_load(o->scene_path, o->sets, o->n_sets, err);
 }
 
+int anet_cli_stage_warning(const anet_cli_scene_opts *o, const anet_sim *sim, char *buf, size_t cap)
+{
+    enum { MAX = 64 };
+    int set[MAX] = {0}, any = 0, every = 0;
+    for (int i = 0; i < o->n_sets; i++) {
+        const char *k;
+        size_t len;
+        int stage, used = 0;
+        char name[32], key[64];
+        if (anet_scene_set_key(o->sets[i], &k, &len) != ANET_OK || len >= sizeof key)
+            continue;
+        snprintf(key, sizeof key, "%.*s", (int)len, k);
+        if (strcmp(key, "protocol.[*].time") == 0)
+            every = 1;
+        else if (sscanf(key, "protocol.[%d].%31[a-z_]%n", &stage, name, &used) == 2 &&
+                 used == (int)len && strcmp(name, "time") == 0 && stage >= 0 && stage < MAX)
+            set[stage] = any = 1;
+    }
+    int n_stages = 0;
+    for (int k = 0; k < sim->n_segments; k++)
+        n_stages = sim->segments[k].stage + 1 > n_stages ? sim->segments[k].stage + 1 : n_stages;
+    if (every || !any || n_stages < 2 || n_stages > MAX)
+        return 0;
+    int64_t kept = 0;
+    char changed[256] = "", others[256] = "";
+    for (int st = 0; st < n_stages; st++) {
+        char *list = set[st] ? changed : others;
+        size_t used = strlen(list);
+        snprintf(list + used, sizeof changed - used, "%s%d", used ? ", " : "", st);
+    }
+    for (int k = 0; k < sim->n_segments; k++)
+        if (!set[sim->segments[k].stage])
+            kept += sim->segments[k].step_end - sim->segments[k].step_begin;
+    if (kept == 0)
+        return 0;
+    snprintf(buf, cap,
+             "--set changed the time of stage%s %s only: stage%s %s keep%s the scene's times "
+             "(%lld of the run's %lld steps); --set 'protocol.[*].time=T' sets every stage",
+             strchr(changed, ',') ? "s" : "", changed, strchr(others, ',') ? "s" : "", others,
+             strchr(others, ',') ? "" : "s", (long long)kept, (long long)sim->total_steps);
+    return 1;
+}
+
 int anet_cli_sets_key(const anet_cli_scene_opts *o, const char *key)
 {
     for (int i = 0; i < o->n_sets; i++) {
@@ -399,7 +442,8 @@ static const char run_help[] =
     "\n"
     "  -o, --out DIR         output directory (created if missing)\n"
     "  -s, --set KEY=VALUE   override a scene key, VALUE as in a scene file, e.g.\n"
-    "                        --set activity.force=1.5 --set protocol.[0].time=100.0\n"
+    "                        --set activity.force=1.5 --set protocol.[0].time=100.0;\n"
+    "                        [*] is every item: --set 'protocol.[*].time=2.0'\n"
     "  -q, --quiet           no progress line\n"
     "  --gl NAME             GL context backend of the images: osmesa (default) or egl\n"
     "  --deterministic       llvmpipe settings for pixels stable across machines\n"

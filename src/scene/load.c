@@ -139,6 +139,77 @@ anet_scene *anet_scene_load(const char *path, const char *const *sets, int n_set
     return sc;
 }
 
+/* The overrides a "[*]" item stands for, one per item of its list; they
+ * live as long as the load (the settings they make point at them). */
+typedef struct {
+    origin **items;
+    int n, cap;
+} expanded;
+
+static void expanded_free(expanded *e)
+{
+    for (int i = 0; i < e->n; i++) {
+        free((char *)e->items[i]->text);
+        free(e->items[i]);
+    }
+    free(e->items);
+}
+
+/* Applies the --set item o; "LIST.[*].KEY=VALUE" applies "LIST.[i].KEY=VALUE"
+ * to every item i the list has (LIST a dotted path without indices, as
+ * protocol or outputs.snapshot: `--set 'protocol.[*].time=20.0'` shortens
+ * every stage). */
+static int apply_every(ctx *c, config_t *cfg, origin *o, expanded *e)
+{
+    const char *eq = strchr(o->text, '='), *star = strstr(o->text, "[*]");
+    if (star == NULL || (eq != NULL && star > eq))
+        return sc_apply_set(c, cfg, o);
+    size_t plen = (size_t)(star - o->text);
+    if (plen < 2 || o->text[plen - 1] != '.' || memchr(o->text, '[', plen) != NULL ||
+        (star[3] != '.' && star[3] != '=') ||
+        (eq != NULL && strstr(star + 3, "[*]") != NULL && strstr(star + 3, "[*]") < eq))
+        return sc_report(c->err, ANET_EINPUT,
+                         "--set '%s': [*] stands for every item of a list named by a dotted "
+                         "path, once: as in protocol.[*].time=20.0",
+                         o->text);
+    char list[128];
+    snprintf(list, sizeof list, "%.*s", (int)(plen - 1), o->text);
+    const config_setting_t *l = config_lookup(cfg, list);
+    /* a file without a protocol runs the default one stage: [*] is [0] */
+    int n = l != NULL && config_setting_type(l) == CONFIG_TYPE_LIST ? config_setting_length(l)
+            : l == NULL && strcmp(list, "protocol") == 0            ? 1
+                                                                    : -1;
+    if (n < 0)
+        return sc_report(c->err, ANET_EINPUT,
+                         "--set '%s': %s: the scene has no list %s to set every item of", o->text,
+                         list, list);
+    for (int i = 0; i < n; i++) {
+        if (e->n == e->cap) {
+            int cap = e->cap ? 2 * e->cap : 16;
+            origin **items = realloc(e->items, (size_t)cap * sizeof *items);
+            if (items == NULL)
+                return sc_report(c->err, ANET_ENOMEM, "out of memory");
+            e->items = items;
+            e->cap = cap;
+        }
+        size_t len = strlen(o->text) + 24;
+        origin *one = malloc(sizeof *one);
+        char *text = malloc(len);
+        if (one == NULL || text == NULL) {
+            free(one);
+            free(text);
+            return sc_report(c->err, ANET_ENOMEM, "out of memory");
+        }
+        snprintf(text, len, "%s.[%d]%s", list, i, star + 3);
+        one->text = text;
+        e->items[e->n++] = one;
+        int rc = sc_apply_set(c, cfg, one);
+        if (rc != ANET_OK)
+            return rc;
+    }
+    return ANET_OK;
+}
+
 /* The description of a scene loaded with overrides says so, since it may
  * describe what they changed ("50 x 50" after --set network.rows=12): the
  * overrides are noted after it, "... (with --set network.rows=12)". Not when
@@ -174,6 +245,7 @@ anet_scene *anet_scene_load_text(const char *name, const char *src, size_t len,
     config_t cfg;
     int have_cfg = 0;
     origin *origins = NULL;
+    expanded every = {0};
     anet_scene *sc = NULL;
     ctx c = {0};
     if (err == NULL) {
@@ -200,7 +272,7 @@ anet_scene *anet_scene_load_text(const char *name, const char *src, size_t len,
     c.cfg = &cfg;
     for (int i = 0; i < n_sets; i++) {
         origins[i].text = sets[i] ? sets[i] : "";
-        if (sc_apply_set(&c, &cfg, &origins[i]) != ANET_OK)
+        if (apply_every(&c, &cfg, &origins[i], &every) != ANET_OK)
             goto fail;
     }
     if (sc_walk_group(&c, config_root_setting(&cfg), "", "") != ANET_OK)
@@ -210,11 +282,13 @@ anet_scene *anet_scene_load_text(const char *name, const char *src, size_t len,
     note_overrides(sc, sets, n_sets);
     config_destroy(&cfg);
     free(origins);
+    expanded_free(&every);
     return sc;
 fail:
     if (have_cfg)
         config_destroy(&cfg);
     free(origins);
+    expanded_free(&every);
     anet_scene_free(sc);
     return NULL;
 }

@@ -56,10 +56,17 @@ anet_cli_test(scene_sweep_core_quick 0 "anet: 2200 steps \\(t = 22\\)"
   ${anet_small} "--set=protocol.[0].time=2.0" "--set=protocol.[0].average_from=1.8")
 anet_cli_test(scene_hysteresis_core_quick 0 "anet: 6100 steps \\(t = 61\\)"
   run ../../scenes/hysteresis_core.scene -o ${CMAKE_CURRENT_BINARY_DIR}/scene_hysteresis_core
-  ${anet_small}
-  "--set=protocol.[0].time=1.0" "--set=protocol.[0].average_from=0.9"
-  "--set=protocol.[1].time=1.0" "--set=protocol.[1].average_from=0.9"
-  "--set=protocol.[2].time=1.0" "--set=protocol.[2].average_from=0.9")
+  ${anet_small} "--set=protocol.[*].time=1.0" "--set=protocol.[*].average_from=0.9")
+# [*] sets every stage: 61 values of 1.0 at dt = 0.01; setting stage 0 alone
+# (13 values: 0 .. 1.2) leaves stages 1 and 2 (24 values each) at 20000 time
+# units a value, 2e6 steps: 48 x 2e6 = 96000000 of 1300 + 96000000, warned
+anet_cli_test(scene_hysteresis_uniform_every_stage 0 "force_values: 61 steps: 6100 "
+  info ../../scenes/hysteresis_uniform.scene
+  "--set=protocol.[*].time=1.0" "--set=protocol.[*].average_from=0.9")
+anet_cli_test(scene_hysteresis_uniform_some_stages 0
+  "warning: --set changed the time of stage 0 only: stages 1, 2 keep the scene's times \\(96000000 of the run's 96001300 steps\\)"
+  info ../../scenes/hysteresis_uniform.scene
+  "--set=protocol.[0].time=1.0" "--set=protocol.[0].average_from=0.9")
 anet_cli_test(scene_stochasticity_core_quick 0 "anet: 2000 steps \\(t = 20\\)"
   run ../../scenes/stochasticity_core.scene
   -o ${CMAKE_CURRENT_BINARY_DIR}/scene_stochasticity_core ${anet_small} --set activity.seed=2
