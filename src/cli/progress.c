@@ -119,11 +119,23 @@ int anet_cli_progress_update(void *ctx, const anet_sim *sim, int64_t step, int64
     p->last = now;
     p->last_decile = decile;
     double el = now - p->t0, rate = step > p->step0 && el > 0 ? (step - p->step0) / el : 0.0;
-    char eta[32];
+    char eta[32], where[96] = "";
     format_eta(eta, sizeof eta, rate > 0 ? (total - step) / rate : NAN);
-    fprintf(stderr, "%s%5.1f%%  t = %-10.6g %9.0f steps/s  ETA %-8s Rg = %.6g%s",
+    /* a protocol of several force values: which one the run is in */
+    if (sim->n_segments > 1) {
+        int k = 0; /* the value the step is in (the last at the end) */
+        while (k + 1 < sim->n_segments && sim->segments[k].step_end <= step)
+            k++;
+        const anet_segment *seg = &sim->segments[k];
+        const int stages = sim->segments[sim->n_segments - 1].stage + 1;
+        int n = snprintf(where, sizeof where, "  f = %-8.4g value %d/%d", seg->force,
+                         seg->index + 1, sim->n_segments);
+        if (stages > 1 && n > 0 && (size_t)n < sizeof where)
+            snprintf(where + n, sizeof where - (size_t)n, ", stage %d/%d", seg->stage + 1, stages);
+    }
+    fprintf(stderr, "%s%5.1f%%  t = %-10.6g %9.0f steps/s  ETA %-8s Rg = %.6g%s%s",
             p->tty ? "\r" : "", 100.0 * step / total, step * sim->dt, rate, done ? "0s" : eta,
-            anet_sim_rg(sim), p->tty ? (done ? "\n" : "\033[K") : "\n");
+            anet_sim_rg(sim), where, p->tty ? (done ? "\n" : "\033[K") : "\n");
     fflush(stderr);
     return 0;
 }

@@ -57,6 +57,11 @@ anet_cli_test(scene_sweep_core_quick 0 "anet: 2200 steps \\(t = 22\\)"
 anet_cli_test(scene_hysteresis_core_quick 0 "anet: 6100 steps \\(t = 61\\)"
   run ../../scenes/hysteresis_core.scene -o ${CMAKE_CURRENT_BINARY_DIR}/scene_hysteresis_core
   ${anet_small} "--set=protocol.[*].time=1.0" "--set=protocol.[*].average_from=0.9")
+# the progress line names the force value and the stage (the last of 61:
+# 1.2, closing the third stage)
+anet_cli_test(scene_hysteresis_core_progress 0 "100\\.0%.*f = 1\\.2 +value 61/61, stage 3/3"
+  run ../../scenes/hysteresis_core.scene -o ${CMAKE_CURRENT_BINARY_DIR}/scene_hysteresis_core_p
+  ${anet_small} "--set=protocol.[*].time=1.0" "--set=protocol.[*].average_from=0.9")
 # [*] sets every stage: 61 values of 1.0 at dt = 0.01; setting stage 0 alone
 # (13 values: 0 .. 1.2) leaves stages 1 and 2 (24 values each) at 20000 time
 # units a value, 2e6 steps: 48 x 2e6 = 96000000 of 1300 + 96000000, warned
