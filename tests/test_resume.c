@@ -92,8 +92,8 @@ static int run_case(const char **sets, int n, const char *dir, int resume, int r
     anet_sim *sim = make_sim(sets, n);
     stopper s = {0, stop_at};
     int64_t at = -2;
-    anet_run_desc desc = {
-        path_of(dir, ""), "test_resume", progress_stop, &s, NULL, resume, restart, &at};
+    anet_run_desc desc = {path_of(dir, ""), "test_resume", progress_stop, &s,  NULL,
+                          resume,           restart,       &at,           NULL};
     anet_error_reset(err);
     int rc = anet_run_scene(sim->scene, sim, &desc, err);
     if (resume && rc != ANET_EINPUT && at < 0)
@@ -218,7 +218,7 @@ static void check_resume_at_stage_end(const char **sets, int n, const char *name
         anet_sim *sim = make_sim(only_ends, n + 1);
         stopper s = {0, 2};
         anet_run_desc desc = {
-            path_of(killed, ""), "test_resume", progress_die, &s, NULL, 0, 1, NULL};
+            path_of(killed, ""), "test_resume", progress_die, &s, NULL, 0, 1, NULL, NULL};
         anet_error e;
         anet_error_reset(&e);
         anet_run_scene(sim->scene, sim, &desc, &e);

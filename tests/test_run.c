@@ -61,7 +61,7 @@ static const char *file_in(const char *dir, const char *file)
 static int run_into(anet_sim *sim, const char *dir, anet_error *err)
 {
     anet_error_reset(err);
-    anet_run_desc desc = {dir, "test_run", NULL, NULL, NULL, 0, 0, NULL};
+    anet_run_desc desc = {dir, "test_run", NULL, NULL, NULL, 0, 0, NULL, NULL};
     return anet_run_scene(sim->scene, sim, &desc, err);
 }
 

@@ -73,7 +73,7 @@ static void snapshots_written(void **state)
     anet_error_reset(&err);
     char dir[512];
     snprintf(dir, sizeof dir, "%s/ok", root);
-    anet_run_desc desc = {dir, "test", NULL, NULL, NULL, 0, 0, NULL};
+    anet_run_desc desc = {dir, "test", NULL, NULL, NULL, 0, 0, NULL, NULL};
     assert_int_equal(anet_run_scene(sim->scene, sim, &desc, &err), ANET_OK);
     const struct {
         const char *file, *time;
@@ -125,7 +125,7 @@ static void bad_snapshot_outputs(void **state)
     anet_error_reset(&err);
     char dir[512];
     snprintf(dir, sizeof dir, "%s/late", root);
-    anet_run_desc desc = {dir, "test", NULL, NULL, NULL, 0, 0, NULL};
+    anet_run_desc desc = {dir, "test", NULL, NULL, NULL, 0, 0, NULL, NULL};
     assert_int_equal(anet_run_scene(sim->scene, sim, &desc, &err), ANET_EINPUT);
     assert_non_null(strstr(err.text, "outputs.snapshot.[0].at"));
     free_sim(sim);
@@ -257,7 +257,7 @@ static int run_in(anet_sim *sim, const char *sub, char *dir, size_t n, anet_erro
 {
     anet_error_reset(err);
     snprintf(dir, n, "%s/%s", root, sub);
-    anet_run_desc desc = {dir, "test", NULL, NULL, NULL, 0, 0, NULL};
+    anet_run_desc desc = {dir, "test", NULL, NULL, NULL, 0, 0, NULL, NULL};
     return anet_run_scene(sim->scene, sim, &desc, err);
 }
 

@@ -182,6 +182,7 @@ int anet_cmd_run(int argc, char **argv)
     anet_cli_progress_init(&prog, o.quiet);
     anet_cli_catch_signals();
     int64_t resumed_at = -1;
+    double images_seconds = 0.0;
     anet_run_desc desc = {o.outdir,
                           anet_cli_command_line(argc, argv),
                           anet_cli_progress_update,
@@ -189,7 +190,8 @@ int anet_cmd_run(int argc, char **argv)
                           o.gl,
                           o.resume != NULL,
                           o.restart,
-                          &resumed_at};
+                          &resumed_at,
+                          &images_seconds};
     char note[600];
     if (anet_cli_stage_warning(&o, sim, note, sizeof note))
         fprintf(stderr, "anet: warning: %s\n", note);
@@ -214,8 +216,14 @@ int anet_cmd_run(int argc, char **argv)
             snprintf(span, sizeof span, "t = %g to %g", from * sim->dt, sim->total_steps * sim->dt);
         else
             snprintf(span, sizeof span, "t = %g", sim->total_steps * sim->dt);
-        fprintf(stderr, "anet: %lld steps (%s) in %.2f s, %.3g us/step; outputs in %s\n",
-                (long long)ran, span, wall, ran > 0 ? 1e6 * wall / ran : 0.0, o.outdir);
+        char pics[160] = "";
+        if (images_seconds > 0.0) /* what the pictures took, and what is left for the physics */
+            snprintf(pics, sizeof pics,
+                     " (of which the pictures, drawn, encoded and written, %.2f s; the rest, "
+                     "simulating and the other outputs, %.3g us/step)",
+                     images_seconds, ran > 0 ? 1e6 * fmax(wall - images_seconds, 0.0) / ran : 0.0);
+        fprintf(stderr, "anet: %lld steps (%s) in %.2f s, %.3g us/step%s; outputs in %s\n",
+                (long long)ran, span, wall, ran > 0 ? 1e6 * wall / ran : 0.0, pics, o.outdir);
     }
     int differs = 0;
     if (rc == ANET_OK && o.compare_to != NULL)

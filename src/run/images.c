@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "io/movie.h"
@@ -58,6 +59,7 @@ struct anet_images {
     double movie_view[4];
     int movie_view_set; /* movie_view is fixed (at the first frame) */
     anet_movie *movie;
+    double seconds; /* wall clock spent drawing, encoding and writing the pictures */
     anet_renderer *movie_r;
     /* with checkpoints, the movie is written in parts, one between each
      * two checkpoints, joined at the end (anet_images_use_parts) */
@@ -237,9 +239,22 @@ static int pictures_setup(anet_images *im, anet_error *err)
     return rc;
 }
 
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+double anet_images_seconds(const anet_images *im)
+{
+    return im != NULL ? im->seconds : 0.0;
+}
+
 anet_images *anet_images_alloc(const anet_scene *scene, const anet_sim *sim, const char *outdir,
                                const char *gl_backend, anet_error *err)
 {
+    const double t0 = wall_now();
     const anet_lattice *lat = sim->lat;
     const anet_scene_movie *mv = &scene->outputs.movie;
     anet_images *im = calloc(1, sizeof *im);
@@ -290,6 +305,7 @@ anet_images *anet_images_alloc(const anet_scene *scene, const anet_sim *sim, con
         anet_images_free(im);
         return NULL;
     }
+    im->seconds = wall_now() - t0;
     return im;
 nomem:
     anet_images_free(im);
@@ -503,6 +519,7 @@ static int movie_frame(anet_images *im, const anet_frame *fr, anet_error *err)
 static int images_observe(void *ctx, const anet_frame *fr, anet_error *err)
 {
     anet_images *im = ctx;
+    const double t0 = wall_now();
     int rc = ANET_OK;
     for (int i = 0; i < im->n_snap && rc == ANET_OK; i++)
         if (!im->snap_done[i] && im->snap_step[i] == fr->step) {
@@ -514,6 +531,7 @@ static int images_observe(void *ctx, const anet_frame *fr, anet_error *err)
         rc = movie_frame(im, fr, err);
         im->next_frame++;
     }
+    im->seconds += wall_now() - t0;
     return rc;
 }
 
@@ -530,10 +548,21 @@ static int close_movie(anet_images *im, anet_error *err)
     return rc;
 }
 
+static int join_parts(anet_images *im, anet_error *err);
+
 int anet_images_finish(anet_images *im, anet_error *err)
 {
     if (im == NULL)
         return ANET_OK;
+    const double t0 = wall_now();
+    int rc = join_parts(im, err);
+    im->seconds += wall_now() - t0;
+    return rc;
+}
+
+/* Closes the movie and joins its parts into the movie's file. */
+static int join_parts(anet_images *im, anet_error *err)
+{
     int rc = close_movie(im, err);
     if (rc != ANET_OK || im->part_dir[0] == '\0' || im->n_parts == 0)
         return rc;
@@ -561,7 +590,10 @@ void anet_images_use_parts(anet_images *im, const char *dir)
 
 int anet_images_checkpoint(anet_images *im, anet_error *err)
 {
-    return close_movie(im, err);
+    const double t0 = wall_now();
+    int rc = close_movie(im, err);
+    im->seconds += wall_now() - t0;
+    return rc;
 }
 
 void anet_images_save(const anet_images *im, anet_blob *b)
@@ -690,12 +722,14 @@ static int write_heatmap(anet_images *im, int i, const anet_frame *fr, anet_erro
 static int heat_observe(void *ctx, const anet_frame *fr, anet_error *err)
 {
     anet_images *im = ctx;
+    const double t0 = wall_now();
     int rc = ANET_OK;
     for (int i = 0; i < im->n_heat && rc == ANET_OK; i++)
         if (!im->heat_done[i] && im->heat_step[i] == fr->step) {
             im->heat_done[i] = 1;
             rc = write_heatmap(im, i, fr, err);
         }
+    im->seconds += wall_now() - t0;
     return rc;
 }
 

@@ -67,6 +67,11 @@ int anet_images_restore(anet_images *im, anet_blob_in *r, const char *name, anet
  * a no-op. */
 void anet_images_free(anet_images *im);
 
+/* The wall-clock seconds im has spent on the pictures so far: setting up
+ * (fonts, buffers), drawing, waiting for and closing the encoder, writing
+ * the PNGs, joining the movie's parts. 0 for NULL. */
+double anet_images_seconds(const anet_images *im);
+
 /* The observer of the snapshots and the movie to pass to anet_sim_run
  * (valid while im lives); it needs no observables. */
 anet_observer anet_images_observer(anet_images *im);

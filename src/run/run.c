@@ -461,6 +461,8 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
         anet_error_reset(&e);
         anet_images_finish(images, &e);
     }
+    if (desc->images_seconds != NULL)
+        *desc->images_seconds = anet_images_seconds(images);
     anet_images_free(images);
     int rc2 = run_outputs_close(outs, err);
     if (rc == ANET_OK && rc2 != ANET_OK)

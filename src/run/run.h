@@ -24,6 +24,8 @@ typedef struct {
                                starts over) */
     int restart;            /* start over in a folder whose run could go on */
     int64_t *resumed_at;    /* when not NULL: the step resumed at, or -1 */
+    double *images_seconds; /* when not NULL: the wall clock the pictures took (drawing,
+                               encoding, writing; run/images.h) */
 } anet_run_desc;
 
 /* Checks the outputs against the protocol (e.g. a state time after the end

@@ -485,7 +485,8 @@ static void child(sweep *sw, int r, const char *dir, pid_t parent)
         /* a run an earlier sweep stopped goes on from its checkpoint */
         const int resume = anet_run_can_resume(dir);
         int64_t at = -1;
-        anet_run_desc desc = {dir, cmd, run_progress, (void *)sw->d, NULL, resume, !resume, &at};
+        anet_run_desc desc = {dir,    cmd,     run_progress, (void *)sw->d, NULL,
+                              resume, !resume, &at,          NULL};
         rc = anet_run_scene(scene, sim, &desc, &err);
         if (at >= 0)
             dprintf(2, "# resumed from its checkpoint at t = %g (step %lld)\n", at * sim->dt,

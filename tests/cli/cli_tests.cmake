@@ -164,6 +164,10 @@ anet_cli_test(compare_to_needs_value 2 "--compare-to needs a value" run tiny.sce
 add_test(NAME cli_help_complete
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/help_check.sh $<TARGET_FILE:anet>
           ${PROJECT_SOURCE_DIR}/src)
+# the closing line says what the pictures took of the run (timing_line_check.sh)
+add_test(NAME cli_timing_line
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/timing_line_check.sh $<TARGET_FILE:anet>
+          ${CMAKE_CURRENT_BINARY_DIR}/cli_timing_line)
 add_test(NAME cli_reproducible
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/repro.sh $<TARGET_FILE:anet>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_repro

@@ -67,7 +67,7 @@ static int run(int resume, anet_progress_fn progress)
     anet_sim *sim = sc != NULL ? anet_sim_alloc(sc, &err) : NULL;
     int calls = 0, rc = err.status;
     if (sim != NULL) {
-        anet_run_desc desc = {dir, "fuzz", progress, &calls, NULL, resume, !resume, NULL};
+        anet_run_desc desc = {dir, "fuzz", progress, &calls, NULL, resume, !resume, NULL, NULL};
         rc = anet_run_scene(sc, sim, &desc, &err);
     }
     anet_sim_free(sim);
