@@ -229,49 +229,36 @@ int anet_hessian_lambda_max(const anet_lattice *lat, const double *x, const doub
     if (m <= 0 || (size_t)m > n)
         m = (int)n;
 
-    double *q = NULL, *w = NULL, *al = NULL, *be = NULL, *c = NULL;
-    size_t cap = (size_t)(m < 32 ? m : 32); /* Lanczos vectors q can hold */
-    q = malloc(cap * n * sizeof *q);
+    /* the three vectors of the recurrence: q_{k-1}, q_k, and w */
+    double *qp = NULL, *qk = NULL, *w = NULL, *al = NULL, *be = NULL;
+    qp = calloc(n, sizeof *qp);
+    qk = malloc(n * sizeof *qk);
     w = malloc(n * sizeof *w);
     al = malloc((size_t)m * sizeof *al);
     be = malloc(((size_t)m + 1) * sizeof *be);
-    c = malloc((size_t)m * sizeof *c);
-    if (q == NULL || w == NULL || al == NULL || be == NULL || c == NULL)
+    if (qp == NULL || qk == NULL || w == NULL || al == NULL || be == NULL)
         goto fail;
 
     uint64_t seed = START_SEED;
     double nrm2 = 0.0;
     for (size_t i = 0; i < n; i++) {
-        q[i] = (double)(splitmix_next(&seed) >> 11) * 0x1.0p-53 - 0.5;
-        nrm2 += q[i] * q[i];
+        qk[i] = (double)(splitmix_next(&seed) >> 11) * 0x1.0p-53 - 0.5;
+        nrm2 += qk[i] * qk[i];
     }
     const double inv = 1.0 / sqrt(nrm2);
     for (size_t i = 0; i < n; i++)
-        q[i] *= inv;
+        qk[i] *= inv;
 
     be[0] = 0.0;
     double theta = 0.0, tnorm = 0.0;
     for (int k = 0; k < m; k++) {
-        const double *qk = q + (size_t)k * n;
         anet_hessian_apply(lat, x, y, fa, cutoff, qk, w);
         const double a = dot(qk, w, n);
         axpy(-a, qk, w, n);
         if (k > 0)
-            axpy(-be[k], qk - n, w, n);
-        /* full reorthogonalisation against q_0..q_k */
-        double before = sqrt(dot(w, w, n)), after = before;
-        for (int pass = 0; pass < 2; pass++) {
-            for (int j = 0; j <= k; j++)
-                c[j] = dot(q + (size_t)j * n, w, n);
-            for (int j = 0; j <= k; j++)
-                axpy(-c[j], q + (size_t)j * n, w, n);
-            after = sqrt(dot(w, w, n));
-            if (after > 0.7071067811865476 * before)
-                break;
-            before = after;
-        }
+            axpy(-be[k], qp, w, n);
+        const double bnext = sqrt(dot(w, w, n));
         al[k] = a;
-        const double bnext = after;
         tnorm = fmax(tnorm, fabs(a) + be[k] + bnext);
 
         double last;
@@ -282,28 +269,23 @@ int anet_hessian_lambda_max(const anet_lattice *lat, const double *x, const doub
         if (bnext <= 1000.0 * DBL_EPSILON * tnorm || k + 1 == m)
             break;
 
-        if ((size_t)k + 1 == cap) {
-            size_t ncap = 2 * cap > (size_t)m ? (size_t)m : 2 * cap;
-            double *nq = realloc(q, ncap * n * sizeof *q);
-            if (nq == NULL)
-                goto fail;
-            q = nq;
-            cap = ncap;
-        }
-        double *qn = q + ((size_t)k + 1) * n;
+        /* q_{k+1} = w / beta into qp (q_{k-1} is no longer needed) */
         const double ib = 1.0 / bnext;
         for (size_t i = 0; i < n; i++)
-            qn[i] = w[i] * ib;
+            qp[i] = w[i] * ib;
+        double *t = qp;
+        qp = qk;
+        qk = t;
         be[k + 1] = bnext;
     }
     *lambda = theta;
     status = ANET_OK;
 
 fail:
-    free(q);
+    free(qp);
+    free(qk);
     free(w);
     free(al);
     free(be);
-    free(c);
     return status;
 }

@@ -25,13 +25,20 @@
 void anet_hessian_apply(const anet_lattice *lat, const double *x, const double *y, const double *fa,
                         double cutoff, const double *v, double *out);
 
-/* Largest eigenvalue of the Hessian at (x, y), by Lanczos iteration with full
- * reorthogonalisation, started from a fixed pseudo-random vector
- * (deterministic), up to max_iter steps (max_iter <= 0: 2 n_nodes); it stops
- * when the residual bound |beta_k s_k| <= rel_tol |lambda| (the top two
- * eigenvalues of a large sheet are 1e-8 apart, so the change of the estimate
- * is no test). Memory: 2 n_nodes doubles per step. Returns ANET_OK and
- * *lambda (the best estimate if max_iter was reached), or ANET_ENOMEM. */
+/* Largest eigenvalue of the Hessian at (x, y), by Lanczos iteration started
+ * from a fixed pseudo-random vector (deterministic), up to max_iter steps
+ * (max_iter <= 0: 2 n_nodes); it stops when the residual bound
+ * |beta_k s_k| <= rel_tol |lambda| (the top two eigenvalues of a large sheet
+ * are 1e-8 apart, so the change of the estimate is no test). Without
+ * reorthogonalisation: only the top Ritz value is wanted, and the loss of
+ * orthogonality in floating point makes copies of the values that have
+ * converged, which neither move it nor spoil its residual bound (Paige's
+ * analysis of the Lanczos process). Full reorthogonalisation, which this
+ * replaced, gave the same values to 12 digits in the same number of steps
+ * at a cost growing as steps^2 (`anet info` on the 50 x 50 sheet: 0.33 s,
+ * now 0.14 s; docs/benchmarks.md). Memory: 3 vectors of 2 n_nodes doubles
+ * and 2 max_iter doubles. Returns ANET_OK and *lambda (the best estimate if
+ * max_iter was reached), or ANET_ENOMEM. */
 int anet_hessian_lambda_max(const anet_lattice *lat, const double *x, const double *y,
                             const double *fa, double cutoff, int max_iter, double rel_tol,
                             double *lambda);
