@@ -16,6 +16,7 @@ typedef struct {
     const char *title;
     const anet_accuracy_curve *cv;
     int n_curves;
+    int events; /* the links switch during the run (not --frozen) */
 } trajectory_charts;
 
 /* work_precision (chart 0) and convergence (chart 1) of accuracy.csv */
@@ -34,6 +35,13 @@ static void trajectory_chart(FILE *f, int chart, const void *ctx)
                 "set title \"%s: error against step size\"\nset xlabel 'dt "
                 "(gamma/K)'\nset ylabel 'RMS node error at T (b)'\n",
                 tc->title);
+    /* why every fixed-step method comes out near first order with switching */
+    if (chart == 1 && tc->events)
+        fprintf(f, "set label 1 \"With switching every fixed-step method is about first "
+                   "order:\\na switch is applied at the step after its time, up to dt late "
+                   "(an O(dt) error\\neach time; docs/methods.md). --frozen keeps the "
+                   "states and shows each method's own order.\" at graph 0.02, graph 0.97 "
+                   "left front font ',9' boxed\nset style textbox opaque noborder\n");
     fprintf(f, "plot ");
     int first = 1;
     for (int c = 0; c < tc->n_curves; c++) {
@@ -214,7 +222,7 @@ int anet_accuracy_run(const anet_scene *scene, const anet_accuracy_desc *d,
     snprintf(title, sizeof title, "%d x %d sheet, f = %g, %s switching, T = %g", info.rows,
              info.cols, info.force, info.frozen ? "frozen" : "events", info.t_end);
     static const char *const names[] = {"work_precision", "convergence"};
-    trajectory_charts tc = {title, cv, n_curves};
+    trajectory_charts tc = {title, cv, n_curves, !info.frozen};
     rc = anet_study_charts(d->outdir, "accuracy", names, 2, trajectory_chart, &tc, err);
 done:
     anet_csv_close(csv, NULL);

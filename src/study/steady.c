@@ -347,7 +347,7 @@ static void agreement_chart(FILE *f, int chart, const void *ctx)
     fprintf(f,
             "set title \"%s: steady Rg against f\"\nset xlabel 'f (K b)'\n"
             "set ylabel 'Rg (b), time average'\n"
-            "set key inside top right box opaque font ',10'\n"
+            "set key tmargin horizontal center font ',10'\n" /* above the plot: it covers no data */
             "set offsets graph 0.04, graph 0.04, graph 0.06, graph 0.06\n"
             "plot 'agreement.csv' every ::1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 1.3 "
             "title 'stochastic: heun 0.01, events, %d seeds (95%%)', \\\n     "

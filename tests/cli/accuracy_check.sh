@@ -35,4 +35,10 @@ grep -q '^rk4,' "$work/accuracy.csv" || fail "no rk4 rows"
 [ "$(head -n 1 "$work/accuracy.csv")" = "method,dt,tolerance,error,force_evals,cpu_s,wall_s" ] \
     || fail "unexpected header: $(head -n 1 "$work/accuracy.csv")"
 awk -F, 'NR > 1 && !($7 > 0) { exit 1 }' "$work/accuracy.csv" || fail "a row without its wall time"
+grep -q 'With switching' "$work/accuracy.gp" && fail "the frozen run's convergence chart explains switching"
+# with switching (events): the convergence chart says why every order is near 1
+out=$("$anet" accuracy "$here/tiny.scene" -o "$work/events" --time 1 --set activity.force=0.8) \
+    || fail "anet accuracy (events) failed: $out"
+grep -q "set label 1 \"With switching every fixed-step method is about first order" \
+    "$work/events/accuracy.gp" || fail "the events run's convergence chart lacks its note"
 echo "accuracy_check.sh: ok"

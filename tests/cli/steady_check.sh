@@ -79,6 +79,8 @@ awk -F, 'NR > 1 { n++; f[n] = $1
          END { exit !(n == 2 && f[1] == 0.5 && f[2] == 2) }' "$a" \
     || fail "agreement.csv rows: $(cat "$a")"
 grep -q '<svg' "$work/agree/agreement.svg" || fail "agreement.svg is not SVG"
+# its legend above the plot, where it covers no data point or error bar
+grep -q "^set key tmargin horizontal" "$work/agree/agreement.gp" || fail "agreement.gp: the key is not above the plot"
 "$anet" compare "$work/agree/agreement.png" "$work/agree/agreement.png" > /dev/null \
     || fail "agreement.png is not a readable PNG"
 echo "steady_check.sh: ok"
