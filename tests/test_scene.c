@@ -1118,14 +1118,18 @@ static void test_set_scalar(void **state)
     /* the description notes the overrides (it may describe what they changed) */
     const char *rows[] = {"network.rows=12", "activity.force=1.5"};
     s = load_ok("description = \"a 50 x 50 sheet\";\n", rows, 2);
+    assert_string_equal(s->description, "a 50 x 50 sheet"); /* the loader leaves it */
+    anet_scene_note_overrides(s, rows, 2);
     assert_string_equal(s->description,
                         "a 50 x 50 sheet (with --set network.rows=12, activity.force=1.5)");
     anet_scene_free(s);
     const char *own[] = {"network.rows=12", "description=\"12 x 12\""};
     s = load_ok("description = \"a 50 x 50 sheet\";\n", own, 2);
+    anet_scene_note_overrides(s, own, 2);
     assert_string_equal(s->description, "12 x 12");
     anet_scene_free(s);
     s = load_ok("network = { rows = 4; };\n", rows, 1); /* no description: none noted */
+    anet_scene_note_overrides(s, rows, 1);
     assert_string_equal(s->description, "");
     anet_scene_free(s);
     const char *many[64];
@@ -1135,6 +1139,7 @@ static void test_set_scalar(void **state)
         many[k] = item[k];
     }
     s = load_ok("description = \"d\";\n", many, 64);
+    anet_scene_note_overrides(s, many, 64);
     assert_int_equal(strlen(s->description), ANET_DESC_MAX - 1);
     assert_string_equal(s->description + ANET_DESC_MAX - 5, "...)");
     assert_true(strncmp(s->description, "d (with --set activity.force=1.0", 32) == 0);

@@ -331,6 +331,7 @@ int anet_cli_build(const char *path, const char *const *sets, int n_sets, anet_s
     *scene = anet_scene_load(path, sets, n_sets, err);
     if (*scene == NULL)
         return err->status;
+    anet_scene_note_overrides(*scene, sets, n_sets);
     *sim = anet_sim_alloc(*scene, err);
     if (*sim == NULL) {
         anet_scene_free(*scene);

@@ -210,15 +210,9 @@ static int apply_every(ctx *c, config_t *cfg, origin *o, expanded *e)
     return ANET_OK;
 }
 
-/* The description of a scene loaded with overrides says so, since it may
- * describe what they changed ("50 x 50" after --set network.rows=12): the
- * overrides are noted after it, "... (with --set network.rows=12)". Not when
- * an override sets the description itself, or there is none. The note is
- * part of the text, so the resolved scene keeps it and a run of that (with
- * no overrides) writes it again unchanged. */
-static void note_overrides(anet_scene *sc, const char *const *sets, int n_sets)
+void anet_scene_note_overrides(anet_scene *sc, const char *const *sets, int n_sets)
 {
-    if (n_sets == 0 || sc->description[0] == '\0')
+    if (sc == NULL || sets == NULL || n_sets <= 0 || sc->description[0] == '\0')
         return;
     for (int i = 0; i < n_sets; i++) {
         const char *key;
@@ -279,7 +273,6 @@ anet_scene *anet_scene_load_text(const char *name, const char *src, size_t len,
         goto fail;
     if (sc_cross_checks(&c) != ANET_OK)
         goto fail;
-    note_overrides(sc, sets, n_sets);
     config_destroy(&cfg);
     free(origins);
     expanded_free(&every);

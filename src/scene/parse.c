@@ -247,8 +247,9 @@ static void key_path_at(const char *text, size_t len, int at, int array, char *o
         }
     }
     char path[256] = "", up[256];
-    for (int d = 0; d <= depth && d <= DEPTH; d++) {
-        const char *name = d < depth ? names[d] : pending;
+    const int open = depth < DEPTH ? depth : DEPTH; /* the groups deeper are not named */
+    for (int d = 0; d <= open; d++) {
+        const char *name = d < open ? names[d] : pending;
         snprintf(up, sizeof up, "%s", path);
         if (name[0] != '\0')
             sc_join(path, sizeof path, up, name);

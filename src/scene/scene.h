@@ -314,6 +314,16 @@ anet_scene *anet_scene_load_text(const char *name, const char *src, size_t len,
  * item has no '=' or an empty key. The parser reads items with it. */
 int anet_scene_set_key(const char *item, const char **key, size_t *len);
 
+/* Notes the n_sets overrides the scene was loaded with after its
+ * description, which may describe what they changed ("50 x 50" after
+ * --set network.rows=12): "... (with --set network.rows=12)", cut short
+ * with "...)" at ANET_DESC_MAX. Nothing when an override sets the
+ * description itself, or there is none. The note is part of the text, so
+ * a run's resolved scene keeps it and a run of that (with no overrides)
+ * writes it again unchanged. For what a user runs (anet run, info,
+ * render, a sweep's runs); the library's loader leaves the text alone. */
+void anet_scene_note_overrides(anet_scene *scene, const char *const *sets, int n_sets);
+
 /* Whether path names a seed key (a key of the scene's seed kind, such as
  * activity.seed or network.seed; list items not included). */
 int anet_scene_key_is_seed(const char *path);

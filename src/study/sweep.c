@@ -478,6 +478,7 @@ static void child(sweep *sw, int r, const char *dir, pid_t parent)
     anet_error_reset(&err);
     anet_sim *sim = NULL;
     anet_scene *scene = anet_scene_load(sw->d->scene_path, sw->sets, n, &err);
+    anet_scene_note_overrides(scene, sw->sets, n);
     if (scene != NULL)
         sim = anet_sim_alloc(scene, &err);
     int rc = sim != NULL ? ANET_OK : err.status;

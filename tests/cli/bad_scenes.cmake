@@ -1,6 +1,6 @@
 # Bad scenes and bad --set overrides: exit code 2 and a one-line message
 # "FILE:LINE: KEY: what is wrong" (or "--set 'KEY=VALUE': KEY: ...").
-anet_cli_test(bad_syntax 2 "bad/syntax.scene:3: syntax error"
+anet_cli_test(bad_syntax 2 "bad/syntax.scene:3: network: syntax error \\(the line reads: rows 12;\\)"
   info bad/syntax.scene)
 anet_cli_test(bad_unknown_key 2
   "bad/unknown_key.scene:4: activity.forse: unknown key.*did you mean 'activity.force'"

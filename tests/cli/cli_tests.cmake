@@ -1,11 +1,16 @@
+# cli_NAME: cli/SCRIPT ANET [ARGS...] WORKDIR (the build's cli_NAME folder)
+function(anet_script_test name script)
+  add_test(NAME cli_${name}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script} $<TARGET_FILE:anet> ${ARGN}
+            ${CMAKE_CURRENT_BINARY_DIR}/cli_${name})
+endfunction()
+
 # cli_NAME: cli/SCRIPT ANET TOOL WORKDIR, for a check that needs TOOL (a
 # program the install script brings under --test); without it, a warning
 # at configure time says the test is not built and what installs it.
 function(anet_tool_test name script tool have what)
   if(have AND tool)
-    add_test(NAME cli_${name}
-      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script} $<TARGET_FILE:anet> ${tool}
-              ${CMAKE_CURRENT_BINARY_DIR}/cli_${name})
+    anet_script_test(${name} ${script} ${tool})
   else()
     message(WARNING "anet: no ${what}: the test cli_${name} is not built "
                     "(scripts/install-deps.sh --test installs it)")
@@ -92,9 +97,7 @@ anet_cli_test(accuracy_stiff_reference 3
   --set activity.cutoff=1e-9)
 # anet accuracy --steady: the steady-state error of every method, and the
 # mean-field and quasi-static answers against the stochastic one
-add_test(NAME cli_accuracy_steady
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/steady_check.sh $<TARGET_FILE:anet>
-          ${CMAKE_CURRENT_BINARY_DIR}/cli_accuracy_steady)
+anet_script_test(accuracy_steady steady_check.sh)
 anet_cli_test(help_accuracy 0 "usage: anet accuracy .*--steady.*--seeds N.*--average-from T0.*--forces"
   help accuracy)
 anet_cli_test(accuracy_steady_one_seed 2
@@ -131,9 +134,7 @@ anet_cli_test(accuracy_steady_not_frozen 2 "--frozen and --steady exclude each o
   accuracy tiny.scene --steady --frozen)
 # anet limits: measured against predicted stability limits (limits_check.sh),
 # and its usage errors, each naming the option
-add_test(NAME cli_limits
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/limits_check.sh $<TARGET_FILE:anet>
-          ${CMAKE_CURRENT_BINARY_DIR}/cli_limits)
+anet_script_test(limits limits_check.sh)
 anet_cli_test(help_limits 0 "usage: anet limits .*--forces F1,F2" help limits)
 anet_cli_test(limits_bad_forces 2 "--forces '1,x': not a comma-separated list of numbers"
   limits tiny.scene --forces 1,x)
@@ -165,9 +166,7 @@ add_test(NAME cli_help_complete
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/help_check.sh $<TARGET_FILE:anet>
           ${PROJECT_SOURCE_DIR}/src)
 # the closing line says what the pictures took of the run (timing_line_check.sh)
-add_test(NAME cli_timing_line
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/timing_line_check.sh $<TARGET_FILE:anet>
-          ${CMAKE_CURRENT_BINARY_DIR}/cli_timing_line)
+anet_script_test(timing_line timing_line_check.sh)
 add_test(NAME cli_reproducible
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/repro.sh $<TARGET_FILE:anet>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_repro
@@ -186,9 +185,7 @@ add_test(NAME cli_speedup_sweep_quick
           ${CMAKE_CURRENT_BINARY_DIR}/cli_speedup)
 # anet sweep: runs against single runs, the ensemble against awk, --jobs 1
 # against --jobs 2, a kill and a resume, bad input (sweep_check.sh)
-add_test(NAME cli_sweep
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_check.sh $<TARGET_FILE:anet>
-          ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep)
+anet_script_test(sweep sweep_check.sh)
 anet_cli_test(help_sweep 0 "usage: anet sweep .*--vary KEY=VALUES.*--samples N.*--jobs N"
   help sweep)
 anet_cli_test(sweep_bad_samples 2 "--samples '0': a whole number, 1 to 100000"
@@ -285,6 +282,10 @@ anet_cli_test(fuzz_png_huge_text 2 "a chunk of 2130706617 bytes, beyond the 6710
   compare ../fuzz/regressions/png_huge_text.png ../fuzz/regressions/png_huge_text.png)
 anet_cli_test(fuzz_scene_broken_string 2 "scene_broken_string.scene:29: syntax error"
   info ../fuzz/regressions/scene_broken_string.scene)
+# a syntax error inside groups nested deeper than the key path's 16 levels
+# (fuzz_scene read past the names kept: fixed), the key named to the 16th
+anet_cli_test(fuzz_scene_deep_groups 2 "scene_deep_groups.scene:6: protocol.*: syntax error"
+  info ../fuzz/regressions/scene_deep_groups.scene)
 find_program(ANET_CLANG clang)
 if(NOT ANET_SANITIZED) # the sanitized build (tests/sanitizers.sh) has its own fuzzing build
   anet_tool_test(fuzz_short fuzz_short.sh "${ANET_CLANG}" TRUE "clang (libFuzzer)")
