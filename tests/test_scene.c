@@ -1133,7 +1133,7 @@ static void test_set_scalar(void **state)
     assert_string_equal(s->description, "");
     anet_scene_free(s);
     const char *many[64];
-    char item[64][40];
+    char item[64][48];
     for (int k = 0; k < 64; k++) {
         snprintf(item[k], sizeof item[k], "activity.force=%d.000000000000000", k + 1);
         many[k] = item[k];
