@@ -3,7 +3,9 @@
  * moved slightly or by one whole pixel across themselves (AA, not
  * differences; exact counts), moved 3 and 5
  * pixels or recoloured (differences), RMSE and PSNR against values worked
- * out by hand, and bad arguments.
+ * out by hand, and bad arguments. The pixelmatch rule: a line moved one
+ * pixel (counted, as pixelmatch counts it), the first of tied neighbours,
+ * the checkerboard, and the default rule forgiving a superset of it.
  *
  * The lines are drawn here with exact coverage (strip_coverage), so the
  * counts do not depend on any rasteriser. */
@@ -48,16 +50,31 @@ static unsigned char *pixel(unsigned char *img, int w, int x, int y)
     return img + 4 * ((size_t)y * (size_t)w + (size_t)x);
 }
 
+static void compare_with(const unsigned char *a, const unsigned char *b, int w, int h,
+                         const anet_compare_opts *o, anet_compare_result *res, unsigned char *diff)
+{
+    anet_error err;
+    anet_error_reset(&err);
+    int rc = anet_compare_images(a, b, w, h, o, res, diff, &err);
+    if (rc != ANET_OK)
+        fail_msg("compare: %s", err.text);
+}
+
 static void compare_ok(const unsigned char *a, const unsigned char *b, int w, int h, int detect_aa,
                        anet_compare_result *res, unsigned char *diff)
 {
     anet_compare_opts o = anet_compare_defaults();
     o.detect_aa = detect_aa;
-    anet_error err;
-    anet_error_reset(&err);
-    int rc = anet_compare_images(a, b, w, h, &o, res, diff, &err);
-    if (rc != ANET_OK)
-        fail_msg("compare: %s", err.text);
+    compare_with(a, b, w, h, &o, res, diff);
+}
+
+/* The pixelmatch rule, detection on. */
+static void compare_pixelmatch(const unsigned char *a, const unsigned char *b, int w, int h,
+                               anet_compare_result *res, unsigned char *diff)
+{
+    anet_compare_opts o = anet_compare_defaults();
+    o.rule = ANET_COMPARE_RULE_PIXELMATCH;
+    compare_with(a, b, w, h, &o, res, diff);
 }
 
 static int cmp_double(const void *a, const void *b)
@@ -163,6 +180,23 @@ static void test_defaults(void **state)
     anet_compare_opts o = anet_compare_defaults();
     assert_true(o.threshold == 0.1);
     assert_int_equal(o.detect_aa, 1);
+    assert_int_equal(o.rule, ANET_COMPARE_RULE_ANET);
+    assert_int_equal(o.blend, ANET_COMPARE_BLEND_WHITE);
+    assert_string_equal(anet_compare_rule_name(ANET_COMPARE_RULE_PIXELMATCH), "pixelmatch");
+    assert_string_equal(anet_compare_blend_name(ANET_COMPARE_BLEND_CHECKERBOARD), "checkerboard");
+    assert_null(anet_compare_rule_name((anet_compare_rule)7));
+    char how[160];
+    anet_compare_describe(&o, how, sizeof how);
+    assert_string_equal(how, "threshold 0.1, anti-aliasing detected");
+    o.rule = ANET_COMPARE_RULE_PIXELMATCH;
+    o.blend = ANET_COMPARE_BLEND_CHECKERBOARD;
+    anet_compare_describe(&o, how, sizeof how);
+    assert_string_equal(how, "threshold 0.1, anti-aliasing detected by pixelmatch's rule, "
+                             "semi-transparent pixels over a checkerboard");
+    o.detect_aa = 0;
+    anet_compare_describe(&o, how, sizeof how);
+    assert_string_equal(how, "threshold 0.1, anti-aliasing counted, semi-transparent pixels over "
+                             "a checkerboard");
 }
 
 static void test_identical(void **state)
@@ -378,6 +412,17 @@ static void test_line_one_pixel_across_is_tolerated(void **state)
     assert_int_equal(on.n_diff, 0);
     assert_int_equal(on.n_aa, 4 * W);
     assert_int_equal(off.n_diff, 4 * W);
+    /* pixelmatch's rule keeps the two core rows (10 and 11) of every
+     * column, the border columns too: row 10 is solid in a (no darker
+     * neighbour) and in b its brightest neighbour, white row 9, is a
+     * 0.7 pixel with only 2 equal neighbours in a; row 11 likewise. Rows
+     * 9 and 12 are edge pixels next to white that both images share. */
+    anet_compare_result pm;
+    compare_pixelmatch(a, b, W, H, &pm, NULL);
+    print_message("horizontal line, 1 px across, pixelmatch rule: n_diff %ld, n_aa %ld\n",
+                  pm.n_diff, pm.n_aa);
+    assert_int_equal(pm.n_diff, 2 * W);
+    assert_int_equal(pm.n_aa, 2 * W);
     free(a);
     free(b);
 
@@ -451,6 +496,182 @@ static void test_line_recoloured_is_diff(void **state)
     free(b);
 }
 
+/* A hard line 1 px wide moved 1 px across itself (pixelmatch issue #74 in
+ * its simplest form): rows 10 and 11 of every column differ. Neither is
+ * an edge pixel by pixelmatch's test (the blue pixel has no darker
+ * neighbour; the white one has 3 or more white neighbours), so
+ * pixelmatch's rule counts 2 W; the displacement rule finds each colour
+ * one row away in the other image and forgives them all. */
+static void test_pixelmatch_hard_line_moved(void **state)
+{
+    (void)state;
+    unsigned char *a = alloc_image(W, H), *b = alloc_image(W, H);
+    fill(a, W, H, 255, 255, 255, 255);
+    fill(b, W, H, 255, 255, 255, 255);
+    for (int x = 0; x < W; x++) {
+        memcpy(pixel(a, W, x, 10), BLUE, 3);
+        memcpy(pixel(b, W, x, 11), BLUE, 3);
+    }
+    anet_compare_result pm, dflt;
+    compare_pixelmatch(a, b, W, H, &pm, NULL);
+    compare_ok(a, b, W, H, 1, &dflt, NULL);
+    assert_int_equal(pm.n_diff, 2 * W);
+    assert_int_equal(pm.n_aa, 0);
+    assert_int_equal(dflt.n_diff, 0);
+    assert_int_equal(dflt.n_aa, 2 * W);
+    free(a);
+    free(b);
+}
+
+/* Tied neighbours. In this 5 x 5 picture the centre M (grey) differs
+ * between the images (a red in b, far from every colour near it, so the
+ * displacement rule does not apply):
+ *
+ *     K K K W W        K dark grey 40, D black, W white
+ *     K W D W W
+ *     K K M W W        every other pixel the same in both images
+ *     W W W W W
+ *     W W W W W
+ *
+ * M's neighbours: none of its brightness, D the unique darkest, six
+ * tied whites the brightest. D has no equal neighbour. The first white in
+ * pixelmatch's scan order (column by column, top down) is (1, 1), walled
+ * in by K and D: no white neighbour. So pixelmatch calls M no edge pixel
+ * in either image and counts it; the anet rule tries every tied white,
+ * finds (1, 3) with 5 white neighbours in both images, and calls it
+ * anti-aliasing. */
+static void test_pixelmatch_first_tie(void **state)
+{
+    (void)state;
+    static const char *const rows[5] = {"KKKWW", "KWDWW", "KKMWW", "WWWWW", "WWWWW"};
+    unsigned char a[5 * 5 * 4], b[5 * 5 * 4];
+    for (int y = 0; y < 5; y++)
+        for (int x = 0; x < 5; x++) {
+            unsigned char *p = pixel(a, 5, x, y);
+            int v = rows[y][x] == 'W' ? 255 : rows[y][x] == 'K' ? 40 : rows[y][x] == 'D' ? 0 : 128;
+            p[0] = p[1] = p[2] = (unsigned char)v;
+            p[3] = 255;
+        }
+    memcpy(b, a, sizeof a);
+    const unsigned char m2[4] = {200, 60, 60, 255};
+    memcpy(pixel(b, 5, 2, 2), m2, 4);
+    anet_compare_result pm, dflt, off;
+    compare_pixelmatch(a, b, 5, 5, &pm, NULL);
+    compare_ok(a, b, 5, 5, 1, &dflt, NULL);
+    compare_ok(a, b, 5, 5, 0, &off, NULL);
+    assert_int_equal(off.n_diff, 1);
+    assert_int_equal(pm.n_diff, 1);
+    assert_int_equal(pm.n_aa, 0);
+    assert_int_equal(dflt.n_diff, 0);
+    assert_int_equal(dflt.n_aa, 1);
+}
+
+/* Semi-transparent pixels over pixelmatch 7's checkerboard. Its
+ * published case: black at alpha 128 against opaque grey 127 is the same
+ * over white (127.5) and differs over the dark pattern. And the pattern
+ * itself: at byte offset k = 4 i each channel is 48 or 207 by the parity
+ * of floor(k / c), c = 1, 1.618033988749895, 2.618033988749895: for
+ * i = 0..3 green floor(0, 2.47, 4.94, 7.42) = 0, 2, 4, 7 and blue
+ * floor(0, 1.53, 3.06, 4.58) = 0, 1, 3, 4, so the backgrounds are
+ * (48,48,48), (48,48,207), (48,48,207), (48,207,48). A fully transparent
+ * pixel against an opaque pixel of exactly that colour does not differ;
+ * against white it does, and over white it is the other way round. */
+static void test_checkerboard(void **state)
+{
+    (void)state;
+    anet_compare_opts o = anet_compare_defaults();
+    anet_compare_result r;
+    const unsigned char half_black[4] = {0, 0, 0, 128}, grey[4] = {127, 127, 127, 255};
+    for (int rule = 0; rule < 2; rule++) {
+        o.rule = (anet_compare_rule)rule;
+        o.blend = ANET_COMPARE_BLEND_WHITE;
+        compare_with(half_black, grey, 1, 1, &o, &r, NULL);
+        assert_int_equal(r.n_diff, 0);
+        o.blend = ANET_COMPARE_BLEND_CHECKERBOARD;
+        compare_with(half_black, grey, 1, 1, &o, &r, NULL);
+        assert_int_equal(r.n_diff, 1);
+    }
+    const unsigned char pattern[4][3] = {{48, 48, 48}, {48, 48, 207}, {48, 48, 207}, {48, 207, 48}};
+    unsigned char clear[16] = {0}, bg[16], white[16];
+    memset(white, 255, sizeof white);
+    for (int i = 0; i < 4; i++) {
+        memcpy(bg + 4 * i, pattern[i], 3);
+        bg[4 * i + 3] = 255;
+    }
+    o.rule = ANET_COMPARE_RULE_PIXELMATCH;
+    o.detect_aa = 0;
+    o.blend = ANET_COMPARE_BLEND_CHECKERBOARD;
+    compare_with(clear, bg, 4, 1, &o, &r, NULL);
+    assert_int_equal(r.n_diff, 0);
+    compare_with(clear, white, 4, 1, &o, &r, NULL);
+    assert_int_equal(r.n_diff, 4);
+    o.blend = ANET_COMPARE_BLEND_WHITE;
+    compare_with(clear, bg, 4, 1, &o, &r, NULL);
+    assert_int_equal(r.n_diff, 4);
+    compare_with(clear, white, 4, 1, &o, &r, NULL);
+    assert_int_equal(r.n_diff, 0);
+    /* The pattern runs on over rows by pixel index (i = 4 y + x in a 4 x 2
+     * image): green floor(k / 1.618...) for i = 4..7 is 9, 12, 14, 17,
+     * blue floor(k / 2.618...) 6, 7, 9, 10, so (48, 207, 48) is the
+     * background at i = 3, 4 and 7 only: transparent pixels against it
+     * everywhere differ at the other 5. */
+    unsigned char clear2[8 * 4] = {0}, green2[8 * 4];
+    for (int i = 0; i < 8; i++) {
+        memcpy(green2 + 4 * i, pattern[3], 3);
+        green2[4 * i + 3] = 255;
+    }
+    o.blend = ANET_COMPARE_BLEND_CHECKERBOARD;
+    compare_with(clear2, green2, 4, 2, &o, &r, NULL);
+    assert_int_equal(r.n_diff, 5);
+}
+
+/* The anet rule forgives everything pixelmatch's does and more: on random
+ * pictures of few colours (many ties), with any threshold, every pixel it
+ * counts pixelmatch counts too, and both see the same pixels over the
+ * threshold. */
+static void test_rules_nested(void **state)
+{
+    (void)state;
+    static const unsigned char palette[4][3] = {
+        {255, 255, 255}, {31, 89, 217}, {214, 39, 40}, {40, 40, 40}};
+    const int w = 41, h = 29;
+    unsigned char *a = alloc_image(w, h), *b = alloc_image(w, h);
+    unsigned char *da = alloc_image(w, h), *dp = alloc_image(w, h);
+    uint64_t s = 0x9e3779b97f4a7c15u;
+    long total_anet = 0, total_pm = 0;
+    for (int trial = 0; trial < 20; trial++) {
+        for (int i = 0; i < w * h; i++) {
+            s = s * 6364136223846793005u + 1442695040888963407u;
+            int blob = (int)((s >> 33) % 4), change = (int)((s >> 40) % 100) < 25;
+            const unsigned char *c = palette[i % 7 < 4 ? blob : (i / w) % 4];
+            memcpy(a + 4 * i, c, 3);
+            a[4 * i + 3] = 255;
+            memcpy(b + 4 * i, change ? palette[(blob + 1) % 4] : c, 3);
+            b[4 * i + 3] = 255;
+        }
+        anet_compare_opts o = anet_compare_defaults();
+        o.threshold = trial % 2 ? 0.1 : 0.05;
+        anet_compare_result ra, rp;
+        compare_with(a, b, w, h, &o, &ra, da);
+        o.rule = ANET_COMPARE_RULE_PIXELMATCH;
+        compare_with(a, b, w, h, &o, &rp, dp);
+        assert_int_equal(ra.n_diff + ra.n_aa, rp.n_diff + rp.n_aa);
+        assert_true(ra.n_diff <= rp.n_diff);
+        for (int i = 0; i < w * h; i++)
+            if (da[4 * i] == 255 && da[4 * i + 1] == 0 && da[4 * i + 2] == 0)
+                assert_true(dp[4 * i] == 255 && dp[4 * i + 1] == 0 && dp[4 * i + 2] == 0);
+        total_anet += ra.n_diff;
+        total_pm += rp.n_diff;
+    }
+    print_message("random few-colour pictures: anet rule %ld, pixelmatch rule %ld differing\n",
+                  total_anet, total_pm);
+    assert_true(total_anet < total_pm);
+    free(a);
+    free(b);
+    free(da);
+    free(dp);
+}
+
 /* Test 6. RMSE and PSNR from hand-worked values. */
 static void test_rmse_psnr(void **state)
 {
@@ -502,6 +723,9 @@ static void test_bad_arguments(void **state)
     anet_compare_opts neg = {.threshold = -0.01, .detect_aa = 1};
     anet_compare_opts big = {.threshold = 1.5, .detect_aa = 1};
     anet_compare_opts nan_t = {.threshold = NAN, .detect_aa = 1};
+    anet_compare_opts bad_rule = {.threshold = 0.1, .detect_aa = 1, .rule = (anet_compare_rule)2};
+    anet_compare_opts bad_blend = {
+        .threshold = 0.1, .detect_aa = 1, .blend = (anet_compare_blend)-1};
     anet_compare_result res;
     struct {
         const unsigned char *e, *b;
@@ -518,6 +742,8 @@ static void test_bad_arguments(void **state)
         {a, a, w, h, &neg, &res, "outside [0, 1]"},
         {a, a, w, h, &big, &res, "outside [0, 1]"},
         {a, a, w, h, &nan_t, &res, "outside [0, 1]"},
+        {a, a, w, h, &bad_rule, &res, "unknown rule 2"},
+        {a, a, w, h, &bad_blend, &res, "unknown blend -1"},
     };
     for (size_t k = 0; k < sizeof c / sizeof c[0]; k++) {
         anet_error err;
@@ -548,6 +774,10 @@ int main(void)
         cmocka_unit_test(test_line_one_pixel_across_is_tolerated),
         cmocka_unit_test(test_line_moved_is_diff),
         cmocka_unit_test(test_line_recoloured_is_diff),
+        cmocka_unit_test(test_pixelmatch_hard_line_moved),
+        cmocka_unit_test(test_pixelmatch_first_tie),
+        cmocka_unit_test(test_checkerboard),
+        cmocka_unit_test(test_rules_nested),
         cmocka_unit_test(test_rmse_psnr),
         cmocka_unit_test(test_bad_arguments),
     };

@@ -1,14 +1,30 @@
 /* Perceptual image comparison (compare.h), after pixelmatch's published
- * description: YIQ colour distance over white, and anti-aliasing detection
- * after V. Vysniauskas, "Anti-aliased Pixel and Intensity Slope Detector"
- * (2009), as pixelmatch adapts it.
+ * description (versions 5 to 7): YIQ colour distance, and anti-aliasing
+ * detection after V. Vysniauskas, "Anti-aliased Pixel and Intensity Slope
+ * Detector" (2009), as pixelmatch adapts it.
  *
- * The anti-aliasing criterion implemented here, for a pixel P of image A
- * (the other image being B):
+ * Colour distance. For two pixels p and q, each channel's difference is
+ * taken after blending each pixel over a background colour bg by its
+ * alpha: dC = (C_p a_p - C_q a_q - bg (a_p - a_q)) / 255, which is
+ * C_p - C_q exactly when both are opaque. dR, dG, dB give dY, dI, dQ and
+ * the distance 0.5053 dY^2 + 0.299 dI^2 + 0.1957 dQ^2. Computing the
+ * difference first, in that order, is pixelmatch 7's arithmetic, so the
+ * distance is the same double and a pixel lands on the same side of the
+ * threshold as it does there. bg is white, or with
+ * ANET_COMPARE_BLEND_CHECKERBOARD pixelmatch 7's pattern: for a pixel at
+ * byte offset k = 4 i (i its index, row by row), each channel is 48 or
+ * 207 by the parity of floor(k / c), c being 1 for red (k is even, so red
+ * is always 48), the golden ratio 1.618033988749895 for green and its
+ * square 2.618033988749895 for blue. The background is the first pixel's:
+ * the pixel's own when the two images are compared at one place, the
+ * centre's when a pixel is compared with its neighbours.
+ *
+ * The anti-aliasing (edge) criterion, for a pixel P of image A (the other
+ * image being B):
  *
  *   1. Look at P's neighbours in A (8, or fewer at the image border). Count
- *      those of exactly P's brightness (the Y of YIQ, after blending over
- *      white). A pixel on the image border starts the count at 1, as
+ *      those of exactly P's brightness (dY = 0 as above, the background
+ *      P's). A pixel on the image border starts the count at 1, as
  *      pixelmatch does: it has fewer neighbours, so fewer equal ones are
  *      needed to call it part of a flat area. More than 2 equal: P lies in
  *      a flat area or along a flat edge, not in an AA ramp; not AA.
@@ -21,9 +37,10 @@
  *      AA: it sits next to a solid region that both images have, so P is
  *      the soft edge of a shape present in both, not a new feature.
  *
- * Decision where the description is silent: when several neighbours share
- * the darkest (or brightest) brightness, pixelmatch keeps the first in its
- * scan order. Here every tied neighbour is tried, so the answer does not
+ * When several neighbours share the darkest (or brightest) brightness,
+ * pixelmatch keeps the first in its scan order: column by column, each
+ * column top to bottom. ANET_COMPARE_RULE_PIXELMATCH does the same. The
+ * anet rule tries every tied neighbour instead, so its answer does not
  * depend on scan order (a picture and its mirror image give the same
  * counts; in trials with a line moved one pixel sideways, first in scan
  * order flagged 10 pixels for slope -0.37 where trying every tie flagged
@@ -32,7 +49,9 @@
  * area in both images is the evidence the test wants.
  *
  * A pixel over the threshold is AA when the criterion holds with A the
- * expected image or with A the actual one.
+ * expected image or with A the actual one. With
+ * ANET_COMPARE_RULE_PIXELMATCH that is all, and the differing pixels are
+ * the ones pixelmatch counts.
  *
  * What that criterion alone does not forgive (its known limit, pixelmatch
  * issue #74): on a thin line the pixels of the solid core have too few
@@ -40,7 +59,7 @@
  * darker neighbour. So a line 2 px wide moved a whole pixel across itself
  * would keep about two differences per pixel of its length. Renderers
  * (another Mesa, another CPU's rounding) do move thin lines by a pixel, so
- * anti-aliasing detection here also forgives a displacement of at most one
+ * the anet rule (the default) also forgives a displacement of at most one
  * pixel:
  *
  *   4. The pixel's colour in the expected image occurs, within the
@@ -61,6 +80,7 @@
 #include <limits.h>
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 #include "core/status.h"
@@ -75,22 +95,50 @@
 
 anet_compare_opts anet_compare_defaults(void)
 {
-    anet_compare_opts o = {.threshold = 0.1, .detect_aa = 1};
+    anet_compare_opts o = {.threshold = 0.1,
+                           .detect_aa = 1,
+                           .rule = ANET_COMPARE_RULE_ANET,
+                           .blend = ANET_COMPARE_BLEND_WHITE};
     return o;
+}
+
+const char *anet_compare_rule_name(anet_compare_rule rule)
+{
+    switch (rule) {
+    case ANET_COMPARE_RULE_ANET:
+        return "anet";
+    case ANET_COMPARE_RULE_PIXELMATCH:
+        return "pixelmatch";
+    }
+    return NULL;
+}
+
+const char *anet_compare_blend_name(anet_compare_blend blend)
+{
+    switch (blend) {
+    case ANET_COMPARE_BLEND_WHITE:
+        return "white";
+    case ANET_COMPARE_BLEND_CHECKERBOARD:
+        return "checkerboard";
+    }
+    return NULL;
+}
+
+void anet_compare_describe(const anet_compare_opts *o, char *buf, size_t n)
+{
+    snprintf(buf, n, "threshold %g, anti-aliasing %s%s", o->threshold,
+             !o->detect_aa                               ? "counted"
+             : o->rule == ANET_COMPARE_RULE_PIXELMATCH ? "detected by pixelmatch's rule"
+                                                         : "detected",
+             o->blend == ANET_COMPARE_BLEND_CHECKERBOARD
+                 ? ", semi-transparent pixels over a checkerboard"
+                 : "");
 }
 
 /* The pixel at (x, y) of a width-wide RGBA8 image. */
 static const unsigned char *pixel_at(const unsigned char *img, int width, int x, int y)
 {
     return img + 4 * ((size_t)y * (size_t)width + (size_t)x);
-}
-
-/* One colour channel composited over white: alpha 0 is white, alpha 255
- * the channel itself. Comparing composited colours makes a transparent
- * pixel equal to a white one, which is what a viewer sees. */
-static double over_white(unsigned char c, unsigned char a)
-{
-    return 255.0 + (c - 255.0) * (a / 255.0);
 }
 
 /* NTSC YIQ coefficients as pixelmatch uses them. */
@@ -109,22 +157,60 @@ static double yiq_q(double r, double g, double b)
     return r * 0.21147017 - g * 0.52261711 + b * 0.31114694;
 }
 
-/* Brightness (Y) of a pixel composited over white. */
-static double brightness(const unsigned char *p)
+/* Brightness (Y) of a pixel composited over white, for the diff image. */
+static double brightness_over_white(const unsigned char *p)
 {
-    return yiq_y(over_white(p[0], p[3]), over_white(p[1], p[3]), over_white(p[2], p[3]));
+    double a = p[3] / 255.0;
+    return yiq_y(255.0 + (p[0] - 255.0) * a, 255.0 + (p[1] - 255.0) * a,
+                 255.0 + (p[2] - 255.0) * a);
 }
 
-/* Weighted squared YIQ distance of two pixels, 0..35215. */
-static double color_delta(const unsigned char *p1, const unsigned char *p2)
+/* What semi-transparent pixels are blended over, for comparisons whose
+ * first pixel is at (x, y): white, or the checkerboard (top of the
+ * file). */
+typedef struct {
+    int rgb[3];
+} background;
+
+static background background_at(anet_compare_blend blend, int width, int x, int y)
 {
-    double r1 = over_white(p1[0], p1[3]), g1 = over_white(p1[1], p1[3]);
-    double b1 = over_white(p1[2], p1[3]);
-    double r2 = over_white(p2[0], p2[3]), g2 = over_white(p2[1], p2[3]);
-    double b2 = over_white(p2[2], p2[3]);
-    double dy = yiq_y(r1, g1, b1) - yiq_y(r2, g2, b2);
-    double di = yiq_i(r1, g1, b1) - yiq_i(r2, g2, b2);
-    double dq = yiq_q(r1, g1, b1) - yiq_q(r2, g2, b2);
+    background bg = {{255, 255, 255}};
+    if (blend == ANET_COMPARE_BLEND_CHECKERBOARD) {
+        size_t k = 4 * ((size_t)y * (size_t)width + (size_t)x);
+        bg.rgb[0] = 48 + 159 * (int)(k % 2);
+        bg.rgb[1] = 48 + 159 * (int)((size_t)((double)k / 1.618033988749895) % 2);
+        bg.rgb[2] = 48 + 159 * (int)((size_t)((double)k / 2.618033988749895) % 2);
+    }
+    return bg;
+}
+
+/* dR, dG, dB of p against q, each blended over bg by its alpha (top of
+ * the file); exact integers when both are opaque. */
+static void rgb_delta(const unsigned char *p, const unsigned char *q, const background *bg,
+                      double d[3])
+{
+    int da = p[3] - q[3];
+    for (int c = 0; c < 3; c++)
+        d[c] = p[3] == 255 && q[3] == 255
+                   ? (double)(p[c] - q[c])
+                   : (double)(p[c] * p[3] - q[c] * q[3] - bg->rgb[c] * da) / 255.0;
+}
+
+/* Y of p less Y of q, both blended over bg: 0 when they are equal. */
+static double brightness_delta(const unsigned char *p, const unsigned char *q, const background *bg)
+{
+    double d[3];
+    rgb_delta(p, q, bg, d);
+    return yiq_y(d[0], d[1], d[2]);
+}
+
+/* Weighted squared YIQ distance of two pixels blended over bg, 0..35215. */
+static double color_delta(const unsigned char *p, const unsigned char *q, const background *bg)
+{
+    double d[3];
+    rgb_delta(p, q, bg, d);
+    double dy = yiq_y(d[0], d[1], d[2]), di = yiq_i(d[0], d[1], d[2]);
+    double dq = yiq_q(d[0], d[1], d[2]);
     return 0.5053 * dy * dy + 0.299 * di * di + 0.1957 * dq * dq;
 }
 
@@ -164,42 +250,61 @@ static int has_many_siblings(const unsigned char *img, int x, int y, int width, 
     return 0;
 }
 
+/* Whether (x, y) has many siblings in both images (criterion 3). */
+static int solid_in_both(const unsigned char *img, const unsigned char *other, int x, int y,
+                         int width, int height)
+{
+    return has_many_siblings(img, x, y, width, height) &&
+           has_many_siblings(other, x, y, width, height);
+}
+
 /* Whether (x, y) of img looks like an anti-aliased edge pixel, other being
- * the image it is compared with (the criterion at the top of the file). */
+ * the image it is compared with (the criterion at the top of the file;
+ * tied extremes as the rule says). */
 static int is_antialiased(const unsigned char *img, const unsigned char *other, int x, int y,
-                          int width, int height)
+                          int width, int height, const anet_compare_opts *o)
 {
     window w = window_around(x, y, width, height);
-    double yc = brightness(pixel_at(img, width, x, y));
+    const unsigned char *p = pixel_at(img, width, x, y);
+    background bg = background_at(o->blend, width, x, y);
     int equal = w.on_border;
-    double darkest = 0.0, brightest = 0.0; /* most negative / positive Y - yc */
+    double darkest = 0.0, brightest = 0.0;                  /* most negative / positive Y - Y(p) */
+    int dark_x = x, dark_y = y, bright_x = x, bright_y = y; /* first of each in scan order */
 
-    for (int ny = w.y0; ny <= w.y1; ny++)
-        for (int nx = w.x0; nx <= w.x1; nx++) {
+    /* pixelmatch's scan order: column by column */
+    for (int nx = w.x0; nx <= w.x1; nx++)
+        for (int ny = w.y0; ny <= w.y1; ny++) {
             if (nx == x && ny == y)
                 continue;
-            double d = brightness(pixel_at(img, width, nx, ny)) - yc;
+            double d = brightness_delta(pixel_at(img, width, nx, ny), p, &bg);
             if (d == 0.0) {
                 if (++equal > 2)
                     return 0;
             } else if (d < darkest) {
                 darkest = d;
+                dark_x = nx;
+                dark_y = ny;
             } else if (d > brightest) {
                 brightest = d;
+                bright_x = nx;
+                bright_y = ny;
             }
         }
     if (darkest == 0.0 || brightest == 0.0)
         return 0;
+    if (o->rule == ANET_COMPARE_RULE_PIXELMATCH)
+        return solid_in_both(img, other, dark_x, dark_y, width, height) ||
+               solid_in_both(img, other, bright_x, bright_y, width, height);
 
-    /* Brightness is recomputed from the same bytes by the same code, so the
-     * extremes compare equal exactly. */
-    for (int ny = w.y0; ny <= w.y1; ny++)
-        for (int nx = w.x0; nx <= w.x1; nx++) {
+    /* Every tied extreme. The deltas are recomputed from the same bytes by
+     * the same code, so they compare equal exactly. */
+    for (int nx = w.x0; nx <= w.x1; nx++)
+        for (int ny = w.y0; ny <= w.y1; ny++) {
             if (nx == x && ny == y)
                 continue;
-            double d = brightness(pixel_at(img, width, nx, ny)) - yc;
-            if ((d == darkest || d == brightest) && has_many_siblings(img, nx, ny, width, height) &&
-                has_many_siblings(other, nx, ny, width, height))
+            double d = brightness_delta(pixel_at(img, width, nx, ny), p, &bg);
+            if ((d == darkest || d == brightest) &&
+                solid_in_both(img, other, nx, ny, width, height))
                 return 1;
         }
     return 0;
@@ -208,15 +313,31 @@ static int is_antialiased(const unsigned char *img, const unsigned char *other, 
 /* Whether the colour of (x, y) in a occurs, within max_delta, in the 3x3
  * window around (x, y) in b (criterion 4 at the top of the file). */
 static int found_near(const unsigned char *a, const unsigned char *b, int x, int y, int width,
-                      int height, double max_delta)
+                      int height, const background *bg, double max_delta)
 {
     window w = window_around(x, y, width, height);
     const unsigned char *p = pixel_at(a, width, x, y);
     for (int ny = w.y0; ny <= w.y1; ny++)
         for (int nx = w.x0; nx <= w.x1; nx++)
-            if (color_delta(p, pixel_at(b, width, nx, ny)) <= max_delta)
+            if (color_delta(p, pixel_at(b, width, nx, ny), bg) <= max_delta)
                 return 1;
     return 0;
+}
+
+/* Whether the pixel (x, y), over the threshold, is classed as
+ * anti-aliasing under o. */
+static int classed_aa(const unsigned char *expected, const unsigned char *actual, int x, int y,
+                      int width, int height, const anet_compare_opts *o, const background *bg,
+                      double max_delta)
+{
+    if (!o->detect_aa)
+        return 0;
+    if (is_antialiased(expected, actual, x, y, width, height, o) ||
+        is_antialiased(actual, expected, x, y, width, height, o))
+        return 1;
+    return o->rule == ANET_COMPARE_RULE_ANET &&
+           found_near(expected, actual, x, y, width, height, bg, max_delta) &&
+           found_near(actual, expected, x, y, width, height, bg, max_delta);
 }
 
 static void put_rgb(unsigned char *p, unsigned char r, unsigned char g, unsigned char b)
@@ -248,6 +369,10 @@ int anet_compare_images(const unsigned char *expected, const unsigned char *actu
     if (!(o.threshold >= 0.0 && o.threshold <= 1.0))
         return anet_error_set(err, ANET_EINPUT, "compare: threshold %g is outside [0, 1]",
                               o.threshold);
+    if (anet_compare_rule_name(o.rule) == NULL)
+        return anet_error_set(err, ANET_EINPUT, "compare: unknown rule %d", (int)o.rule);
+    if (anet_compare_blend_name(o.blend) == NULL)
+        return anet_error_set(err, ANET_EINPUT, "compare: unknown blend %d", (int)o.blend);
 
     double max_delta = MAX_YIQ_DELTA * o.threshold * o.threshold;
     long n_diff = 0, n_aa = 0;
@@ -269,12 +394,9 @@ int anet_compare_images(const unsigned char *expected, const unsigned char *actu
             }
 
             unsigned char *pd = diff != NULL ? diff + (pe - expected) : NULL;
-            if (color_delta(pe, pa) > max_delta) {
-                if (o.detect_aa &&
-                    (is_antialiased(expected, actual, x, y, width, height) ||
-                     is_antialiased(actual, expected, x, y, width, height) ||
-                     (found_near(expected, actual, x, y, width, height, max_delta) &&
-                      found_near(actual, expected, x, y, width, height, max_delta)))) {
+            background bg = background_at(o.blend, width, x, y);
+            if (color_delta(pe, pa, &bg) > max_delta) {
+                if (classed_aa(expected, actual, x, y, width, height, &o, &bg, max_delta)) {
                     n_aa++;
                     if (pd != NULL)
                         put_rgb(pd, 255, 255, 0);
@@ -284,7 +406,7 @@ int anet_compare_images(const unsigned char *expected, const unsigned char *actu
                         put_rgb(pd, 255, 0, 0);
                 }
             } else if (pd != NULL) {
-                double v = 255.0 - DIFF_FADE * (255.0 - brightness(pe));
+                double v = 255.0 - DIFF_FADE * (255.0 - brightness_over_white(pe));
                 /* The Y coefficients sum to a hair over 1, so white may
                  * come out a hair over 255. */
                 long g = lround(v);

@@ -262,13 +262,16 @@ int anet_golden_report(const char *dir, const char *title, const anet_golden_row
           f);
     fprintf(f, "<body data-images=\"0\" data-decoded=\"pending\">\n<h1>");
     html_text(f, title);
+    char how[160];
+    anet_compare_describe(&tol->cmp, how, sizeof how);
     fprintf(f,
             "</h1>\n<p id=\"summary\">%d image%s compared: %d failing, %d within tolerance. "
-            "Tolerance: threshold %g, anti-aliasing %s, at most %ld differing pixels and "
-            "%.3g of the pixels, PSNR at least %.1f dB.</p>\n",
-            n, n == 1 ? "" : "s", n_fail, n - n_fail, tol->cmp.threshold,
-            tol->cmp.detect_aa ? "detected" : "counted", tol->max_diff_pixels,
-            tol->max_diff_fraction, tol->min_psnr);
+            "Tolerance: ",
+            n, n == 1 ? "" : "s", n_fail, n - n_fail);
+    html_text(f, how);
+    fprintf(f,
+            ", at most %ld differing pixels and %.3g of the pixels, PSNR at least %.1f dB.</p>\n",
+            tol->max_diff_pixels, tol->max_diff_fraction, tol->min_psnr);
     /* failing rows first, then the rest, each group in the given order */
     for (int pass = 0; pass < 2 && rc == ANET_OK; pass++)
         for (int i = 0; i < n && rc == ANET_OK; i++) {

@@ -18,7 +18,7 @@
 #include "core/error.h"
 
 typedef struct {
-    anet_compare_opts cmp;    /* threshold (default 0.1), detect_aa (default 1) */
+    anet_compare_opts cmp;    /* threshold (default 0.1), detect_aa (default 1), rule, blend */
     long max_diff_pixels;     /* default 8 */
     double max_diff_fraction; /* default 1e-4 */
     double min_psnr;          /* dB; default 30 */
