@@ -65,7 +65,8 @@ int anet_cli_number_list(const char *opt, const char *s, const anet_cli_list_rul
                          int *n, anet_error *err);
 
 /* If argv[*i] is a tolerance option (--threshold T, --max-diff-pixels N,
- * --max-diff-fraction F, --min-psnr DB, --no-aa; "--opt=V" too), applies it
+ * --max-diff-fraction F, --min-psnr DB, --no-aa, --pixelmatch,
+ * --blend white|checkerboard; "--opt=V" too), applies it
  * to t, moves *i past its value and returns 1; returns 0 if it is not one,
  * or -1 with err set (ANET_EUSAGE) for a missing or bad value. */
 int anet_cli_tolerance_option(int argc, char **argv, int *i, anet_tolerance *t, anet_error *err);

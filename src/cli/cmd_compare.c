@@ -1,4 +1,5 @@
 /* anet compare EXPECTED.png ACTUAL.png [tolerances] [--diff OUT.png] [--json]
+ * (tolerances include --pixelmatch and --blend: pixelmatch's count)
  *
  * Exit 0 within the tolerance, 1 outside it (a size mismatch included), 2
  * for errors (a missing or unreadable file, not a PNG, a truncated PNG, bad
@@ -51,17 +52,26 @@ static void print_json(const char *expected, const char *actual, const anet_gold
         else
             printf("%.9g", r->psnr);
     }
-    printf(", \"tolerance\": {\"threshold\": %.9g, \"detect_aa\": %s, \"max_diff_pixels\": %ld, "
-           "\"max_diff_fraction\": %.9g, \"min_psnr\": %.9g}}\n",
-           t->cmp.threshold, t->cmp.detect_aa ? "true" : "false", t->max_diff_pixels,
-           t->max_diff_fraction, t->min_psnr);
+    printf(", \"tolerance\": {\"threshold\": %.9g, \"detect_aa\": %s, \"rule\": \"%s\", "
+           "\"blend\": \"%s\", \"max_diff_pixels\": %ld, \"max_diff_fraction\": %.9g, "
+           "\"min_psnr\": %.9g}}\n",
+           t->cmp.threshold, t->cmp.detect_aa ? "true" : "false",
+           anet_compare_rule_name(t->cmp.rule), anet_compare_blend_name(t->cmp.blend),
+           t->max_diff_pixels, t->max_diff_fraction, t->min_psnr);
 }
 
-static void print_text(const char *expected, const char *actual, const anet_golden_item *it)
+static void print_text(const char *expected, const char *actual, const anet_golden_item *it,
+                       const anet_tolerance *t)
 {
     const anet_compare_result *r = &it->res;
     printf("expected: %s (%d x %d)\nactual:   %s (%d x %d)\n", expected, it->exp_w, it->exp_h,
            actual, it->act_w, it->act_h);
+    anet_compare_opts plain = anet_compare_defaults();
+    if (t->cmp.rule != plain.rule || t->cmp.blend != plain.blend) {
+        char how[160];
+        anet_compare_describe(&t->cmp, how, sizeof how);
+        printf("counted with %s\n", how);
+    }
     if (it->status == ANET_GOLDEN_SAME || it->status == ANET_GOLDEN_DIFFERENT) {
         printf("differing pixels: %ld of %ld (%.4g%%), anti-aliasing pixels: %ld\n", r->n_diff,
                r->n_pixels, 100.0 * r->diff_fraction, r->n_aa);
@@ -149,6 +159,6 @@ int anet_cmd_compare(int argc, char **argv)
     if (json)
         print_json(files[0], files[1], &it, &tol);
     else
-        print_text(files[0], files[1], &it);
+        print_text(files[0], files[1], &it, &tol);
     return it.status == ANET_GOLDEN_SAME ? 0 : 1;
 }

@@ -67,10 +67,11 @@ static int compare_golden(const anet_scene *scene, const anet_cli_scene_opts *o,
         return anet_error_set(err, ANET_ENOMEM, "no memory for the comparison");
     }
     const anet_tolerance *t = &o->tol;
-    printf("golden images in %s (threshold %g, anti-aliasing %s; at most %ld differing pixels "
-           "and %.3g of the pixels, PSNR at least %.1f dB):\n",
-           o->compare_to, t->cmp.threshold, t->cmp.detect_aa ? "detected" : "counted",
-           t->max_diff_pixels, t->max_diff_fraction, t->min_psnr);
+    char how[160];
+    anet_compare_describe(&t->cmp, how, sizeof how);
+    printf("golden images in %s (%s; at most %ld differing pixels and %.3g of the pixels, PSNR at "
+           "least %.1f dB):\n",
+           o->compare_to, how, t->max_diff_pixels, t->max_diff_fraction, t->min_psnr);
     printf("  %-28s %-10s %9s %10s %5s %8s\n", "image", "status", "diff_px", "fraction", "max",
            "psnr_db");
     *differs = 0;

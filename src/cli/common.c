@@ -123,8 +123,26 @@ int anet_cli_tolerance_option(int argc, char **argv, int *i, anet_tolerance *t, 
         t->cmp.detect_aa = 0;
         return 1;
     }
+    if (strcmp(argv[*i], "--pixelmatch") == 0) {
+        t->cmp.rule = ANET_COMPARE_RULE_PIXELMATCH;
+        return 1;
+    }
+    int missing = 0;
+    const char *blend = anet_cli_option_value(argc, argv, i, "--blend", &missing);
+    if (missing || blend != NULL) {
+        for (int b = ANET_COMPARE_BLEND_WHITE;
+             blend != NULL && b <= ANET_COMPARE_BLEND_CHECKERBOARD; b++)
+            if (strcmp(blend, anet_compare_blend_name((anet_compare_blend)b)) == 0) {
+                t->cmp.blend = (anet_compare_blend)b;
+                return 1;
+            }
+        if (missing)
+            anet_error_set(err, ANET_EUSAGE, "--blend needs a value: white or checkerboard");
+        else
+            anet_error_set(err, ANET_EUSAGE, "--blend %s: must be white or checkerboard", blend);
+        return -1;
+    }
     for (int k = 0; k < 4; k++) {
-        int missing = 0;
         const char *v = anet_cli_option_value(argc, argv, i, names[k], &missing);
         if (missing) {
             anet_error_set(err, ANET_EUSAGE, "%s needs a value", names[k]);
@@ -415,19 +433,38 @@ static const char info_help[] =
 
 static const char compare_help[] =
     "usage: anet compare EXPECTED.png ACTUAL.png [--diff OUT.png] [--json]\n"
-    "                    [--threshold T] [--no-aa] [--max-diff-pixels N]\n"
+    "                    [--threshold T] [--no-aa] [--pixelmatch]\n"
+    "                    [--blend white|checkerboard] [--max-diff-pixels N]\n"
     "                    [--max-diff-fraction F] [--min-psnr DB]\n"
     "\n"
-    "Compares two PNG images (any colour type and bit depth) pixel by pixel with a\n"
-    "perceptual colour distance (YIQ, as pixelmatch): a pixel differs when its\n"
-    "distance exceeds the threshold, unless it is an anti-aliased edge pixel\n"
+    "Compares two PNG images (any colour type and bit depth) pixel by pixel with\n"
+    "pixelmatch's perceptual colour distance (YIQ): a pixel differs when its\n"
+    "distance exceeds the threshold, unless it is classed as anti-aliasing\n"
     "(counted apart; --no-aa counts them too). Prints the differing pixels, the\n"
     "largest channel difference, RMSE and PSNR; --json prints them as one JSON\n"
     "object. --diff writes an image: differing pixels red, anti-aliasing yellow,\n"
     "the rest faded.\n"
     "\n"
+    "Anti-aliasing, by default, is pixelmatch's edge-pixel test in either image\n"
+    "(an intermediate shade next to a solid area both images share) and a\n"
+    "one-pixel displacement rule: a pixel whose colour in each image is found,\n"
+    "within the threshold, within one pixel of it in the other. Rendered line art\n"
+    "moves by a pixel between machines and Mesa versions; the edge test alone\n"
+    "leaves about two differing pixels per pixel of length of a thin line moved\n"
+    "so, the rule none, and a line moved 3 pixels or more, removed or recoloured\n"
+    "still differs. So the default counts fewer pixels than pixelmatch does.\n"
+    "--pixelmatch counts as pixelmatch 5 to 7 do: its edge test alone, tied\n"
+    "neighbours taken in its order, so the count is pixelmatch's for the same\n"
+    "threshold, --no-aa being its includeAA: true.\n"
+    "\n"
     "  --threshold T          colour distance threshold in [0, 1] (default 0.1)\n"
     "  --no-aa                count anti-aliased pixels as differences\n"
+    "  --pixelmatch           no displacement rule: pixelmatch's count\n"
+    "  --blend white|checkerboard\n"
+    "                         what pixels with alpha are blended over: white\n"
+    "                         (default; pixelmatch 5 and 6) or pixelmatch 7's\n"
+    "                         checkerboard (its default, so --pixelmatch --blend\n"
+    "                         checkerboard is pixelmatch 7's count with alpha)\n"
     "  --max-diff-pixels N    most differing pixels allowed (default 8)\n"
     "  --max-diff-fraction F  most differing fraction of the pixels (default 0.0001)\n"
     "  --min-psnr DB          least PSNR allowed (default 30)\n"

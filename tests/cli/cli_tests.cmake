@@ -17,6 +17,8 @@ endfunction()
 anet_cli_test(version 0 "^anet [0-9]+\\.[0-9]+\\.[0-9]+" --version)
 anet_cli_test(help 0 "usage: anet COMMAND" --help)
 anet_cli_test(help_run 0 "usage: anet run" help run)
+anet_cli_test(help_compare 0 "usage: anet compare .*one-pixel displacement rule.*--pixelmatch .*--blend white\\|checkerboard"
+  help compare)
 anet_cli_test(help_scene 0 "activity" help scene)
 anet_cli_test(unknown_command 2 "unknown command 'frobnicate'" frobnicate)
 anet_cli_test(unknown_option 2 "unknown option '--frob'" run --frob)

@@ -40,6 +40,20 @@ anet_cli_test(compare_bad_threshold 2 "--threshold 2: must be a number in \\[0, 
   compare ${GX}/links.png ${GX}/links.png --threshold 2)
 anet_cli_test(compare_one_file 2 "compare needs two images"
   compare ${GX}/links.png)
+# pixelmatch's count (--pixelmatch; --blend: what semi-transparent pixels are seen over)
+anet_cli_test(compare_pixelmatch 1 "counted with threshold 0.1, anti-aliasing detected by pixelmatch's rule differing pixels: [0-9]+ of 76800"
+  compare ${GX}/links.png ${GX}/tiny.png --pixelmatch)
+anet_cli_test(compare_pixelmatch_json 1 "\"tolerance\": \\{\"threshold\": 0.1, \"detect_aa\": true, \"rule\": \"pixelmatch\", \"blend\": \"checkerboard\""
+  compare ${GX}/links.png ${GX}/tiny.png --pixelmatch --blend=checkerboard --json)
+anet_cli_test(compare_default_json 1 "\"rule\": \"anet\", \"blend\": \"white\""
+  compare ${GX}/links.png ${GX}/tiny.png --json)
+anet_cli_test(compare_bad_blend 2 "--blend grey: must be white or checkerboard"
+  compare ${GX}/links.png ${GX}/links.png --blend grey)
+anet_cli_test(compare_blend_needs_value 2 "--blend needs a value: white or checkerboard"
+  compare ${GX}/links.png ${GX}/links.png --blend)
+anet_cli_test(golden_tiny_pixelmatch 0 "threshold 0.1, anti-aliasing detected by pixelmatch's rule, semi-transparent pixels over a checkerboard; .*tiny.png +ok"
+  run ${GOLDEN}/tiny.scene -o ${GOLDEN_OUT}/tiny-pixelmatch --quiet --compare-to ${GOLDEN}/expected
+  --pixelmatch --blend checkerboard)
 add_test(NAME golden_compare_files
   COMMAND sh ${GOLDEN}/compare_check.sh $<TARGET_FILE:anet> ${GOLDEN_OUT}/compare)
 
