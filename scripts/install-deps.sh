@@ -5,7 +5,9 @@
 # which checks that an interrupted run's movie plays, and ffmpeg, which
 # decodes a resumed one; valgrind, for the test valgrind; the field's
 # readers of the trajectories: ASE for extended XYZ, python3-h5py and
-# hdf5-tools for H5MD). Idempotent: installs only what is missing.
+# hdf5-tools for H5MD; python3-numpy, for the reference pixelmatch count
+# that `anet compare --pixelmatch` is tested against). Idempotent: installs
+# only what is missing.
 set -eu
 # libegl-dev, libegl-mesa0, libgl1-mesa-dri: the EGL (surfaceless) GL backend
 # and the llvmpipe driver it loads; gnuplot-nox: the charts of anet accuracy;
@@ -16,7 +18,7 @@ pkgs="build-essential cmake pkg-config libgsl-dev libconfig-dev libcmocka-dev li
       libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libfreetype-dev fonts-dejavu-core
       gnuplot-nox"
 case "${1:-}" in
-    --test) pkgs="$pkgs chromium libopenmpi-dev openmpi-bin ffmpeg valgrind python3-ase python3-h5py hdf5-tools" ;;
+    --test) pkgs="$pkgs chromium libopenmpi-dev openmpi-bin ffmpeg valgrind python3-ase python3-h5py hdf5-tools python3-numpy" ;;
     "") ;;
     *) echo "install-deps: unknown option '$1' (usage: install-deps.sh [--test])" >&2; exit 2 ;;
 esac

@@ -259,6 +259,21 @@ find_program(ANET_FFMPEG ffmpeg)
 anet_tool_test(render render_check.sh "${ANET_FFMPEG}" TRUE "ffmpeg")
 # H5MD read by h5py
 anet_python_test(trajectory_h5md trajectory_h5md_check.py "h5py, numpy" "python3-h5py")
+# anet compare --pixelmatch counts what pixelmatch 7 counts: against an
+# independent implementation of its published algorithm on fixtures built
+# by the script (pixelmatch_check.py, pixelmatch_ref.py; numpy)
+anet_python_test(pixelmatch pixelmatch_check.py "numpy" "python3-numpy")
+# ... and against the counts pixelmatch's own test suite publishes for its
+# fixtures, which this repository does not hold: give a copy of
+# pixelmatch 7.2.0's test/fixtures folder (pixelmatch_published.py)
+set(ANET_PIXELMATCH_FIXTURES "" CACHE PATH
+    "a copy of pixelmatch 7.2.0's test/fixtures: adds the test cli_pixelmatch_published")
+if(ANET_PIXELMATCH_FIXTURES AND ANET_DEBIAN_PYTHON)
+  add_test(NAME cli_pixelmatch_published
+    COMMAND ${ANET_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/pixelmatch_published.py
+            $<TARGET_FILE:anet> ${CMAKE_CURRENT_BINARY_DIR}/cli_pixelmatch_published
+            ${ANET_PIXELMATCH_FIXTURES})
+endif()
 # movie runs stopped at random moments (SIGINT, kill -9) and resumed: every
 # CSV byte for byte, every frame once (resume_check.sh; ffmpeg decodes)
 anet_tool_test(resume resume_check.sh "${ANET_FFMPEG}" TRUE "ffmpeg")
