@@ -102,34 +102,25 @@ anet_compare_opts anet_compare_defaults(void)
     return o;
 }
 
+static const char *const RULE_NAMES[] = {"anet", "pixelmatch"};
+static const char *const BLEND_NAMES[] = {"white", "checkerboard"};
+
 const char *anet_compare_rule_name(anet_compare_rule rule)
 {
-    switch (rule) {
-    case ANET_COMPARE_RULE_ANET:
-        return "anet";
-    case ANET_COMPARE_RULE_PIXELMATCH:
-        return "pixelmatch";
-    }
-    return NULL;
+    return (unsigned)rule < 2 ? RULE_NAMES[rule] : NULL;
 }
 
 const char *anet_compare_blend_name(anet_compare_blend blend)
 {
-    switch (blend) {
-    case ANET_COMPARE_BLEND_WHITE:
-        return "white";
-    case ANET_COMPARE_BLEND_CHECKERBOARD:
-        return "checkerboard";
-    }
-    return NULL;
+    return (unsigned)blend < 2 ? BLEND_NAMES[blend] : NULL;
 }
 
 void anet_compare_describe(const anet_compare_opts *o, char *buf, size_t n)
 {
     snprintf(buf, n, "threshold %g, anti-aliasing %s%s", o->threshold,
-             !o->detect_aa                               ? "counted"
+             !o->detect_aa                             ? "counted"
              : o->rule == ANET_COMPARE_RULE_PIXELMATCH ? "detected by pixelmatch's rule"
-                                                         : "detected",
+                                                       : "detected",
              o->blend == ANET_COMPARE_BLEND_CHECKERBOARD
                  ? ", semi-transparent pixels over a checkerboard"
                  : "");

@@ -46,23 +46,26 @@ SHA256 = {
     "8a": "11b3e2bd17a519d1f4421559946432a844ba9412a334358da8f1a6a259940a17",
 }
 
-# (img1, img2, threshold, blend, published count, where published); the
-# options of test.js that only draw the diff image (alpha, aaColor,
-# diffColor, diffColorAlt, diffMask) do not change the count.
-CASES = [
-    ("1a", "1b", 0.05, "checkerboard", 143, "7.2.0"),
-    ("1a", "1b", 0.1, "checkerboard", 106, "7.2.0 (default threshold)"),
-    ("1a", "1a", 0.0, "checkerboard", 0, "7.2.0"),
-    ("2a", "2b", 0.05, "checkerboard", 12437, "7.2.0"),
-    ("3a", "3b", 0.05, "checkerboard", 212, "7.2.0"),
-    ("4a", "4b", 0.05, "checkerboard", 36049, "7.2.0"),
-    ("5a", "5b", 0.05, "checkerboard", 6, "7.2.0"),
-    ("6a", "6b", 0.05, "checkerboard", 51, "7.2.0"),
-    ("6a", "6a", 0.0, "checkerboard", 0, "7.2.0"),
-    ("7a", "7b", 0.1, "checkerboard", 2448, "7.2.0"),
-    ("8a", "5b", 0.05, "checkerboard", 32896, "7.2.0"),
-    ("5a", "5b", 0.05, "white", 0, "5.0.2 to 6.0.0"),
-]
+# img1, img2, threshold, blend, the published count and the versions
+# whose test suite publishes it. The options of test.js that only draw
+# the diff image (alpha, aaColor, diffColor, diffColorAlt, diffMask) do
+# not change the count.
+PUBLISHED = """
+1a 1b 0.05 checkerboard   143 7.2.0
+1a 1b 0.1  checkerboard   106 7.2.0 (default threshold)
+1a 1a 0    checkerboard     0 7.2.0
+2a 2b 0.05 checkerboard 12437 7.2.0
+3a 3b 0.05 checkerboard   212 7.2.0
+4a 4b 0.05 checkerboard 36049 7.2.0
+5a 5b 0.05 checkerboard     6 7.2.0
+6a 6b 0.05 checkerboard    51 7.2.0
+6a 6a 0    checkerboard     0 7.2.0
+7a 7b 0.1  checkerboard  2448 7.2.0
+8a 5b 0.05 checkerboard 32896 7.2.0
+5a 5b 0.05 white            0 5.0.2 to 6.0.0
+"""
+CASES = [(f[0], f[1], float(f[2]), f[3], int(f[4]), " ".join(f[5:]))
+         for f in (line.split() for line in PUBLISHED.strip().splitlines())]
 
 for name, digest in SHA256.items():
     path = os.path.join(fixtures, name + ".png")
