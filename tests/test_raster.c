@@ -594,6 +594,14 @@ static void test_colorbar(void **state)
     anet_text_free(t);
 }
 
+/* The description of a lattice heat map of v (rows x cols) at scale, in
+ * the default font, everything else at its default. */
+static anet_heatmap_desc lattice_desc(int rows, int cols, const double *v, int scale)
+{
+    return (anet_heatmap_desc){
+        .font = ANET_SCENE_DEFAULT_FONT, .rows = rows, .cols = cols, .values = v, .scale = scale};
+}
+
 static void test_heatmap_image(void **state)
 {
     (void)state;
@@ -604,12 +612,7 @@ static void test_heatmap_image(void **state)
     v[0] = -0.8; /* (0, 0) */
     v[11] = 2.0; /* (3, 2) */
     v[5] = NAN;  /* (1, 1) */
-    anet_heatmap_desc d = {0};
-    d.font = ANET_SCENE_DEFAULT_FONT;
-    d.rows = ROWS;
-    d.cols = COLS;
-    d.values = v;
-    d.scale = 5;
+    anet_heatmap_desc d = lattice_desc(ROWS, COLS, v, 5);
     d.title = "t = 2000, f = 3";
     d.units = "sigma_mean (K b^2)";
     anet_error err;
@@ -759,12 +762,7 @@ static void test_heatmap_image_large(void **state)
     static double v[N * N];
     for (int n = 0; n < N * N; n++)
         v[n] = n / N == 10 ? (n % N - 24.5) / 10.0 : NAN;
-    anet_heatmap_desc d = {0};
-    d.font = ANET_SCENE_DEFAULT_FONT;
-    d.rows = N;
-    d.cols = N;
-    d.values = v;
-    d.scale = 8;
+    anet_heatmap_desc d = lattice_desc(N, N, v, 8);
     d.units = "\xcf\x83_mean (K b\xc2\xb2)";
     anet_error err;
     anet_error_reset(&err);
@@ -787,6 +785,96 @@ static void test_heatmap_image_large(void **state)
     free(img);
 }
 
+/* The "auto" lattice scale, from its documented rule: ceil(400 / n) with
+ * n = max(rows, cols), at least 8, at most 64, and no more than
+ * floor(8192 / n) (at least 1). */
+static void test_lattice_scale(void **state)
+{
+    (void)state;
+    const struct {
+        int rows, cols, scale;
+    } want[] = {
+        {12, 12, 34},   /* ceil(33.3): 408 px */
+        {50, 50, 8},    /* ceil(8) = 8: 400 px, the study's figure */
+        {100, 100, 8},  /* 4 < 8: the floor */
+        {3, 3, 64},     /* 134 > 64: the ceiling */
+        {1, 2, 64},     /* the smallest sheet */
+        {12, 40, 10},   /* the longer side decides */
+        {30, 7, 14},    /* ceil(13.3) */
+        {1024, 4, 8},   /* 8192 px: still 8 */
+        {2000, 2000, 4} /* floor(8192 / 2000) */
+    };
+    for (size_t k = 0; k < sizeof want / sizeof want[0]; k++) {
+        int s = anet_raster_lattice_scale(want[k].rows, want[k].cols);
+        int n = want[k].rows > want[k].cols ? want[k].rows : want[k].cols;
+        print_message("%d x %d: scale %d, %d px across\n", want[k].rows, want[k].cols, s, s * n);
+        assert_int_equal(s, want[k].scale);
+    }
+}
+
+/* The axes of a lattice map (docs/rendering.md "Axes"): ticks of 4 ink
+ * pixels outwards from the frame at the centres of every step-th cell,
+ * step the smallest of 1, 2, 5 x 10^k whose labels are at least 2.5 em
+ * apart (at 14 px: 35 px); labels under and beside them; the map moves
+ * right by the room the j labels take, and the image grows. */
+static void test_heatmap_axes(void **state)
+{
+    (void)state;
+    enum { ROWS = 12, COLS = 30 };
+    static double v[ROWS * COLS];
+    for (int n = 0; n < ROWS * COLS; n++)
+        v[n] = (n % COLS) - 14.5;
+    anet_heatmap_desc d = lattice_desc(ROWS, COLS, v, 8);
+    anet_error err;
+    anet_error_reset(&err);
+    int w0, h0, w, h;
+    anet_heatmap_layout l0, l;
+    unsigned char *bare = anet_raster_heatmap_image(&d, &w0, &h0, &l0, &err);
+    d.axes = 1;
+    unsigned char *img = anet_raster_heatmap_image(&d, &w, &h, &l, &err);
+    assert_non_null(bare);
+    assert_non_null(img);
+    assert_int_equal(l0.step_i, 0);
+    /* at 8 px a cell: 5 cells = 40 px >= 35 for i ("29" is narrower than
+     * 1.5 em) and j */
+    assert_int_equal(l.step_i, 5);
+    assert_int_equal(l.step_j, 5);
+    assert_true(l.map_x > l0.map_x && w > w0 && h >= h0);
+    assert_int_equal(l.map_y, l0.map_y);
+    static const unsigned char ink[3] = {34, 34, 34};
+    int below = l.map_y + l.map_h + 1, left = l.map_x - 2;
+    for (int i = 0; i < COLS; i++) {
+        int x = l.map_x + i * 8 + 4, tick = 1;
+        for (int r = 0; r < 4; r++)
+            tick &= memcmp(pixel(img, w, x, below + r), ink, 3) == 0;
+        assert_int_equal(tick, i % 5 == 0);
+        assert_true(is_white(pixel(img, w, x, below + 4))); /* 4 long, then a gap */
+    }
+    for (int j = 0; j < ROWS; j++) {
+        int y = l.map_y + (ROWS - 1 - j) * 8 + 4, tick = 1;
+        for (int c = 0; c < 4; c++)
+            tick &= memcmp(pixel(img, w, left - c, y), ink, 3) == 0;
+        assert_int_equal(tick, j % 5 == 0);
+    }
+    /* the map's cells are the same as without axes */
+    for (int y = 0; y < l.map_h; y++)
+        assert_int_equal(memcmp(pixel(img, w, l.map_x, l.map_y + y),
+                                pixel(bare, w0, l0.map_x, l0.map_y + y), 4 * (size_t)l.map_w),
+                         0);
+    /* labels under the ticks: ink in the rows below them, none without axes */
+    int ink_below = 0, ink_below0 = 0;
+    for (int y = below + 4; y < h; y++)
+        for (int x = l.map_x - 8; x < l.map_x + l.map_w + 8; x++)
+            ink_below += !is_white(pixel(img, w, x, y));
+    for (int y = l0.map_y + l0.map_h + 1; y < h0; y++)
+        for (int x = 0; x < l0.map_x + l0.map_w + 8; x++)
+            ink_below0 += !is_white(pixel(bare, w0, x, y));
+    assert_true(ink_below > 100);
+    assert_int_equal(ink_below0, 0);
+    free(bare);
+    free(img);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -803,6 +891,8 @@ int main(void)
         cmocka_unit_test(test_colorbar),
         cmocka_unit_test(test_heatmap_image),
         cmocka_unit_test(test_heatmap_image_large),
+        cmocka_unit_test(test_lattice_scale),
+        cmocka_unit_test(test_heatmap_axes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -89,29 +89,6 @@ typedef struct {
     char ***rows; /* n_rows x n_cols fields */
 } csv_table;
 
-static char *slurp(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (f == NULL)
-        fail_msg("%s: cannot open", path);
-    size_t cap = 4096, n = 0;
-    char *p = malloc(cap + 1);
-    assert_non_null(p);
-    for (;;) {
-        size_t got = fread(p + n, 1, cap - n, f);
-        n += got;
-        if (n < cap)
-            break;
-        cap *= 2;
-        p = realloc(p, cap + 1);
-        assert_non_null(p);
-    }
-    fclose(f);
-    p[n] = '\0';
-    *len = n;
-    return p;
-}
-
 /* Splits s (ending at a NUL) on commas in place; fills at most cap fields. */
 static int split_fields(char *s, char **out, int cap)
 {

@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/status.h"
 #include "io/movie.h"
+#include "render/colormap.h"
 #include "render/text.h"
 #include "scene/scene.h"
 #include "sim/stepper.h"
@@ -116,6 +117,10 @@ static void check_picture_defaults(const anet_scene_picture *p, const char *over
     assert_int_equal(p->samples, 0);
     assert_true(p->range == 0.0);
     assert_int_equal(p->colorbar, 1);
+    assert_int_equal(p->colormap, 0);
+    assert_string_equal(anet_scene_colormap_names()[p->colormap], "coolwarm");
+    assert_int_equal(p->legend, 1);
+    assert_int_equal(p->scale_bar, 1);
     assert_string_equal(p->overlay, overlay);
     assert_string_equal(p->font, ANET_SCENE_DEFAULT_FONT);
     assert_int_equal(p->font_size, 20);
@@ -149,14 +154,17 @@ static void check_heatmap_defaults(const anet_scene_heatmap *hm)
 {
     assert_true(hm->at == -1.0);
     assert_int_equal(hm->layout, ANET_LAYOUT_LATTICE);
-    assert_int_equal(hm->scale, 8);
+    assert_int_equal(hm->scale, 0); /* "auto" */
+    assert_int_equal(hm->axes, 1);
     assert_true(hm->pic.range == 0.0);
-    assert_int_equal(hm->colormap, 0);
+    assert_int_equal(hm->pic.colormap, 0);
+    assert_string_equal(anet_scene_colormap(hm->pic.colormap), "coolwarm");
     assert_int_equal(hm->pic.colorbar, 1);
     assert_int_equal(hm->title, 1);
     assert_int_equal(hm->pic.width, 720);
     assert_int_equal(hm->pic.height, 640);
     assert_int_equal(hm->pic.font_size, 14);
+    assert_int_equal(hm->pic.scale_bar, 1);
 }
 
 static void check_defaults(const anet_scene *s)
@@ -452,7 +460,8 @@ static void check_snapshot_defaults(const anet_scene_snapshot *sn)
     assert_int_equal(sn->color, 0);
     assert_int_equal(sn->pic.width, 1280);
     assert_int_equal(sn->pic.height, 720);
-    check_picture_defaults(&sn->pic, "");
+    /* the movie's overlay (issue 15: a snapshot says when and what it shows) */
+    check_picture_defaults(&sn->pic, "t = {t}   f = {f}   Rg = {rg}");
 }
 
 static void test_snapshots(void **state)
@@ -793,12 +802,13 @@ static void test_heatmaps(void **state)
 
     /* every key given: at their defaults, then none at its default */
     s = load_ok("outputs = { heatmap = (\n"
-                "  { file = \"a.png\"; at = \"end\"; layout = \"lattice\"; scale = 8;\n"
-                "    range = \"auto\"; colormap = \"blue-white-red\"; colorbar = true;\n"
+                "  { file = \"a.png\"; at = \"end\"; layout = \"lattice\"; scale = \"auto\";\n"
+                "    axes = true; range = \"auto\"; colormap = \"coolwarm\"; colorbar = true;\n"
                 "    title = true; },\n"
                 "  { file = \"b.png\"; at = 100; scale = 64; range = 2.5; colorbar = false;\n"
-                "    title = FALSE; },\n"
-                "  { file = \"c.png\"; at = 0; scale = 1; range = 1e-3; }\n"
+                "    title = FALSE; axes = false; colormap = \"viridis\"; },\n"
+                "  { file = \"c.png\"; at = 0; scale = 1; range = 1e-3;\n"
+                "    colormap = \"blue-white-red\"; }\n"
                 "); };\n",
                 NULL, 0);
     assert_int_equal(s->n_heatmaps, 3);
@@ -811,10 +821,15 @@ static void test_heatmaps(void **state)
     assert_true(b->pic.range == 2.5);
     assert_int_equal(b->pic.colorbar, 0);
     assert_int_equal(b->title, 0);
+    assert_int_equal(b->axes, 0);
+    assert_string_equal(anet_scene_colormap(b->pic.colormap), "viridis");
     assert_int_equal(b->line, 5);
     assert_true(s->heatmaps[2].at == 0.0);
     assert_int_equal(s->heatmaps[2].scale, 1);
     assert_true(s->heatmaps[2].pic.range == 1e-3);
+    /* the name of earlier versions: kept as written, drawn as coolwarm */
+    assert_string_equal(anet_scene_colormap_names()[s->heatmaps[2].pic.colormap], "blue-white-red");
+    assert_string_equal(anet_scene_colormap(s->heatmaps[2].pic.colormap), "coolwarm");
     anet_scene_free(s);
 
     /* beside a snapshot and a movie, each with a file of its own */
@@ -858,20 +873,29 @@ static void test_error_heatmaps(void **state)
                  "outputs.heatmap.[0].layout: unknown layout \"lattic\": must be one of "
                  "\"lattice\", \"network\" (did you mean 'lattice'?)",
                  NULL);
-    expect_error("outputs = { heatmap = ( { file = \"h.png\"; colormap = \"viridis\"; } ); };\n",
-                 "outputs.heatmap.[0].colormap: unknown colormap \"viridis\": must be one of "
-                 "\"blue-white-red\"",
+    expect_error("outputs = { heatmap = ( { file = \"h.png\"; colormap = \"jet\"; } ); };\n",
+                 "outputs.heatmap.[0].colormap: unknown colormap \"jet\": must be one of "
+                 "\"coolwarm\", \"viridis\", \"blue-white-red\"",
                  NULL);
+    expect_error("outputs = { snapshot = ( { file = \"s.png\"; colormap = \"viridi\"; } ); };\n",
+                 "outputs.snapshot.[0].colormap: unknown colormap \"viridi\"",
+                 "(did you mean 'viridis'?)", NULL);
     expect_error("outputs = { heatmap = ( { file = \"h.png\"; colormap = \"blue-white-rd\"; } ); "
                  "};\n",
                  "did you mean 'blue-white-red'?", NULL);
-    /* scale */
+    /* scale: an integer in [1, 64] or "auto" */
     expect_error("outputs = { heatmap = ( { file = \"h.png\"; scale = 0; } ); };\n",
-                 "outputs.heatmap.[0].scale: 0 is out of range: must be in [1, 64]", NULL);
+                 "outputs.heatmap.[0].scale: 0 is out of range: must be in [1, 64] or \"auto\"",
+                 NULL);
     expect_error("outputs = { heatmap = ( { file = \"h.png\"; scale = 65; } ); };\n",
-                 "outputs.heatmap.[0].scale: 65 is out of range: must be in [1, 64]", NULL);
+                 "outputs.heatmap.[0].scale: 65 is out of range: must be in [1, 64] or \"auto\"",
+                 NULL);
     expect_error("outputs = { heatmap = ( { file = \"h.png\"; scale = 8.0; } ); };\n",
-                 "outputs.heatmap.[0].scale: expected an integer, got a float", NULL);
+                 "outputs.heatmap.[0].scale: expected an integer or \"auto\", got a float", NULL);
+    expect_error("outputs = { heatmap = ( { file = \"h.png\"; scale = \"aut\"; } ); };\n",
+                 "outputs.heatmap.[0].scale: expected an integer or \"auto\", got \"aut\" (did "
+                 "you mean 'auto'?)",
+                 NULL);
     /* range: a number > 0 or "auto" */
     expect_error("outputs = { heatmap = ( { file = \"h.png\"; range = -1; } ); };\n",
                  "outputs.heatmap.[0].range: -1 is out of range: must be > 0 or \"auto\"", NULL);
@@ -1387,6 +1411,9 @@ static void same_picture(const anet_scene_picture *x, const anet_scene_picture *
     assert_int_equal(x->samples, y->samples);
     assert_true(x->range == y->range);
     assert_int_equal(x->colorbar, y->colorbar);
+    assert_int_equal(x->colormap, y->colormap);
+    assert_int_equal(x->legend, y->legend);
+    assert_int_equal(x->scale_bar, y->scale_bar);
     assert_string_equal(x->overlay, y->overlay);
     assert_string_equal(x->font, y->font);
     assert_int_equal(x->font_size, y->font_size);
@@ -1469,8 +1496,8 @@ static void assert_scene_equal(const anet_scene *a, const anet_scene *b)
         assert_true(x->at == y->at);
         assert_int_equal(x->layout, y->layout);
         assert_int_equal(x->scale, y->scale);
+        assert_int_equal(x->axes, y->axes);
         same_picture(&x->pic, &y->pic);
-        assert_int_equal(x->colormap, y->colormap);
         assert_int_equal(x->title, y->title);
     }
     const anet_scene_movie *ma = &a->outputs.movie, *mb = &b->outputs.movie;
@@ -1509,6 +1536,7 @@ static anet_scene *round_trip(const anet_scene *a)
     "            font_size = 14;\n"                                                                \
     "            width = 720;\n"                                                                   \
     "            height = 640;\n"                                                                  \
+    "            scale_bar = true;\n"                                                              \
     "            view = \"sheet\";\n"                                                              \
     "            margin = 0.05;\n"                                                                 \
     "            samples = 0;\n"
@@ -1606,6 +1634,9 @@ static void test_write_round_trip(void **state)
                                      "        samples = 0;\n"
                                      "        range = \"auto\";\n"
                                      "        colorbar = true;\n"
+                                     "        colormap = \"coolwarm\";\n"
+                                     "        legend = true;\n"
+                                     "        scale_bar = true;\n"
                                      "        overlay = \"t = {t}   f = {f}   Rg = {rg}\";\n"
                                      "        font = \"" ANET_SCENE_DEFAULT_FONT "\";\n"
                                      "        font_size = 20;\n"
@@ -1623,7 +1654,8 @@ static void test_write_round_trip(void **state)
     mem = open_memstream(&text_out, &text_len);
     assert_non_null(mem);
     a = load_ok("outputs = { heatmap = ( { file = \"h.png\"; },\n"
-                "  { file = \"g.png\"; at = 5; range = 2; colorbar = false; } ); };\n",
+                "  { file = \"g.png\"; at = 5; range = 2; colorbar = false; scale = 12;\n"
+                "    colormap = \"viridis\"; } ); };\n",
                 NULL, 0);
     assert_int_equal(anet_scene_write(a, mem), ANET_OK);
     fclose(mem);
@@ -1633,18 +1665,20 @@ static void test_write_round_trip(void **state)
                            "            file = \"h.png\";\n"
                            "            at = \"end\";\n"
                            "            layout = \"lattice\";\n"
-                           "            scale = 8;\n"
+                           "            scale = \"auto\";\n"
+                           "            axes = true;\n"
                            "            range = \"auto\";\n"
-                           "            colormap = \"blue-white-red\";\n"
+                           "            colormap = \"coolwarm\";\n"
                            "            colorbar = true;\n"
                            "            title = true;\n" HEATMAP_PICTURE_DEFAULTS "        },\n"
                            "        {\n"
                            "            file = \"g.png\";\n"
                            "            at = 5.0;\n"
                            "            layout = \"lattice\";\n"
-                           "            scale = 8;\n"
+                           "            scale = 12;\n"
+                           "            axes = true;\n"
                            "            range = 2.0;\n"
-                           "            colormap = \"blue-white-red\";\n"
+                           "            colormap = \"viridis\";\n"
                            "            colorbar = false;\n"
                            "            title = true;\n" HEATMAP_PICTURE_DEFAULTS "        }\n"
                            "    );\n"));
@@ -1812,6 +1846,92 @@ static void test_method_names(void **state)
     anet_scene_free(sc);
 }
 
+/* The text of the repository file rel (from tests/), malloc'd. */
+static char *repo_file(const char *rel)
+{
+    char path[1024];
+    size_t len;
+    repo_path(path, sizeof path, rel);
+    return slurp(path, &len);
+}
+
+/* One truth about the colour maps (issue 15): the names a scene accepts
+ * are the renderer's maps (render/colormap.h, in its table's order) and
+ * then the aliases; docs/rendering.md's table of colour maps lists exactly
+ * the renderer's maps, and names every alias with the map it stands for;
+ * every name loads as a snapshot's, the movie's and a heat map's colormap,
+ * "coolwarm" is the default, and an unknown name lists them all. */
+static void test_colormap_names(void **state)
+{
+    (void)state;
+    const char *const *names = anet_scene_colormap_names();
+    int n_maps = 0;
+    while (anet_colormap_at(n_maps) != NULL) {
+        assert_non_null(names[n_maps]);
+        assert_string_equal(names[n_maps], anet_colormap_at(n_maps)->name);
+        assert_string_equal(anet_scene_colormap(n_maps), names[n_maps]);
+        n_maps++;
+    }
+    int n = n_maps;
+    for (; names[n] != NULL; n++) /* aliases: a map of the renderer's by another name */
+        assert_non_null(anet_colormap_lookup(anet_scene_colormap(n)));
+    assert_null(anet_scene_colormap(n));
+    assert_int_equal(n, n_maps + 1);
+    assert_string_equal(names[n_maps], "blue-white-red");
+    assert_string_equal(anet_scene_colormap(n_maps), "coolwarm");
+
+    /* docs/rendering.md: the rows of the table under "### Colour maps" */
+    char *doc = repo_file("../docs/rendering.md");
+    char *sec = strstr(doc, "### Colour maps");
+    assert_non_null(sec);
+    char *end = strstr(sec + 1, "\n### ");
+    if (end != NULL)
+        *end = '\0';
+    char *row = strstr(sec, "\n|------");
+    assert_non_null(row);
+    int documented = 0;
+    for (row = strchr(row + 1, '\n'); row != NULL && strncmp(row, "\n| `", 4) == 0;
+         row = strchr(row + 1, '\n')) {
+        char name[64];
+        assert_int_equal(sscanf(row, "\n| `%63[^`]`", name), 1);
+        print_message("docs/rendering.md colour map %d: %s\n", documented, name);
+        assert_true(documented < n_maps);
+        assert_string_equal(name, names[documented]);
+        documented++;
+    }
+    assert_int_equal(documented, n_maps);
+    assert_non_null(strstr(sec, "| `coolwarm` (default) |"));
+    for (int i = n_maps; i < n; i++) { /* "`blue-white-red` ... `coolwarm`" in one sentence */
+        char alias[96];
+        snprintf(alias, sizeof alias, "`%s` is `%s`", names[i], anet_scene_colormap(i));
+        if (strstr(sec, alias) == NULL)
+            fail_msg("docs/rendering.md, Colour maps: no \"%s\"", alias);
+    }
+    free(doc);
+
+    char all[256] = "";
+    for (int i = 0; i < n; i++) {
+        char text[512];
+        snprintf(text, sizeof text,
+                 "outputs = { snapshot = ( { file = \"s.png\"; colormap = \"%s\"; } );\n"
+                 "  movie = { colormap = \"%s\"; };\n"
+                 "  heatmap = ( { file = \"h.png\"; colormap = \"%s\"; } ); };\n",
+                 names[i], names[i], names[i]);
+        anet_scene *sc = load_ok(text, NULL, 0);
+        assert_int_equal(sc->snapshots[0].pic.colormap, i);
+        assert_int_equal(sc->outputs.movie.pic.colormap, i);
+        assert_int_equal(sc->heatmaps[0].pic.colormap, i);
+        anet_scene_free(sc);
+        snprintf(all + strlen(all), sizeof all - strlen(all), "%s\"%s\"", i ? ", " : "", names[i]);
+    }
+    anet_scene *sc = load_ok("outputs = { heatmap = ( { file = \"h.png\"; } ); };\n", NULL, 0);
+    assert_string_equal(names[sc->heatmaps[0].pic.colormap], "coolwarm");
+    anet_scene_free(sc);
+    expect_error("outputs = { movie = { colormap = \"rainbow\"; }; };\n",
+                 "outputs.movie.colormap: unknown colormap \"rainbow\": must be one of ", all,
+                 NULL);
+}
+
 /* The key of a --set item, as the parser and the commands read it. */
 static void test_set_key(void **state)
 {
@@ -1863,13 +1983,7 @@ static void test_docs_in_sync(void **state)
     static const char begin[] = "<!-- BEGIN KEY REFERENCE -->\n";
     static const char end[] = "<!-- END KEY REFERENCE -->";
     char path[1024];
-    snprintf(path, sizeof path, "%s", __FILE__);
-    char *slash = strrchr(path, '/');
-    if (slash)
-        slash[1] = '\0';
-    else
-        path[0] = '\0';
-    strncat(path, "../docs/scenes.md", sizeof path - strlen(path) - 1);
+    repo_path(path, sizeof path, "../docs/scenes.md");
 
     char *ref = NULL;
     size_t ref_len = 0;
@@ -1878,18 +1992,8 @@ static void test_docs_in_sync(void **state)
     anet_scene_reference(mem);
     fclose(mem);
 
-    FILE *f = fopen(path, "rb");
-    if (f == NULL)
-        fail_msg("cannot open %s", path);
-    char *doc = NULL;
-    size_t doc_len = 0;
-    mem = open_memstream(&doc, &doc_len);
-    char chunk[4096];
-    size_t got;
-    while ((got = fread(chunk, 1, sizeof chunk, f)) > 0)
-        fwrite(chunk, 1, got, mem);
-    fclose(f);
-    fclose(mem);
+    size_t doc_len;
+    char *doc = slurp(path, &doc_len);
 
     char *b = strstr(doc, begin);
     char *e = b ? strstr(b, end) : NULL;
@@ -1956,6 +2060,7 @@ int main(void)
         cmocka_unit_test(test_default_scene),
         cmocka_unit_test(test_switching_names),
         cmocka_unit_test(test_method_names),
+        cmocka_unit_test(test_colormap_names),
         cmocka_unit_test(test_default_font),
         cmocka_unit_test(test_set_key),
         cmocka_unit_test(test_empty_file_is_defaults),

@@ -23,6 +23,9 @@
 
 static char root[256];
 
+/* A snapshot's keys that turn its text, legend and scale bar off. */
+#define NO_MARKS "overlay=\"\"; legend=false; scale_bar=false;"
+
 static int setup(void **state)
 {
     (void)state;
@@ -268,6 +271,23 @@ static void run_ok(anet_sim *sim, const char *sub, char *dir, size_t n)
         fail_msg("run: %s", err.text);
 }
 
+/* Runs sim's scene into root/sub (its path into dir) and frees sim. */
+static void run_once(anet_sim *sim, const char *sub, char *dir, size_t n)
+{
+    run_ok(sim, sub, dir, n);
+    free_sim(sim);
+}
+
+/* Runs sim's scene into root/sub, frees sim and decodes the run's movie
+ * file into d. */
+static void run_movie(anet_sim *sim, const char *sub, const char *file, decoded *d)
+{
+    char dir[512], path[700];
+    run_once(sim, sub, dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/%s", dir, file);
+    assert_int_equal(decode(path, d), 0);
+}
+
 static void read_png(const char *dir, const char *file, anet_png_image *img)
 {
     char path[700];
@@ -428,17 +448,24 @@ static void network_heatmap_written(void **state)
  * links, "both" draws the links over them; without a colour bar the
  * stretched sheet (no negative value) has no blue pixel except the links.
  * The overlay writes its text at the top left (dark pixels there), and
- * nowhere else in an otherwise identical image. */
+ * nowhere else in an otherwise identical image. The images are 640 x 320
+ * with a margin of 0.25, so that neither the text nor the colour bar
+ * would cover the sheet (which would refit the view: docs/rendering.md
+ * "Legend, scale bar and text") and all four have the same framing; the
+ * legend and scale bar are off, and b.png's overlay is "" (a snapshot's
+ * default is the movie's text). */
 static void stress_snapshots_and_overlay(void **state)
 {
     (void)state;
+    enum { W = 640, H = 320 };
+#define FRAME "width=640; height=320; margin=0.25; legend=false; scale_bar=false;"
     const char *sets[] = {
         "network.rows=9", "network.cols=10", "activity.phi=0.0", "protocol=({time=0.01;})",
-        "outputs.snapshot=({file=\"s.png\"; at=0.0; width=320; height=240; color=\"stress\"; "
-        "colorbar=false;},"
-        " {file=\"b.png\"; at=0.0; width=320; height=240; color=\"both\"; colorbar=false;},"
-        " {file=\"c.png\"; at=0.0; width=320; height=240; color=\"both\"; colorbar=true;},"
-        " {file=\"t.png\"; at=0.0; width=320; height=240; color=\"both\"; colorbar=false; "
+        "outputs.snapshot=({file=\"s.png\"; at=0.0; " FRAME " color=\"stress\"; "
+        "colorbar=false; overlay=\"\";},"
+        " {file=\"b.png\"; at=0.0; " FRAME " color=\"both\"; colorbar=false; overlay=\"\";},"
+        " {file=\"c.png\"; at=0.0; " FRAME " color=\"both\"; colorbar=true; overlay=\"\";},"
+        " {file=\"t.png\"; at=0.0; " FRAME " color=\"both\"; colorbar=false; "
         "overlay=\"t = {t}, Rg = {rg}\";})"};
     anet_sim *sim = stretched(sets, 5, 0.1);
     char dir[512];
@@ -448,7 +475,9 @@ static void stress_snapshots_and_overlay(void **state)
     read_png(dir, "b.png", &b);
     read_png(dir, "c.png", &c);
     read_png(dir, "t.png", &t);
-    int n = 320 * 240, red_s = 0, blue_s = 0, red_b = 0, blue_b = 0, blue_c = 0;
+    assert_int_equal(s.width, W);
+    assert_int_equal(c.height, H);
+    int n = W * H, red_s = 0, blue_s = 0, red_b = 0, blue_b = 0, blue_c = 0;
     for (int i = 0; i < n; i++) {
         red_s += is_red_end(s.rgba + 4 * i);
         red_b += is_red_end(b.rgba + 4 * i);
@@ -466,9 +495,9 @@ static void stress_snapshots_and_overlay(void **state)
     assert_non_null(text_of(&s, "anet:range"));
     /* the overlay: dark text pixels in the top-left corner only */
     int dark_t = 0, dark_b = 0, differ_elsewhere = 0;
-    for (int y = 0; y < 240; y++)
-        for (int x = 0; x < 320; x++) {
-            const unsigned char *p = t.rgba + 4 * (y * 320 + x), *q = b.rgba + 4 * (y * 320 + x);
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            const unsigned char *p = t.rgba + 4 * (y * W + x), *q = b.rgba + 4 * (y * W + x);
             int corner = x < 300 && y < 12 + 40;
             if (corner) {
                 dark_t += p[0] < 90 && p[1] < 90 && p[2] < 90;
@@ -486,11 +515,13 @@ static void stress_snapshots_and_overlay(void **state)
     anet_png_image_free(&c);
     anet_png_image_free(&t);
     free_sim(sim);
+#undef FRAME
 }
 
 /* The camera: view = "sheet" stays on the undeformed sheet, so a sheet
  * shrunk to half its size covers half the height it does there; "fit"
- * follows it and fills the height up to the margin either way. */
+ * follows it and fills the height up to the margin either way. The text,
+ * legend and scale bar are turned off: the ink measured is the sheet's. */
 static void ink_rows(const anet_png_image *img, int *top, int *bottom)
 {
     *top = img->height;
@@ -511,9 +542,9 @@ static void camera_views(void **state)
     const char *sets[] = {"network.rows=9", "network.cols=10", "activity.phi=0.0",
                           "protocol=({time=0.01;})",
                           "outputs.snapshot=({file=\"s.png\"; at=0.0; width=320; height=240;"
-                          " view=\"sheet\"; margin=0.1; link_width=1.0;},"
+                          " view=\"sheet\"; margin=0.1; link_width=1.0; " NO_MARKS "},"
                           " {file=\"f.png\"; at=0.0; width=320; height=240; view=\"fit\";"
-                          " margin=0.1; link_width=1.0;})"};
+                          " margin=0.1; link_width=1.0; " NO_MARKS "})"};
     double heights[2][2];
     for (int k = 0; k < 2; k++) {
         double shrink = k == 0 ? 1.0 : 0.5;
@@ -564,14 +595,15 @@ static void missing_font(void **state)
     free_sim(sim);
 }
 
-/* The scene's colours: a black background and green passive links. */
+/* The scene's colours: a black background and green passive links (the
+ * text, legend and scale bar, in light grey on black, turned off). */
 static void custom_colours(void **state)
 {
     (void)state;
     const char *sets[] = {"network.rows=6", "network.cols=6", "activity.phi=0.0",
                           "protocol=({time=0.01;})",
                           "outputs.snapshot=({file=\"c.png\"; width=120; height=90;"
-                          " background=\"#000000\"; passive_color=\"#00ff00\";})"};
+                          " background=\"#000000\"; passive_color=\"#00ff00\"; " NO_MARKS "})"};
     anet_sim *sim = make_sim(sets, 5);
     char dir[512];
     run_ok(sim, "colours", dir, sizeof dir);
@@ -596,7 +628,8 @@ static void custom_colours(void **state)
  * protocol times 1 b, not the frame's data. The stretched sheet's interior
  * (sigma_mean = 3 e (1 + e) = 0.33) at f = 1 shows the map's colour of 0.33
  * over [-1, 1], and with range = 0.33 the red end; decoded back within the
- * 4:2:0 conversion's tolerance (a uniform area). */
+ * 4:2:0 conversion's tolerance (a uniform area). No text or scale bar
+ * (which at 160 x 120 would refit the view away from the centre). */
 static void movie_stress_range(void **state)
 {
     (void)state;
@@ -606,16 +639,12 @@ static void movie_stress_range(void **state)
         char movie[256];
         snprintf(movie, sizeof movie,
                  "outputs.movie={file=\"s.mp4\"; every=1.0; width=160; height=120; "
-                 "color=\"stress\"; colorbar=false; overlay=\"\"; range=%s;}",
+                 "color=\"stress\"; colorbar=false; overlay=\"\"; scale_bar=false; range=%s;}",
                  k == 0 ? "\"auto\"" : "0.33");
         const char *sets[] = {"network.rows=9",     "network.cols=10",         "activity.phi=0.0",
                               "activity.force=1.0", "protocol=({time=0.01;})", movie};
-        anet_sim *sim = stretched(sets, 6, e);
-        char dir[512], path[700];
-        run_ok(sim, k == 0 ? "mrange0" : "mrange1", dir, sizeof dir);
-        snprintf(path, sizeof path, "%s/s.mp4", dir);
         decoded d;
-        assert_int_equal(decode(path, &d), 0);
+        run_movie(stretched(sets, 6, e), k == 0 ? "mrange0" : "mrange1", "s.mp4", &d);
         assert_int_equal(d.frames, 1);
         unsigned char want[3];
         anet_colormap_symmetric_u8(cm, sigma, k == 0 ? 1.0 : 0.33, want);
@@ -625,7 +654,6 @@ static void movie_stress_range(void **state)
         for (int ch = 0; ch < 3; ch++)
             assert_true(abs(c[ch] - want[ch]) <= 6);
         free(d.first);
-        free_sim(sim);
     }
 }
 
@@ -727,6 +755,416 @@ static void one_link_against_the_tolerance(void **state)
     free_sim(sim);
 }
 
+/* ---- pictures that explain themselves (docs/scenes.md "Legend and scale
+ * bar", docs/rendering.md "Colours", "Axes") ---- */
+
+/* The documented colours: the links' defaults and the marks' ink. */
+static const unsigned char passive_rgb[3] = {0x1f, 0x59, 0xd9}, on_rgb[3] = {0xd9, 0x1a, 0x1a},
+                           off_rgb[3] = {0xf2, 0xa6, 0xa6}, ink_rgb[3] = {34, 34, 34},
+                           white_rgb[3] = {255, 255, 255};
+
+static int pixel_is(const anet_png_image *img, int x, int y, const unsigned char c[3])
+{
+    const unsigned char *p = img->rgba + 4 * ((size_t)y * img->width + x);
+    return p[0] == c[0] && p[1] == c[1] && p[2] == c[2];
+}
+
+/* Pixels of the rectangle [x0, x1) x [y0, y1) that are exactly c. */
+static int count_exact(const anet_png_image *img, int x0, int y0, int x1, int y1,
+                       const unsigned char c[3])
+{
+    int n = 0;
+    for (int y = y0; y < y1; y++)
+        for (int x = x0; x < x1; x++)
+            n += pixel_is(img, x, y, c);
+    return n;
+}
+
+/* Dark grey pixels (every channel below 100: text and marks, not the
+ * links' blue or red) of the rectangle [x0, x1) x [y0, y1). */
+static int count_dark(const unsigned char *rgba, int w, int x0, int y0, int x1, int y1)
+{
+    int n = 0;
+    for (int y = y0; y < y1; y++)
+        for (int x = x0; x < x1; x++) {
+            const unsigned char *p = rgba + 4 * ((size_t)y * w + x);
+            n += p[0] < 100 && p[1] < 100 && p[2] < 100;
+        }
+    return n;
+}
+
+/* The font's line (ascender + descender) at size pixels: the legend's rows. */
+static int font_line(int size)
+{
+    anet_error err;
+    anet_error_reset(&err);
+    anet_text *t = anet_text_alloc(ANET_SCENE_DEFAULT_FONT, size, &err);
+    assert_non_null(t);
+    int asc, desc;
+    anet_text_line(t, &asc, &desc);
+    anet_text_free(t);
+    return asc + desc;
+}
+
+/* Pixels per b of a w x h image of the undeformed rows x cols sheet with
+ * view = "sheet" and margin m, from the lattice's geometry (docs/model.md:
+ * x = i + (j mod 2)/2, y = j sqrt(3)/2) and the view rule (docs/rendering.md
+ * "View"; docs/scenes.md: the margin a fraction of the larger side). */
+static double sheet_scale(int rows, int cols, int w, int h, double m)
+{
+    double bw = cols - 1 + (rows > 1 ? 0.5 : 0.0), bh = (rows - 1) * sqrt(3.0) / 2;
+    double pad = m * fmax(fmax(bw, bh), 1.0);
+    return fmin(w / (bw + 2 * pad), h / (bh + 2 * pad));
+}
+
+/* The legend at its documented place: an entry a line of the font from
+ * 12 pixels above the bottom, each swatch 1.5 em x max(2, em / 5) pixels,
+ * 16 from the left, centred on its line, in the documented colours
+ * (passive #1f59d9, active ON #d91a1a, active OFF #f2a6a6), exactly; the
+ * scale bar's L = 2 b (the largest 1, 2, 5 x 10^k b of at most a fifth of
+ * the width: 256 px at 67.4 px/b) as 135 ink pixels ending 16 from the
+ * right, 12 above the bottom; the overlay text at the top left. With
+ * legend = false, scale_bar = false and overlay = "" the same image has
+ * none of them, and the two differ nowhere else. A stress-only picture has
+ * no legend; a sheet without active links names only "passive". */
+static void legend_scale_bar_and_overlay(void **state)
+{
+    (void)state;
+    const int W = 1280, H = 720, em = 20;
+    const char *sets[] = {"network.rows=12", "network.cols=12", "protocol=({time=2.0;})",
+                          "outputs={snapshot=({file=\"a.png\";},"
+                          " {file=\"n.png\"; legend=false; scale_bar=false; overlay=\"\";},"
+                          " {file=\"s.png\"; color=\"stress\"; colorbar=false;});}"};
+    char dir[512];
+    run_once(make_sim(sets, 4), "marks", dir, sizeof dir);
+    anet_png_image a = {0}, n = {0}, st = {0};
+    read_png(dir, "a.png", &a);
+    read_png(dir, "n.png", &n);
+    read_png(dir, "s.png", &st);
+    assert_int_equal(a.width, W);
+    assert_int_equal(a.height, H);
+
+    int line = font_line(em), th = 4, sw = 30;
+    int y0 = H - 12 - 3 * line;
+    const unsigned char *colour[3] = {passive_rgb, on_rgb, off_rgb};
+    for (int k = 0; k < 3; k++) {
+        int top = y0 + k * line + (line - th) / 2;
+        int got = count_exact(&a, 16, top, 16 + sw, top + th, colour[k]);
+        print_message(
+            "legend entry %d: %d of %d swatch pixels (%d, %d, %d) at x 16..%d, y %d..%d\n", k, got,
+            sw * th, colour[k][0], colour[k][1], colour[k][2], 16 + sw - 1, top, top + th - 1);
+        assert_int_equal(got, sw * th);
+        /* its edges: background just outside */
+        assert_true(pixel_is(&a, 16 + sw / 2, top - 1, white_rgb));
+        assert_true(pixel_is(&a, 16 + sw / 2, top + th, white_rgb));
+        assert_true(pixel_is(&a, 15, top + 1, white_rgb));
+        assert_true(pixel_is(&a, 16 + sw, top + 1, white_rgb));
+        /* nothing there without the legend, nor on a picture without links */
+        assert_int_equal(count_exact(&n, 16, top, 16 + sw, top + th, white_rgb), sw * th);
+        assert_int_equal(count_exact(&st, 16, top, 16 + sw, top + th, white_rgb), sw * th);
+    }
+    /* the labels: dark text right of the swatches */
+    int label_ink = count_dark(a.rgba, W, 16 + sw, y0, 16 + sw + 200, H - 12);
+    print_message("legend labels: %d dark pixels\n", label_ink);
+    assert_true(label_ink > 300);
+    assert_int_equal(count_dark(n.rgba, W, 0, y0, 300, H), 0);
+
+    double s = sheet_scale(12, 12, W, H, 0.05);
+    int len = (int)lround(2.0 * s); /* 2 b: 5 b = 337 px > 256, 2 b = 135 px */
+    assert_true(5 * s > W / 5.0 && 2 * s <= W / 5.0);
+    int bx = W - 16 - len, by = H - 12 - th;
+    int bar = count_exact(&a, bx, by, W - 16, H - 12, ink_rgb);
+    print_message("scale bar at %.2f px/b: %d of %d ink pixels at x %d..%d, y %d..%d\n", s, bar,
+                  len * th, bx, W - 17, by, H - 13);
+    assert_int_equal(bar, len * th);
+    assert_true(pixel_is(&a, bx - 1, by + 1, white_rgb));
+    assert_true(pixel_is(&a, W - 16, by + 1, white_rgb));
+    assert_true(pixel_is(&a, bx + len / 2, H - 12, white_rgb));
+    /* its label "2 b" above it */
+    int bar_label = count_dark(a.rgba, W, bx, by - 4 - line, W - 16, by - 4);
+    print_message("scale bar label: %d dark pixels\n", bar_label);
+    assert_true(bar_label > 40);
+    assert_int_equal(count_dark(n.rgba, W, W - 300, H - 80, W, H), 0);
+
+    /* the overlay, top left */
+    int text = count_dark(a.rgba, W, 16, 12, 600, 12 + line);
+    print_message("overlay: %d dark pixels\n", text);
+    assert_true(text > 200);
+    assert_int_equal(count_dark(n.rgba, W, 0, 0, W, 12 + line + 4), 0);
+    /* and the three differ from the bare image only in their corners */
+    int elsewhere = 0;
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            int overlay = x < 600 && y < 12 + line + 2;
+            int legend = x < 300 && y >= y0 - 1;
+            int scale = x >= bx - 40 && y >= by - 8 - line;
+            if (!overlay && !legend && !scale)
+                elsewhere += memcmp(a.rgba + 4 * ((size_t)y * W + x),
+                                    n.rgba + 4 * ((size_t)y * W + x), 3) != 0;
+        }
+    assert_int_equal(elsewhere, 0);
+    anet_png_image_free(&a);
+    anet_png_image_free(&n);
+    anet_png_image_free(&st);
+
+    /* no active links: one entry, "passive", on the bottom line */
+    const char *passive[] = {"network.rows=12", "network.cols=12", "activity.phi=0.0",
+                             "protocol=({time=0.5;})", "outputs={snapshot=({file=\"p.png\";});}"};
+    run_once(make_sim(passive, 5), "marks_passive", dir, sizeof dir);
+    anet_png_image p = {0};
+    read_png(dir, "p.png", &p);
+    int top = H - 12 - line + (line - th) / 2;
+    assert_int_equal(count_exact(&p, 16, top, 16 + sw, top + th, passive_rgb), sw * th);
+    assert_int_equal(count_exact(&p, 0, H - 12 - 3 * line, 300, H, on_rgb), 0);
+    assert_int_equal(count_exact(&p, 0, H - 12 - 3 * line, 300, H, off_rgb), 0);
+    anet_png_image_free(&p);
+}
+
+/* The scale bar's length in b by its documented rule: the largest 1, 2
+ * or 5 times a power of ten whose bar, at s px/b, is at most w / 5. */
+static double bar_length_b(double s, int w)
+{
+    double best = 0.0;
+    for (int e = -6; e <= 6; e++)
+        for (int m = 1; m <= 5; m += m == 2 ? 3 : 1) {
+            double l = m * pow(10.0, e);
+            if (l * s <= w / 5.0 + 1e-9 && l > best)
+                best = l;
+        }
+    return best;
+}
+
+/* The movie: its frames carry the legend, and the scale bar where the
+ * view is fixed (view = "sheet": 5 b = 57 px at 11.4 px/b on 320 x 240
+ * with a margin of 0.5, which leaves the marks room beside the sheet), not
+ * with view = "fit", whose scale changes from frame to frame. Read back
+ * through H.264: dark grey stays dark. */
+static void movie_scale_bar_only_fixed_view(void **state)
+{
+    (void)state;
+    const int W = 320, H = 240;
+    int dark[2] = {0, 0}, legend[2] = {0, 0};
+#define MOVIE_OF(view)                                                                             \
+    "outputs={movie={file=\"m.mp4\"; every=1.0; width=320; height=240; font_size=12; "             \
+    "margin=0.5; view=\"" view "\";};}"
+    static const char *const movies[2] = {MOVIE_OF("sheet"), MOVIE_OF("fit")};
+#undef MOVIE_OF
+    for (int k = 0; k < 2; k++) {
+        const char *sets[] = {"network.rows=12", "network.cols=12", "protocol=({time=1.0;})",
+                              movies[k]};
+        decoded d;
+        run_movie(make_sim(sets, 4), k == 0 ? "movie_sheet" : "movie_fit", "m.mp4", &d);
+        double s = sheet_scale(12, 12, W, H, 0.5);
+        int len = (int)lround(bar_length_b(s, W) * s), th = 2; /* max(2, round(12 / 5)) */
+        assert_true(bar_length_b(s, W) == 5.0);
+        dark[k] = count_dark(d.first, W, W - 16 - len, H - 12 - th, W - 16, H - 12);
+        /* the legend's red swatch (active ON), 18 x 2 pixels at x = 16 */
+        int line = font_line(12), top = H - 12 - 2 * line + (line - th) / 2;
+        for (int y = top; y < top + th; y++)
+            for (int x = 16; x < 16 + 18; x++)
+                legend[k] += is_red_end(d.first + 4 * ((size_t)y * W + x)) ||
+                             (d.first[4 * ((size_t)y * W + x)] > 150 &&
+                              d.first[4 * ((size_t)y * W + x) + 2] < 100);
+        print_message("movie view %s: %d dark scale-bar pixels of %d, %d red legend pixels\n",
+                      k == 0 ? "sheet" : "fit", dark[k], len * th, legend[k]);
+        free(d.first);
+    }
+    assert_true(dark[0] >= 0.9 * 57 * 2);
+    assert_int_equal(dark[1], 0);
+    assert_true(legend[0] >= 18 && legend[1] >= 18);
+}
+
+/* On an image too small for the marks beside the sheet (12 x 12 at
+ * 320 x 240 with the default 20-pixel text), they do not cover it: the
+ * view is fitted between the band the text takes at the top (its box, 12
+ * + a line, and 4 pixels) and the band the legend takes at the bottom (3
+ * lines from 12 above the bottom, and 4 pixels), docs/rendering.md "Legend,
+ * scale bar and text". No link pixel lies in either band but the legend's
+ * swatches, the sheet is drawn between them, and the scale bar measures
+ * the scale of that fit: s = min(320 / 12.65, (240 - 40 - 88) / 10.68) =
+ * 10.5 px/b, 5 b = 52 px. */
+static void marks_never_cover_the_sheet(void **state)
+{
+    (void)state;
+    const int W = 320, H = 240;
+    const char *sets[] = {"network.rows=12", "network.cols=12", "protocol=({time=2.0;})",
+                          "outputs={snapshot=({file=\"small.png\"; width=320; height=240;});}"};
+    char dir[512];
+    run_once(make_sim(sets, 4), "cover", dir, sizeof dir);
+    anet_png_image img = {0};
+    read_png(dir, "small.png", &img);
+    int line = font_line(20), top = 12 + line + 4, bottom = 12 + 3 * line + 4;
+    int in_top = 0, in_bottom = 0, sheet = 0;
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            const unsigned char *q = img.rgba + 4 * ((size_t)y * W + x);
+            /* a link's pixel: blue or red over white, any coverage */
+            int link = q[2] > q[0] + 30 || (q[0] > q[2] + 30 && q[0] > q[1] + 30);
+            int swatch = x >= 16 && x < 46 && y >= H - 12 - 3 * line;
+            if (y < top)
+                in_top += link;
+            else if (y >= H - bottom)
+                in_bottom += link && !swatch;
+            else
+                sheet += link;
+        }
+    double vw = 11.5 + 2 * 0.575, vh = 11 * sqrt(3.0) / 2 + 2 * 0.575;
+    double s = fmin(W / vw, (H - top - bottom) / vh);
+    int len = (int)lround(bar_length_b(s, W) * s);
+    int bar = count_exact(&img, W - 16 - len, H - 16, W - 16, H - 12, ink_rgb);
+    print_message("small image: %d link pixels in the top band, %d in the bottom band, %d "
+                  "between; scale %.2f px/b, bar %g b = %d px: %d of %d ink pixels\n",
+                  in_top, in_bottom, sheet, s, bar_length_b(s, W), len, bar, 4 * len);
+    assert_int_equal(in_top, 0);
+    assert_int_equal(in_bottom, 0);
+    assert_true(sheet > 1000);
+    assert_true(bar_length_b(s, W) == 5.0);
+    assert_int_equal(bar, 4 * len);
+    assert_true(pixel_is(&img, W - 16 - len - 1, H - 14, white_rgb));
+    anet_png_image_free(&img);
+}
+
+/* The first and last column (columns = 1) or row of img with more than 40
+ * pixels of the map's red end. */
+static void red_span(const anet_png_image *img, int columns, int *first, int *last)
+{
+    int n_lines = columns ? img->width : img->height, n_along = columns ? img->height : img->width;
+    *first = n_lines;
+    *last = -1;
+    for (int a = 0; a < n_lines; a++) {
+        int n = 0;
+        for (int b = 0; b < n_along; b++) {
+            int x = columns ? a : b, y = columns ? b : a;
+            n += is_red_end(img->rgba + 4 * ((size_t)y * img->width + x));
+        }
+        if (n > 40) {
+            *first = a < *first ? a : *first;
+            *last = a;
+        }
+    }
+}
+
+/* The lattice heat map of a small sheet at the documented "auto" scale,
+ * ceil(400 / max(rows, cols)) pixels a cell (at least 8): 34 for 12 x 12,
+ * so the stretched sheet's 10 x 10 interior cells (the map's red end) are
+ * 340 x 340 pixels; scale = 8 set by the user is kept (80 x 80). Its axes:
+ * tick marks (4 px of ink below and left of the frame) at the centres of
+ * the labelled cells, every 2nd at 34 px a cell (labels at least 2.5 em =
+ * 35 px apart), labels under and beside them; axes = false draws none. */
+static void heatmap_scale_and_axes(void **state)
+{
+    (void)state;
+    const char *sets[] = {"network.rows=12", "network.cols=12", "activity.phi=0.0",
+                          "protocol=({time=0.01;})",
+                          "outputs={heatmap=({file=\"auto.png\"; at=0.0;},"
+                          " {file=\"eight.png\"; at=0.0; scale=8;},"
+                          " {file=\"bare.png\"; at=0.0; axes=false;});}"};
+    char dir[512];
+    run_once(stretched(sets, 5, 0.1), "heat_axes", dir, sizeof dir);
+    const char *files[3] = {"auto.png", "eight.png", "bare.png"};
+    const int cell[3] = {34, 8, 34};
+    for (int f = 0; f < 3; f++) {
+        anet_png_image img = {0};
+        read_png(dir, files[f], &img);
+        /* the red end's box: the columns and rows with more red-end pixels
+         * than the colour bar's strip (16 wide, a few rows at its top) has */
+        int x0, x1, y0, y1;
+        red_span(&img, 1, &x0, &x1);
+        red_span(&img, 0, &y0, &y1);
+        int s = cell[f];
+        print_message("%s: %d x %d image, interior %d x %d px (10 cells of %d)\n", files[f],
+                      img.width, img.height, x1 - x0 + 1, y1 - y0 + 1, s);
+        assert_int_equal(x1 - x0 + 1, 10 * s);
+        assert_int_equal(y1 - y0 + 1, 10 * s);
+        int mx = x0 - s, my = y0 - s, mh = 12 * s; /* the map: one edge cell around */
+        int below = my + mh + 1;                   /* the first row under the frame */
+        if (f == 0) {
+            assert_true(img.width > 12 * s && img.height > 12 * s);
+            for (int i = 0; i < 12; i++) {
+                int x = mx + i * s + s / 2, want = i % 2 == 0;
+                int tick = 1;
+                for (int r = 0; r < 4; r++)
+                    tick &= pixel_is(&img, x, below + r, ink_rgb);
+                assert_int_equal(tick, want);
+            }
+            for (int j = 0; j < 12; j++) {
+                int y = my + (11 - j) * s + s / 2, want = j % 2 == 0;
+                int tick = 1;
+                for (int c = 0; c < 4; c++)
+                    tick &= pixel_is(&img, mx - 2 - c, y, ink_rgb);
+                assert_int_equal(tick, want);
+            }
+            /* the labels beyond the ticks: one group of dark pixels per
+             * labelled cell (0, 2, ..., 10), groups 8 px apart or more;
+             * left of the map also the axis name "j", at the map's middle
+             * (between the labels 4 and 6), "i" is under the labels' line */
+            int line = font_line(14), groups_i = 0, groups_j = 0, last = -100;
+            for (int x = 0; x < img.width; x++)
+                if (count_dark(img.rgba, img.width, x, below + 4, x + 1, below + 4 + 3 + line)) {
+                    groups_i += x - last >= 8;
+                    last = x;
+                }
+            last = -100;
+            for (int y = my; y < my + mh; y++)
+                if (count_dark(img.rgba, img.width, mx - 6 - 3 - 40, y, mx - 6, y + 1)) {
+                    groups_j += y - last >= 8;
+                    last = y;
+                }
+            int under = count_dark(img.rgba, img.width, mx, below + 4, mx + 12 * s, img.height);
+            int left = count_dark(img.rgba, img.width, 0, my, mx - 6, my + mh);
+            print_message("axes: %d label groups under the map, %d left of it; %d and %d dark "
+                          "pixels with the names i, j\n",
+                          groups_i, groups_j, under, left);
+            assert_int_equal(groups_i, 6);
+            assert_int_equal(groups_j, 6 + 1);
+            assert_true(under > 60 && left > 60);
+        }
+        if (f == 2) { /* no axes: nothing below the frame or left of it */
+            assert_int_equal(count_dark(img.rgba, img.width, 0, below, mx + 12 * s, img.height), 0);
+            assert_int_equal(count_dark(img.rgba, img.width, 0, my, mx - 1, my + mh), 0);
+        }
+        anet_png_image_free(&img);
+    }
+}
+
+/* The colour maps a scene names are the renderer's: viridis's end
+ * (#fde725, matplotlib's viridis at 1) fills the stretched sheet's
+ * interior, at its largest |sigma_mean|, on the network and on the lattice;
+ * "blue-white-red" draws exactly what "coolwarm" draws. */
+static void scene_colormaps(void **state)
+{
+    (void)state;
+    static const unsigned char viridis_end[3] = {0xfd, 0xe7, 0x25};
+    const char *sets[] = {
+        "network.rows=9", "network.cols=10", "activity.phi=0.0", "protocol=({time=0.01;})",
+        "outputs={snapshot=({file=\"v.png\"; at=0.0; width=320; height=240; color=\"stress\";"
+        " colormap=\"viridis\";},"
+        " {file=\"c.png\"; at=0.0; width=320; height=240; color=\"both\"; colormap=\"coolwarm\";},"
+        " {file=\"b.png\"; at=0.0; width=320; height=240; color=\"both\";"
+        " colormap=\"blue-white-red\";});"
+        " heatmap=({file=\"h.png\"; at=0.0; colormap=\"viridis\";}); }"};
+    char dir[512];
+    run_once(stretched(sets, 5, 0.1), "colormaps", dir, sizeof dir);
+    anet_png_image v = {0}, c = {0}, b = {0}, h = {0};
+    read_png(dir, "v.png", &v);
+    read_png(dir, "c.png", &c);
+    read_png(dir, "b.png", &b);
+    read_png(dir, "h.png", &h);
+    int on_net = count_exact(&v, 0, 0, v.width, v.height, viridis_end);
+    int on_lattice = count_exact(&h, 0, 0, h.width, h.height, viridis_end);
+    print_message("viridis end: %d pixels on the network, %d on the lattice (cells %d)\n", on_net,
+                  on_lattice, 8 * 7 * 40 * 40);
+    assert_true(on_net > 3000);
+    /* 8 x 7 interior cells of ceil(400 / 10) = 40 px, and the bar's top rows */
+    assert_true(on_lattice >= 8 * 7 * 40 * 40);
+    assert_int_equal(count_exact(&c, 0, 0, c.width, c.height, viridis_end), 0);
+    assert_int_equal(memcmp(c.rgba, b.rgba, (size_t)c.width * c.height * 4), 0);
+    anet_png_image_free(&v);
+    anet_png_image_free(&c);
+    anet_png_image_free(&b);
+    anet_png_image_free(&h);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -741,6 +1179,11 @@ int main(void)
         cmocka_unit_test(movie_stress_range),
         cmocka_unit_test(one_link_against_the_tolerance),
         cmocka_unit_test(heatmap_written),
+        cmocka_unit_test(legend_scale_bar_and_overlay),
+        cmocka_unit_test(movie_scale_bar_only_fixed_view),
+        cmocka_unit_test(marks_never_cover_the_sheet),
+        cmocka_unit_test(heatmap_scale_and_axes),
+        cmocka_unit_test(scene_colormaps),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

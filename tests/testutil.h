@@ -108,6 +108,44 @@ static inline const char *scratch_path(const char *dir, const char *name)
     return p;
 }
 
+/* The whole file at path, NUL-terminated, malloc'd (free it), its length
+ * in *len; fails the test if it cannot be opened. Reads pipes too. */
+static inline char *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        fail_msg("%s: cannot open", path);
+    size_t cap = 4096, n = 0;
+    char *p = malloc(cap + 1);
+    assert_non_null(p);
+    for (;;) {
+        size_t got = fread(p + n, 1, cap - n, f);
+        n += got;
+        if (n < cap)
+            break;
+        cap *= 2;
+        p = realloc(p, cap + 1);
+        assert_non_null(p);
+    }
+    fclose(f);
+    p[n] = '\0';
+    *len = n;
+    return p;
+}
+
+/* The path of the repository file rel (as from tests/, e.g.
+ * "../docs/scenes.md") into buf: beside this source file. */
+static inline void repo_path(char *buf, size_t n, const char *rel)
+{
+    snprintf(buf, n, "%s", __FILE__);
+    char *slash = strrchr(buf, '/');
+    if (slash)
+        slash[1] = '\0';
+    else
+        buf[0] = '\0';
+    strncat(buf, rel, n - strlen(buf) - 1);
+}
+
 static inline int file_exists(const char *path)
 {
     struct stat st;

@@ -13,6 +13,7 @@
  * encoder alone). Holds the 300 frames in memory (1.1 GB); writes its movies under /tmp and removes
  *       them. Takes no other option.
  */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -88,7 +89,8 @@ typedef struct {
     unsigned char **frames;
     unsigned char *rgba;
     anet_renderer *r;
-    anet_text *font; /* the movie's overlay, drawn on every frame as the movie does */
+    anet_text *font;         /* the movie's text, drawn on every frame as the movie does */
+    anet_images_marks marks; /* its legend and scale bar */
     int width, height;
     anet_movie_desc md;
     int samples;
@@ -139,7 +141,7 @@ static int movie_draw(movie_bench *mb, const double *x, const double *y, const u
     anet_overlay_values v = {mb->sim->step * mb->sim->dt, mb->scene->activity.force, 12.345,
                              mb->sim->step, 0};
     if (rc == ANET_OK && mb->font != NULL)
-        rc = anet_images_overlay(mb->font, pic->overlay, &v, rgba, mb->width, mb->height, err);
+        rc = anet_images_annotate(mb->font, pic, &mb->marks, &v, rgba, mb->width, mb->height, err);
     return rc;
 }
 
@@ -216,7 +218,14 @@ static int movie_bench_setup(movie_bench *mb, anet_error *err)
     rd.view[3] = y1 + pad;
     if ((mb->r = anet_renderer_alloc(&rd, err)) == NULL)
         return err->status;
-    if (on && mv->pic.overlay[0] != '\0' &&
+    /* the legend and scale bar as src/run/images.c draws them on a movie of the links */
+    if (on && mv->pic.legend && mv->color != ANET_COLOR_STRESS)
+        for (int l = 0; l < mb->n_links; l++)
+            mb->marks.legend |= mb->link_of[l] < 0 ? ANET_LEGEND_PASSIVE : ANET_LEGEND_ACTIVE;
+    if (on && mv->pic.scale_bar && mv->pic.view == ANET_VIEW_SHEET)
+        mb->marks.px_per_b =
+            fmin(mb->width / (rd.view[1] - rd.view[0]), mb->height / (rd.view[3] - rd.view[2]));
+    if (on && (mv->pic.overlay[0] != '\0' || mb->marks.legend || mb->marks.px_per_b > 0) &&
         (mb->font = anet_text_alloc(mv->pic.font, mv->pic.font_size, err)) == NULL)
         return err->status;
 

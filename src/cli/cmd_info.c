@@ -11,6 +11,7 @@
 #include <time.h>
 
 #include "cli/cli.h"
+#include "render/raster.h"
 #include "run/images.h"
 #include "run/run.h"
 #include "sim/hessian.h"
@@ -212,7 +213,8 @@ static void print_pictures(const anet_scene *scene, const anet_lattice *lat)
         else
             printf("computes: %s: a heat map of sigma_mean on the lattice (%d x %d cells of %d "
                    "px) at %s\n",
-                   hm->file, lat->cols, lat->rows, hm->scale, at);
+                   hm->file, lat->cols, lat->rows,
+                   hm->scale > 0 ? hm->scale : anet_raster_lattice_scale(lat->rows, lat->cols), at);
     }
 }
 

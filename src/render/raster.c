@@ -259,6 +259,7 @@ int anet_raster_colorbar(unsigned char *rgba, int width, int height, int stride,
     int st = colorbar_layout(d, range, font, &l, &ex, err);
     if (st != ANET_OK)
         return st;
+    const unsigned char *ink = d->ink != NULL ? d->ink : ink_rgb;
     long sx = (long)x + l.strip_x, sy = (long)y + l.strip_y;
     for (int r = 0; r < l.strip_h; r++) {
         double v = range * (1.0 - 2.0 * (r + 0.5) / l.strip_h);
@@ -272,14 +273,14 @@ int anet_raster_colorbar(unsigned char *rgba, int width, int height, int stride,
     for (int k = 0; k < l.n_ticks; k++) {
         long ty = (long)y + l.tick_y[k];
         for (int i = 0; i < ex.tick_length; i++)
-            put_pixel(rgba, width, height, stride, sx + l.strip_w + i, ty, ink_rgb);
+            put_pixel(rgba, width, height, stride, sx + l.strip_w + i, ty, ink);
         st = anet_text_draw(font, rgba, width, height, stride, x + l.label_x, y + ex.baseline[k],
-                            ANET_TEXT_BASELINE, ink_rgb, ex.label[k], NULL, err);
+                            ANET_TEXT_BASELINE, ink, ex.label[k], NULL, err);
         if (st != ANET_OK)
             return st;
     }
     if (ex.has_units) {
-        st = anet_text_draw(font, rgba, width, height, stride, x, y, ANET_TEXT_TOP_LEFT, ink_rgb,
+        st = anet_text_draw(font, rgba, width, height, stride, x, y, ANET_TEXT_TOP_LEFT, ink,
                             d->units, NULL, err);
         if (st != ANET_OK)
             return st;
@@ -287,6 +288,121 @@ int anet_raster_colorbar(unsigned char *rgba, int width, int height, int stride,
     if (lay != NULL)
         *lay = l;
     return ANET_OK;
+}
+
+int anet_raster_lattice_scale(int rows, int cols)
+{
+    int n = rows > cols ? rows : cols;
+    if (n < 1)
+        return 8;
+    int s = (ANET_RASTER_LATTICE_SIDE + n - 1) / n;
+    s = s < 8 ? 8 : s > 64 ? 64 : s;
+    if ((int64_t)s * n > 8192)
+        s = 8192 / n > 1 ? 8192 / n : 1;
+    return s;
+}
+
+/* Tick marks of the axes: this long, outwards from the map's frame. */
+#define AXIS_TICK 4
+
+/* The lattice map's axes (anet_heatmap_desc.axes): label steps and the
+ * room they take beside the map's frame. */
+typedef struct {
+    int step_i, step_j;
+    int left, below; /* pixels left of the map (frame included), below it */
+    int label_w;     /* the widest j label */
+    int line;        /* the font's line */
+    int digit;       /* the digits' ink height */
+} axes_layout;
+
+/* The smallest step of 1, 2 or 5 times a power of ten whose cells span at
+ * least min_px pixels at scale. */
+static int axis_step(double min_px, int scale)
+{
+    for (long p = 1;; p *= 10)
+        for (int m = 1; m <= 5; m += m == 2 ? 3 : 1) {
+            long st = m * p;
+            if ((double)st * scale >= min_px || st >= 100000000L)
+                return (int)st;
+        }
+}
+
+/* Labels at least 2.5 em apart (and the widest i label 1 em clear of the
+ * next; j labels a line and half an em apart). */
+static int axes_layout_of(const anet_heatmap_desc *d, int scale, anet_text *font, axes_layout *ax,
+                          anet_error *err)
+{
+    memset(ax, 0, sizeof *ax);
+    int asc, desc, em = anet_text_pixel_size(font);
+    anet_text_line(font, &asc, &desc);
+    ax->line = asc + desc;
+    char buf[32];
+    anet_text_extent e;
+    snprintf(buf, sizeof buf, "%d", d->cols - 1);
+    int st = anet_text_measure(font, buf, &e, err);
+    if (st != ANET_OK)
+        return st;
+    ax->step_i = axis_step(fmax(e.width + em, 2.5 * em), scale);
+    ax->step_j = axis_step(fmax(ax->line + 0.5 * em, 2.5 * em), scale);
+    for (int j = 0; j < d->rows; j += ax->step_j) {
+        snprintf(buf, sizeof buf, "%d", j);
+        if ((st = anet_text_measure(font, buf, &e, err)) != ANET_OK)
+            return st;
+        ax->label_w = e.width > ax->label_w ? e.width : ax->label_w;
+    }
+    if ((st = anet_text_measure(font, "0", &e, err)) != ANET_OK)
+        return st;
+    ax->digit = e.ink_ascent > 0 ? e.ink_ascent : (7 * asc) / 10;
+    anet_text_extent ej;
+    if ((st = anet_text_measure(font, "j", &ej, err)) != ANET_OK)
+        return st;
+    /* frame, tick, gap, labels, two gaps, "j" */
+    ax->left = 1 + AXIS_TICK + LABEL_GAP + ax->label_w + 2 * LABEL_GAP + ej.width;
+    /* frame, tick, gap, a line of labels, gap, a line for "i" */
+    ax->below = 1 + AXIS_TICK + LABEL_GAP + ax->line + LABEL_GAP + ax->line;
+    return ANET_OK;
+}
+
+/* Draws the axes of ax around the map whose top-left pixel is (mx, my). */
+static int draw_axes(unsigned char *rgba, int w, int h, int stride, const anet_heatmap_desc *d,
+                     int scale, long mx, long my, const axes_layout *ax, anet_text *font,
+                     anet_error *err)
+{
+    int map_w = d->cols * scale, map_h = d->rows * scale, st = ANET_OK;
+    long below = my + map_h + 1; /* the first row under the frame */
+    char buf[32];
+    anet_text_extent e;
+    for (int i = 0; i < d->cols && st == ANET_OK; i += ax->step_i) {
+        long x = mx + (long)i * scale + scale / 2;
+        for (int k = 0; k < AXIS_TICK; k++)
+            put_pixel(rgba, w, h, stride, x, below + k, ink_rgb);
+        snprintf(buf, sizeof buf, "%d", i);
+        if ((st = anet_text_measure(font, buf, &e, err)) == ANET_OK)
+            st = anet_text_draw(font, rgba, w, h, stride, (int)(x - e.width / 2),
+                                (int)(below + AXIS_TICK + LABEL_GAP), ANET_TEXT_TOP_LEFT, ink_rgb,
+                                buf, NULL, err);
+    }
+    long left = mx - 2; /* the first column left of the frame */
+    for (int j = 0; j < d->rows && st == ANET_OK; j += ax->step_j) {
+        long y = my + (long)(d->rows - 1 - j) * scale + scale / 2;
+        for (int k = 0; k < AXIS_TICK; k++)
+            put_pixel(rgba, w, h, stride, left - k, y, ink_rgb);
+        snprintf(buf, sizeof buf, "%d", j);
+        if ((st = anet_text_measure(font, buf, &e, err)) == ANET_OK)
+            st = anet_text_draw(
+                font, rgba, w, h, stride, (int)(left - AXIS_TICK - LABEL_GAP + 1 - e.x1),
+                (int)(y + (ax->digit + 1) / 2), ANET_TEXT_BASELINE, ink_rgb, buf, NULL, err);
+    }
+    if (st == ANET_OK && (st = anet_text_measure(font, "i", &e, err)) == ANET_OK)
+        st = anet_text_draw(font, rgba, w, h, stride, (int)(mx + map_w / 2 - e.width / 2),
+                            (int)(below + AXIS_TICK + 2 * LABEL_GAP + ax->line), ANET_TEXT_TOP_LEFT,
+                            ink_rgb, "i", NULL, err);
+    if (st == ANET_OK && (st = anet_text_measure(font, "j", &e, err)) == ANET_OK)
+        st = anet_text_draw(font, rgba, w, h, stride,
+                            (int)(left - AXIS_TICK - 3 * LABEL_GAP + 1 - ax->label_w - e.x1),
+                            (int)(my + map_h / 2 + (ax->digit + 1) / 2), ANET_TEXT_BASELINE,
+                            ink_rgb, "j", NULL, err);
+    return st;
 }
 
 /* The composed image once the font is open; frees nothing it did not make. */
@@ -312,19 +428,26 @@ static unsigned char *compose(const anet_heatmap_desc *d, const anet_colormap *c
     if (!d->no_colorbar && colorbar_layout(&cb, range, font, &bl, &ex, err) != ANET_OK)
         return NULL;
 
+    axes_layout ax = {0};
+    int axes = d->axes && d->map == NULL;
+    if (axes && axes_layout_of(d, scale, font, &ax, err) != ANET_OK)
+        return NULL;
+
     anet_heatmap_layout l;
     memset(&l, 0, sizeof l);
     l.range = range;
     l.bar = bl;
+    l.step_i = ax.step_i;
+    l.step_j = ax.step_j;
     int64_t top = margin + (has_title ? te.height + margin / 2 : 0);
     int64_t map_y = top + (bl.strip_y > 1 ? bl.strip_y : 1); /* room for the map's frame */
-    int64_t map_x = margin;
+    int64_t map_x = margin + (axes ? ax.left : 0);
     int64_t bar_x = map_x + map_w + margin + 1 - bl.strip_x; /* frames `margin` apart */
     int64_t bar_y = map_y - bl.strip_y;
     int64_t w = d->no_colorbar ? map_x + map_w + 1 + margin : bar_x + bl.width + margin;
     if (has_title && te.width + 2 * (int64_t)margin > w)
         w = te.width + 2 * (int64_t)margin;
-    int64_t h = map_y + map_h + 1;
+    int64_t h = map_y + map_h + (axes ? ax.below : 1);
     if (!d->no_colorbar && bar_y + bl.height > h)
         h = bar_y + bl.height;
     h += margin;
@@ -368,6 +491,9 @@ static unsigned char *compose(const anet_heatmap_desc *d, const anet_colormap *c
             st = anet_raster_colorbar(rgba, l.width, l.height, (int)stride, l.bar_x, l.bar_y, &cb,
                                       range, cm, font, NULL, err);
     }
+    if (st == ANET_OK && axes)
+        st =
+            draw_axes(rgba, l.width, l.height, (int)stride, d, scale, map_x, map_y, &ax, font, err);
     if (st == ANET_OK && has_title)
         st = anet_text_draw(font, rgba, l.width, l.height, (int)stride, l.title_x, l.title_y,
                             ANET_TEXT_TOP_LEFT, ink_rgb, d->title, NULL, err);

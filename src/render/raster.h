@@ -36,6 +36,15 @@
  * that is 0 or there is none (all NaN or infinite, n = 0). */
 double anet_raster_symmetric_range(const double *values, size_t n);
 
+/* The "auto" scale of a lattice heat map of rows x cols nodes: 8 pixels a
+ * cell, more on a small sheet so that the map's longer side is at least
+ * ANET_RASTER_LATTICE_SIDE pixels (ceil(400 / max(rows, cols))), at most
+ * 64; fewer than 8 only where 8 would make that side longer than 8192
+ * pixels (floor(8192 / max(rows, cols)), at least 1). A 12 x 12 sheet gets
+ * 34 (408 pixels), 50 x 50 gets 8 (400), 2000 x 2000 gets 4. */
+#define ANET_RASTER_LATTICE_SIDE 400
+int anet_raster_lattice_scale(int rows, int cols);
+
 /* Fills the (cols * scale) x (rows * scale) heat map of values (layout
  * above) into rgba, which points at the area's top-left pixel, rows stride
  * bytes apart; alpha 255. scale >= 1, range > 0 and finite, cm not NULL
@@ -57,10 +66,11 @@ int anet_raster_ticks(double r, int max_per_side, double *ticks, double *step);
 void anet_raster_format_tick(double v, double step, char *buf, size_t size);
 
 typedef struct {
-    int bar_width;     /* the colour strip, pixels; 0: 16 */
-    int bar_height;    /* the colour strip, pixels, >= 2 */
-    int tick_length;   /* pixels; 0: 5 */
-    const char *units; /* label above the strip; NULL or "": none */
+    int bar_width;            /* the colour strip, pixels; 0: 16 */
+    int bar_height;           /* the colour strip, pixels, >= 2 */
+    int tick_length;          /* pixels; 0: 5 */
+    const char *units;        /* label above the strip; NULL or "": none */
+    const unsigned char *ink; /* 8-bit sRGB of the ticks and text; NULL: dark grey (34, 34, 34) */
 } anet_colorbar_desc;
 
 /* Where a colour bar's parts lie, in pixels from the top-left of its box. */
@@ -104,6 +114,9 @@ typedef struct {
     int bar_width;        /* colour strip width, pixels; 0: 16 */
     int bar_min_height;   /* the strip is as tall as the map, at least this; 0: 160 */
     int no_colorbar;      /* 1: the map alone (and its title), no colour bar */
+    int axes;             /* 1: the lattice map's i axis below it and j axis left of it:
+                             tick marks at the labelled cells' centres, labels, "i", "j"
+                             (docs/rendering.md "Axes"); not with map */
     /* optional: a map drawn elsewhere (the network layout, drawn by the
      * renderer) in place of the lattice cells: map_w x map_h RGBA8 pixels,
      * top row first, 4 * map_w bytes a row. rows, cols and scale are then
@@ -119,6 +132,8 @@ typedef struct {
     int bar_x, bar_y;               /* the colour bar's box top-left */
     anet_colorbar_layout bar;       /* the bar, relative to (bar_x, bar_y) */
     int title_x, title_y;           /* the title box's top-left (if any) */
+    int step_i, step_j;             /* with axes: every step_i-th column and step_j-th row
+                                       labelled (0, step, 2 step, ...); 0: no axes */
     double range;                   /* the r used */
 } anet_heatmap_layout;
 

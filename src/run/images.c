@@ -20,11 +20,14 @@
  * heat map) draws, resolved from its keys once. */
 typedef struct {
     const anet_scene_picture *pic;
-    int links, faces; /* draws the links; the triangles shaded by sigma_mean */
-    int samples;      /* MSAA samples given to the renderer */
-    int colorbar;     /* a colour bar over the frame (snapshot, movie) */
-    anet_text *font;  /* NULL: the picture has no text */
-    char what[64];    /* "outputs.movie", "outputs.snapshot.[2]": for messages */
+    int links, faces;        /* draws the links; the triangles shaded by sigma_mean */
+    int samples;             /* MSAA samples given to the renderer */
+    int colorbar;            /* a colour bar over the frame (snapshot, movie) */
+    unsigned legend;         /* the legend's entries (ANET_LEGEND_*); 0: none */
+    int scale_bar;           /* a scale bar over the frame */
+    const anet_colormap *cm; /* the stress colours */
+    anet_text *font;         /* NULL: the picture has no text */
+    char what[64];           /* "outputs.movie", "outputs.snapshot.[2]": for messages */
 } picture;
 
 struct anet_images {
@@ -157,13 +160,31 @@ static double movie_default_range(const anet_scene *scene)
     return r > 0.0 ? r : 1.0;
 }
 
-/* Resolves picture p of keys pic: what it draws, its samples, and its font
- * (opened now, so a missing font fails before the run, naming the key).
- * movie: 1 for the movie (samples "auto" is 1 there for links only). */
-static int picture_setup(const anet_images *im, picture *p, const anet_scene_picture *pic,
-                         int color, int needs_text, int movie, int line, const char *what,
-                         anet_error *err)
+/* The legend's entries for the network's links: passive if it has
+ * passive links, active ON and OFF if it has active ones. */
+static unsigned legend_kinds(const anet_images *im)
 {
+    unsigned kinds = 0;
+    for (int l = 0; l < im->n_links; l++)
+        kinds |= im->link_of[l] < 0 ? ANET_LEGEND_PASSIVE : ANET_LEGEND_ACTIVE;
+    return kinds;
+}
+
+/* How a picture is resolved from its keys (picture_setup). */
+enum {
+    PIC_MOVIE = 1, /* the movie: samples "auto" is 1 for links only; a scale bar
+                      only where the view is fixed */
+    PIC_TEXT = 2,  /* needs its font whatever its keys say (a heat map's title) */
+    PIC_MARKS = 4  /* has the legend and scale bar keys (snapshots, the movie) */
+};
+
+/* Resolves picture p of keys pic: what it draws, its samples, colour map,
+ * legend and scale bar, and its font (opened now, so a missing font fails
+ * before the run, naming the key). */
+static int picture_setup(const anet_images *im, picture *p, const anet_scene_picture *pic,
+                         int color, unsigned how, int line, const char *what, anet_error *err)
+{
+    int movie = (how & PIC_MOVIE) != 0, marks = (how & PIC_MARKS) != 0;
     p->pic = pic;
     p->links = color != ANET_COLOR_STRESS;
     p->faces = color != ANET_COLOR_LINKS;
@@ -171,9 +192,16 @@ static int picture_setup(const anet_images *im, picture *p, const anet_scene_pic
      * or fewer where GL offers fewer, e.g. softpipe) */
     p->samples = pic->samples > 0 ? pic->samples : movie && !p->faces ? 1 : 0;
     p->colorbar = p->faces && pic->colorbar;
+    p->legend = marks && pic->legend && p->links ? legend_kinds(im) : 0;
+    /* a movie that re-frames every frame has no one scale */
+    p->scale_bar = marks && pic->scale_bar && !(movie && pic->view != ANET_VIEW_SHEET);
     snprintf(p->what, sizeof p->what, "%s", what);
     p->font = NULL;
-    if (!(needs_text || pic->overlay[0] != '\0' || p->colorbar))
+    p->cm = anet_colormap_lookup(anet_scene_colormap(pic->colormap));
+    if (p->cm == NULL) /* the scene's names are the render layer's (tests/test_scene.c) */
+        return anet_error_set(err, ANET_EINPUT, "%s: %s.colormap: no such colour map",
+                              im->scene->source, what);
+    if (!((how & PIC_TEXT) || pic->overlay[0] != '\0' || p->colorbar || p->legend || p->scale_bar))
         return ANET_OK;
     anet_error e;
     anet_error_reset(&e);
@@ -197,7 +225,8 @@ static int pictures_setup(anet_images *im, anet_error *err)
     for (int i = 0; i < im->n_snap && rc == ANET_OK; i++) {
         const anet_scene_snapshot *sn = &scene->snapshots[i];
         snprintf(what, sizeof what, "outputs.snapshot.[%d]", i);
-        rc = picture_setup(im, &im->snap_pic[i], &sn->pic, sn->color, 0, 0, sn->line, what, err);
+        rc = picture_setup(im, &im->snap_pic[i], &sn->pic, sn->color, PIC_MARKS, sn->line, what,
+                           err);
         shades |= im->snap_pic[i].faces;
         int rg = 0;
         anet_overlay_check(sn->pic.overlay, &rg, what, sizeof what);
@@ -207,15 +236,18 @@ static int pictures_setup(anet_images *im, anet_error *err)
         const anet_scene_heatmap *hm = &scene->heatmaps[i];
         snprintf(what, sizeof what, "outputs.heatmap.[%d]", i);
         int net = hm->layout == ANET_LAYOUT_NETWORK;
+        /* the network map is a still picture of the sheet: its scale bar */
         rc = picture_setup(im, &im->heat_pic[i], &hm->pic,
                            net ? ANET_COLOR_STRESS : ANET_COLOR_LINKS,
-                           hm->title || hm->pic.colorbar, 0, hm->line, what, err);
+                           (hm->title || hm->pic.colorbar ? PIC_TEXT : 0) | (net ? PIC_MARKS : 0),
+                           hm->line, what, err);
         im->heat_pic[i].colorbar = 0; /* the composed image carries it (render/raster.h) */
         shades |= net;
     }
     const anet_scene_movie *mv = &scene->outputs.movie;
     if (rc == ANET_OK && mv->enabled) {
-        rc = picture_setup(im, &im->movie_pic, &mv->pic, mv->color, 0, 1, 0, "outputs.movie", err);
+        rc = picture_setup(im, &im->movie_pic, &mv->pic, mv->color, PIC_MOVIE | PIC_MARKS, 0,
+                           "outputs.movie", err);
         shades |= im->movie_pic.faces;
         int rg = 0;
         anet_overlay_check(mv->pic.overlay, &rg, what, sizeof what);
@@ -320,7 +352,7 @@ static int64_t images_next(void *ctx, const anet_segment *seg, int64_t from)
  * ("sheet") or the current one ("fit"), with the margin (a fraction of the
  * larger side, at least 1 b) on every side. */
 static void view_box(const anet_scene_picture *p, const anet_lattice *lat, const double *x,
-                     const double *y, double view[4])
+                     const double *y, double view[4], double *pad_out)
 {
     const double *px = p->view == ANET_VIEW_SHEET ? lat->x0 : x;
     const double *py = p->view == ANET_VIEW_SHEET ? lat->y0 : y;
@@ -332,6 +364,8 @@ static void view_box(const anet_scene_picture *p, const anet_lattice *lat, const
         y1 = fmax(y1, py[i]);
     }
     double pad = p->margin * fmax(fmax(x1 - x0, y1 - y0), 1.0);
+    if (pad_out != NULL)
+        *pad_out = pad;
     view[0] = x0 - pad;
     view[1] = x1 + pad;
     view[2] = y0 - pad;
@@ -349,6 +383,7 @@ static anet_renderer *picture_renderer(const anet_images *im, const picture *p,
     desc.backend = im->gl_backend;
     desc.link_width = (float)p->pic->link_width;
     desc.node_radius = (float)p->pic->node_radius;
+    desc.colormap = p->cm->name;
     const anet_scene_picture *pic = p->pic;
     anet_images_colors(pic, &desc);
     memcpy(desc.view, view, sizeof desc.view);
@@ -360,11 +395,199 @@ static anet_renderer *picture_renderer(const anet_images *im, const picture *p,
     return r;
 }
 
+/* Pixels per b of a w x h image showing the world rectangle view (the
+ * renderer's scale: one for both axes, the rectangle fitted whole). */
+static double view_scale(const double view[4], int w, int h)
+{
+    return fmin(w / (view[1] - view[0]), h / (view[3] - view[2]));
+}
+
+/* The thickness of the legend's swatches and of the scale bar: a fifth of
+ * the text size, at least 2 pixels. */
+static int mark_thickness(const anet_text *font)
+{
+    int t = (int)lround(anet_text_pixel_size(font) / 5.0);
+    return t < 2 ? 2 : t;
+}
+
+/* The colour bar of a w x h frame: its description (ink: room for 3). */
+static void frame_colorbar(const anet_scene_picture *pic, int h, unsigned char ink[3],
+                           anet_colorbar_desc *cb)
+{
+    memset(cb, 0, sizeof *cb);
+    anet_images_ink(pic, ink); /* readable on a dark background too */
+    cb->bar_height = h / 2 > 2 ? h / 2 : 2;
+    cb->units = ANET_IMAGES_STRESS_UNITS;
+    cb->ink = ink;
+}
+
+/* The legend's entries, top to bottom: the kind that lists each, its label. */
+static const struct {
+    unsigned kind;
+    const char *label;
+} legend_entries[3] = {{ANET_LEGEND_PASSIVE, "passive"},
+                       {ANET_LEGEND_ACTIVE, "active ON"},
+                       {ANET_LEGEND_ACTIVE, "active OFF"}};
+
+/* The legend's swatch length at em pixels to the em (1.5 em), and the
+ * column its labels start at (0.4 em beyond the swatch, 16 from the left). */
+static int legend_swatch(int em)
+{
+    return (int)lround(1.5 * em);
+}
+
+static int legend_label_x(int em)
+{
+    return 16 + legend_swatch(em) + (int)lround(0.4 * em);
+}
+
+/* The sides of the image a mark sits on, which it takes from the sheet
+ * when it would cover it. */
+enum { SIDE_TOP, SIDE_BOTTOM, SIDE_RIGHT };
+
+/* A mark's box, pixels [x0, x1) x [y0, y1), and its side. */
+typedef struct {
+    int x0, y0, x1, y1, side;
+} mark_box;
+
+/* The box of picture p's scale bar on a w x h image at px_per_b (its bar
+ * or its label, the wider). */
+static int scale_bar_box(const picture *p, double px_per_b, int w, int h, mark_box *b,
+                         anet_error *err)
+{
+    double len_b = anet_images_scale_bar_length(px_per_b, w);
+    int len = (int)lround(len_b * px_per_b);
+    char label[48];
+    snprintf(label, sizeof label, "%g b", len_b);
+    anet_text_extent e;
+    int rc = anet_text_measure(p->font, label, &e, err);
+    if (rc != ANET_OK)
+        return rc;
+    int wide = len > e.width ? len : e.width, th = mark_thickness(p->font);
+    *b = (mark_box){w - 16 - wide,
+                    h - 12 - th - (int)lround(anet_text_pixel_size(p->font) / 5.0) - e.height,
+                    w - 16, h - 12, SIDE_BOTTOM};
+    return ANET_OK;
+}
+
+/* The boxes of picture p's marks on a w x h frame fr (as draw places
+ * them; the overlay's 2 em wider than its text, so that a movie's later
+ * times fit; the scale bar's at px_per_b, placed last): up to 4 into b. */
+static int mark_boxes(const picture *p, double range, const anet_frame *fr, int w, int h,
+                      double px_per_b, mark_box b[4], int *n, anet_error *err)
+{
+    *n = 0;
+    if (p->font == NULL)
+        return ANET_OK;
+    const anet_scene_picture *pic = p->pic;
+    int asc, desc, em = anet_text_pixel_size(p->font), rc = ANET_OK;
+    anet_text_line(p->font, &asc, &desc);
+    int line = asc + desc;
+    anet_text_extent e;
+    if (pic->overlay[0] != '\0') {
+        char text[4 * ANET_OVERLAY_MAX];
+        anet_overlay_values v = {fr->t, fr->segment->force, fr->rg, fr->step, fr->n_on};
+        anet_overlay_format(pic->overlay, &v, text, sizeof text);
+        if ((rc = anet_text_measure(p->font, text, &e, err)) != ANET_OK)
+            return rc;
+        b[(*n)++] = (mark_box){16, 12, 16 + e.width + 2 * em, 12 + e.height, SIDE_TOP};
+    }
+    if (p->legend) {
+        int rows = 0, wide = 0;
+        for (int k = 0; k < 3; k++) {
+            if (!(p->legend & legend_entries[k].kind))
+                continue;
+            if ((rc = anet_text_measure(p->font, legend_entries[k].label, &e, err)) != ANET_OK)
+                return rc;
+            wide = e.width > wide ? e.width : wide;
+            rows++;
+        }
+        b[(*n)++] =
+            (mark_box){16, h - 12 - rows * line, legend_label_x(em) + wide, h - 12, SIDE_BOTTOM};
+    }
+    if (p->colorbar) {
+        anet_colorbar_desc cb;
+        unsigned char ink[3];
+        frame_colorbar(pic, h, ink, &cb);
+        anet_colorbar_layout lay;
+        if ((rc = anet_raster_colorbar_layout(&cb, range, p->font, &lay, err)) != ANET_OK)
+            return rc;
+        int y0 = (h - lay.height) / 2;
+        b[(*n)++] = (mark_box){w - lay.width - 16, y0, w - 16, y0 + lay.height, SIDE_RIGHT};
+    }
+    if (p->scale_bar)
+        rc = scale_bar_box(p, px_per_b, w, h, &b[(*n)++], err);
+    return rc;
+}
+
+/* The view of picture p for frame fr (docs/rendering.md "Legend, scale bar
+ * and text"): view_box's, unless a mark would cover the sheet (its box
+ * meets the sheet's bounding box as drawn, grown by the line's half width
+ * and the node radius and a pixel); then the box with its margin is fitted
+ * into the image less the sides those marks take (each up to its box and 4
+ * pixels more), again until no mark left covers it. */
+static int picture_view(const anet_images *im, const picture *p, double range, const anet_frame *fr,
+                        double view[4], anet_error *err)
+{
+    const anet_scene_picture *pic = p->pic;
+    double pad; /* the view less pad on every side is the sheet's box */
+    view_box(pic, im->sim->lat, fr->x, fr->y, view, &pad);
+    mark_box b[4];
+    int n = 0, w = pic->width, h = pic->height;
+    double vw = view[1] - view[0], vh = view[3] - view[2];
+    int rc = mark_boxes(p, range, fr, w, h, view_scale(view, w, h), b, &n, err);
+    if (rc != ANET_OK || n == 0)
+        return rc;
+    double cx = 0.5 * (view[0] + view[1]), cy = 0.5 * (view[2] + view[3]);
+    double grow = 0.5 * pic->link_width + pic->node_radius + 1.0;
+    int side[3] = {0, 0, 0}, reserved[4] = {0, 0, 0, 0}, moved = 0;
+    double s = 0.0, px = 0.0, py = 0.0; /* scale and the view centre's pixel */
+    for (int pass = 0; pass <= n; pass++) {
+        double iw = w - side[SIDE_RIGHT], ih = h - side[SIDE_TOP] - side[SIDE_BOTTOM];
+        if (iw < 16 || ih < 16)
+            return ANET_OK; /* no room: the marks cover the sheet */
+        s = fmin(iw / vw, ih / vh);
+        px = 0.5 * iw;
+        py = side[SIDE_TOP] + 0.5 * ih;
+        /* the scale bar's length follows the scale (it is the last box) */
+        if (p->scale_bar && !reserved[n - 1] &&
+            (rc = scale_bar_box(p, s, w, h, &b[n - 1], err)) != ANET_OK)
+            return rc;
+        double x0 = px + s * (view[0] + pad - cx) - grow, x1 = px + s * (view[1] - pad - cx) + grow;
+        double y0 = py - s * (view[3] - pad - cy) - grow, y1 = py - s * (view[2] + pad - cy) + grow;
+        int more = 0;
+        for (int k = 0; k < n; k++) {
+            if (reserved[k] || b[k].x1 <= x0 || b[k].x0 >= x1 || b[k].y1 <= y0 || b[k].y0 >= y1)
+                continue;
+            int need = b[k].side == SIDE_TOP      ? b[k].y1 + 4
+                       : b[k].side == SIDE_BOTTOM ? h - b[k].y0 + 4
+                                                  : w - b[k].x0 + 4;
+            side[b[k].side] = need > side[b[k].side] ? need : side[b[k].side];
+            reserved[k] = more = moved = 1;
+        }
+        if (!more)
+            break;
+    }
+    if (!moved)
+        return ANET_OK;
+    /* the world rectangle of the whole image at scale s, the view's centre
+     * at pixel (px, py) */
+    double wx = w / s, wy = h / s;
+    double left = cx - px / s, top = cy + py / s;
+    view[0] = left;
+    view[1] = left + wx;
+    view[2] = top - wy;
+    view[3] = top;
+    return ANET_OK;
+}
+
 /* Draws the frame as picture p with renderer r into im->rgba: the shaded
- * triangles (stress over [-range, range]), the links, then the colour bar
- * and the overlay text on the CPU. */
+ * triangles (stress over [-range, range]), the links, then on the CPU the
+ * colour bar, the legend, the scale bar and the overlay text. fixed: the
+ * view to show (a movie's, fixed at its first frame), or NULL for the
+ * frame's own (picture_view). */
 static int draw(anet_images *im, anet_renderer *r, const picture *p, double range,
-                const anet_frame *fr, anet_error *err)
+                const anet_frame *fr, const double *fixed, anet_error *err)
 {
     const anet_scene_picture *pic = p->pic;
     const unsigned char *on = anet_switching_states(im->sim->sw);
@@ -373,8 +596,13 @@ static int draw(anet_images *im, anet_renderer *r, const picture *p, double rang
                           : on[im->link_of[l]] ? ANET_LINK_ACTIVE_ON
                                                : ANET_LINK_ACTIVE_OFF;
     double view[4];
-    view_box(pic, im->sim->lat, fr->x, fr->y, view);
-    int rc = anet_renderer_set_view(r, view, err);
+    int rc = ANET_OK;
+    if (fixed != NULL)
+        memcpy(view, fixed, sizeof view);
+    else
+        rc = picture_view(im, p, range, fr, view, err);
+    if (rc == ANET_OK)
+        rc = anet_renderer_set_view(r, view, err);
     if (rc != ANET_OK)
         return rc;
     anet_draw_list dl = {0};
@@ -397,30 +625,137 @@ static int draw(anet_images *im, anet_renderer *r, const picture *p, double rang
         return rc;
     int w = pic->width, h = pic->height, stride = 4 * w;
     if (p->colorbar) {
-        anet_colorbar_desc cb = {0};
-        cb.bar_height = h / 2 > 2 ? h / 2 : 2;
-        cb.units = ANET_IMAGES_STRESS_UNITS;
+        anet_colorbar_desc cb;
+        unsigned char ink[3];
+        frame_colorbar(pic, h, ink, &cb);
         anet_colorbar_layout lay;
         rc = anet_raster_colorbar_layout(&cb, range, p->font, &lay, err);
         if (rc == ANET_OK)
             rc = anet_raster_colorbar(im->rgba, w, h, stride, w - lay.width - 16,
-                                      (h - lay.height) / 2, &cb, range, anet_colormap_lookup(NULL),
-                                      p->font, NULL, err);
+                                      (h - lay.height) / 2, &cb, range, p->cm, p->font, NULL, err);
         if (rc != ANET_OK)
             return rc;
     }
+    anet_images_marks m = {p->legend, p->scale_bar ? view_scale(view, w, h) : 0.0};
     anet_overlay_values v = {fr->t, fr->segment->force, fr->rg, fr->step, fr->n_on};
-    return anet_images_overlay(p->font, pic->overlay, &v, im->rgba, w, h, err);
+    return anet_images_annotate(p->font, pic, &m, &v, im->rgba, w, h, err);
 }
 
-int anet_images_overlay(anet_text *font, const char *tmpl, const anet_overlay_values *v,
-                        unsigned char *rgba, int w, int h, anet_error *err)
+void anet_images_ink(const anet_scene_picture *pic, unsigned char ink[3])
 {
-    static const unsigned char ink[3] = {34, 34, 34};
-    if (tmpl[0] == '\0')
+    anet_render_desc d = {0};
+    anet_images_colors(pic, &d);
+    /* relative luminance of the background, on its sRGB values */
+    double y = 0.2126 * d.background[0] + 0.7152 * d.background[1] + 0.0722 * d.background[2];
+    unsigned char v = y < 0.5 ? 221 : 34;
+    ink[0] = ink[1] = ink[2] = v;
+}
+
+/* Fills the rectangle [x0, x0 + w) x [y0, y0 + h) of the image, clipped. */
+static void fill_rect(unsigned char *rgba, int iw, int ih, int x0, int y0, int w, int h,
+                      const unsigned char rgb[3])
+{
+    for (int y = y0 < 0 ? 0 : y0; y < y0 + h && y < ih; y++)
+        for (int x = x0 < 0 ? 0 : x0; x < x0 + w && x < iw; x++) {
+            unsigned char *q = rgba + 4 * ((size_t)y * iw + x);
+            q[0] = rgb[0];
+            q[1] = rgb[1];
+            q[2] = rgb[2];
+            q[3] = 255;
+        }
+}
+
+/* The legend (docs/scenes.md "Legend and scale bar"): one entry a line of
+ * the font, the last line's bottom 12 pixels above the image's bottom; each
+ * a swatch (1.5 em x mark_thickness, centred on its line, 16 pixels from
+ * the left) in the link kind's colour, its label 0.4 em to the right. */
+static int draw_legend(anet_text *font, const anet_scene_picture *pic, unsigned kinds,
+                       const unsigned char ink[3], unsigned char *rgba, int w, int h,
+                       anet_error *err)
+{
+    anet_render_desc d = {0};
+    anet_images_colors(pic, &d);
+    const float *rgb[3] = {d.passive, d.active_on, d.active_off}; /* legend_entries' */
+    int n = 0, asc, desc, em = anet_text_pixel_size(font);
+    for (int k = 0; k < 3; k++)
+        n += (kinds & legend_entries[k].kind) != 0;
+    anet_text_line(font, &asc, &desc);
+    int line = asc + desc, th = mark_thickness(font);
+    int y = h - 12 - n * line;
+    for (int k = 0; k < 3; k++) {
+        if (!(kinds & legend_entries[k].kind))
+            continue;
+        unsigned char c[3];
+        for (int ch = 0; ch < 3; ch++)
+            c[ch] = (unsigned char)lround(255.0 * rgb[k][ch]);
+        fill_rect(rgba, w, h, 16, y + (line - th) / 2, legend_swatch(em), th, c);
+        int rc = anet_text_draw(font, rgba, w, h, 4 * w, legend_label_x(em), y, ANET_TEXT_TOP_LEFT,
+                                ink, legend_entries[k].label, NULL, err);
+        if (rc != ANET_OK)
+            return rc;
+        y += line;
+    }
+    return ANET_OK;
+}
+
+double anet_images_scale_bar_length(double px_per_b, int w)
+{
+    if (!(px_per_b > 0.0) || !isfinite(px_per_b) || w < 1)
+        return 0.0;
+    double most = w / 5.0 / px_per_b; /* b */
+    double p = pow(10.0, floor(log10(most)));
+    /* the largest of 5, 2, 1 times p that fits (p itself always does, up
+     * to rounding) */
+    static const double m[3] = {5.0, 2.0, 1.0};
+    for (int k = 0; k < 3; k++)
+        if (m[k] * p <= most * (1.0 + 1e-12))
+            return m[k] * p;
+    return p / 2.0; /* log10 rounded up: the next smaller step fits */
+}
+
+/* The scale bar (docs/scenes.md "Legend and scale bar"): L b long
+ * (anet_images_scale_bar_length), mark_thickness thick, its right end 16
+ * pixels from the image's right edge and its bottom 12 above the bottom;
+ * its label "L b" centred over it, a fifth of the text size above. */
+static int draw_scale_bar(anet_text *font, double px_per_b, const unsigned char ink[3],
+                          unsigned char *rgba, int w, int h, anet_error *err)
+{
+    double len_b = anet_images_scale_bar_length(px_per_b, w);
+    if (len_b <= 0.0)
         return ANET_OK;
+    int len = (int)lround(len_b * px_per_b), th = mark_thickness(font);
+    if (len < 1)
+        len = 1;
+    int x = w - 16 - len, y = h - 12 - th;
+    fill_rect(rgba, w, h, x, y, len, th, ink);
+    char label[48];
+    snprintf(label, sizeof label, "%g b", len_b);
+    anet_text_extent ext;
+    int rc = anet_text_measure(font, label, &ext, err);
+    if (rc != ANET_OK)
+        return rc;
+    int gap = (int)lround(anet_text_pixel_size(font) / 5.0);
+    return anet_text_draw(font, rgba, w, h, 4 * w, x + len / 2 - ext.width / 2,
+                          y - gap - ext.height, ANET_TEXT_TOP_LEFT, ink, label, NULL, err);
+}
+
+int anet_images_annotate(anet_text *font, const anet_scene_picture *pic, const anet_images_marks *m,
+                         const anet_overlay_values *v, unsigned char *rgba, int w, int h,
+                         anet_error *err)
+{
+    if (font == NULL)
+        return ANET_OK;
+    unsigned char ink[3];
+    anet_images_ink(pic, ink);
+    int rc = ANET_OK;
+    if (m->legend)
+        rc = draw_legend(font, pic, m->legend, ink, rgba, w, h, err);
+    if (rc == ANET_OK && m->px_per_b > 0.0)
+        rc = draw_scale_bar(font, m->px_per_b, ink, rgba, w, h, err);
+    if (rc != ANET_OK || pic->overlay[0] == '\0')
+        return rc;
     char text[4 * ANET_OVERLAY_MAX];
-    anet_overlay_format(tmpl, v, text, sizeof text);
+    anet_overlay_format(pic->overlay, v, text, sizeof text);
     return anet_text_draw(font, rgba, w, h, 4 * w, 16, 12, ANET_TEXT_TOP_LEFT, ink, text, NULL,
                           err);
 }
@@ -457,9 +792,10 @@ static int write_snapshot(anet_images *im, int i, const anet_frame *fr, anet_err
     const picture *p = &im->snap_pic[i];
     double range = p->faces ? still_range(im, &sn->pic, fr) : 0.0;
     double view[4];
-    view_box(p->pic, im->sim->lat, fr->x, fr->y, view);
+    if (picture_view(im, p, range, fr, view, err) != ANET_OK)
+        return err->status;
     anet_renderer *r = picture_renderer(im, p, view, err);
-    int rc = r ? draw(im, r, p, range, fr, err) : err->status;
+    int rc = r ? draw(im, r, p, range, fr, view, err) : err->status;
     if (rc == ANET_OK) {
         char gl[512];
         snprintf(gl, sizeof gl, "%s", anet_renderer_info(r));
@@ -479,7 +815,8 @@ static int movie_frame(anet_images *im, const anet_frame *fr, anet_error *err)
 {
     const anet_scene_movie *mv = &im->scene->outputs.movie;
     if (!im->movie_view_set) { /* the view is fixed at the first frame */
-        view_box(im->movie_pic.pic, im->sim->lat, fr->x, fr->y, im->movie_view);
+        if (picture_view(im, &im->movie_pic, im->movie_range, fr, im->movie_view, err) != ANET_OK)
+            return err->status;
         im->movie_view_set = 1;
     }
     if (im->movie_r == NULL &&
@@ -496,7 +833,9 @@ static int movie_frame(anet_images *im, const anet_frame *fr, anet_error *err)
         if (im->movie == NULL)
             return err->status;
     }
-    int rc = draw(im, im->movie_r, &im->movie_pic, im->movie_range, fr, err);
+    /* view "sheet" shows the first frame's view throughout; "fit" its own */
+    const double *fixed = mv->pic.view == ANET_VIEW_SHEET ? im->movie_view : NULL;
+    int rc = draw(im, im->movie_r, &im->movie_pic, im->movie_range, fr, fixed, err);
     return rc == ANET_OK ? anet_movie_frame(im->movie, im->rgba, err) : rc;
 }
 
@@ -638,10 +977,6 @@ static int64_t heat_next(void *ctx, const anet_segment *seg, int64_t from)
     return best;
 }
 
-/* The scene's colour maps, by their index, as the raster module names them:
- * "blue-white-red" is Moreland's cool-to-warm diverging map. */
-static const char *const heat_colormaps[] = {"coolwarm"};
-
 static int write_heatmap(anet_images *im, int i, const anet_frame *fr, anet_error *err)
 {
     const anet_scene_heatmap *hm = &im->scene->heatmaps[i];
@@ -652,9 +987,10 @@ static int write_heatmap(anet_images *im, int i, const anet_frame *fr, anet_erro
     d.rows = lat->rows;
     d.cols = lat->cols;
     d.values = fr->sigma_mean;
-    d.scale = hm->scale;
+    d.scale = hm->scale > 0 ? hm->scale : anet_raster_lattice_scale(lat->rows, lat->cols);
+    d.axes = hm->axes;
     d.range = hm->pic.range; /* 0: symmetric range from the data */
-    d.colormap = heat_colormaps[hm->colormap];
+    d.colormap = im->heat_pic[i].cm->name;
     d.title = hm->title ? title : NULL;
     d.units = ANET_IMAGES_STRESS_UNITS;
     d.font = hm->pic.font;
@@ -667,9 +1003,9 @@ static int write_heatmap(anet_images *im, int i, const anet_frame *fr, anet_erro
         const picture *p = &im->heat_pic[i];
         d.range = still_range(im, &hm->pic, fr);
         double view[4];
-        view_box(p->pic, im->sim->lat, fr->x, fr->y, view);
-        anet_renderer *r = picture_renderer(im, p, view, err);
-        rc = r ? draw(im, r, p, d.range, fr, err) : err->status;
+        rc = picture_view(im, p, d.range, fr, view, err);
+        anet_renderer *r = rc == ANET_OK ? picture_renderer(im, p, view, err) : NULL;
+        rc = r ? draw(im, r, p, d.range, fr, view, err) : err->status;
         if (r != NULL)
             snprintf(gl, sizeof gl, "%s", anet_renderer_info(r));
         anet_renderer_free(r);

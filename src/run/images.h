@@ -30,12 +30,39 @@ anet_images *anet_images_alloc(const anet_scene *scene, const anet_sim *sim, con
  * movie): t = from + k every for every such t <= to and <= the end. */
 int64_t anet_images_movie_frames(const anet_scene *scene, const anet_sim *sim);
 
-/* Writes the overlay template tmpl (scene/overlay.h) with v's values into
- * the w x h RGBA8 image (top row first) in font: dark grey, the text box's
- * top-left corner 16 pixels from the left and 12 from the top, as every
- * snapshot and movie frame carries it. "" draws nothing. */
-int anet_images_overlay(anet_text *font, const char *tmpl, const anet_overlay_values *v,
-                        unsigned char *rgba, int w, int h, anet_error *err);
+/* The legend's entries (docs/scenes.md "Legend and scale bar"). */
+enum {
+    ANET_LEGEND_PASSIVE = 1, /* "passive" */
+    ANET_LEGEND_ACTIVE = 2   /* "active ON" and "active OFF" */
+};
+
+/* What a picture of the sheet carries over its frame besides the text. */
+typedef struct {
+    unsigned legend; /* ANET_LEGEND_* entries; 0: no legend */
+    double px_per_b; /* the image's scale, for the scale bar; 0: no scale bar */
+} anet_images_marks;
+
+/* Draws over the w x h RGBA8 image (top row first), in font, as every
+ * snapshot and movie frame carries them (docs/scenes.md): the legend of
+ * m->legend at the bottom left in pic's link colours, the scale bar of
+ * m->px_per_b at the bottom right, and pic's overlay template
+ * (scene/overlay.h) with v's values, its box's top-left corner 16 pixels
+ * from the left and 12 from the top; text and scale bar in
+ * anet_images_ink. An empty overlay draws no text; font NULL draws
+ * nothing. */
+int anet_images_annotate(anet_text *font, const anet_scene_picture *pic, const anet_images_marks *m,
+                         const anet_overlay_values *v, unsigned char *rgba, int w, int h,
+                         anet_error *err);
+
+/* The ink of a picture's text, legend labels and scale bar: dark grey
+ * (34, 34, 34) on a light background, light grey (221, 221, 221) on a dark
+ * one (relative luminance of its sRGB values below 0.5). */
+void anet_images_ink(const anet_scene_picture *pic, unsigned char ink[3]);
+
+/* The scale bar's length in b on an image w pixels wide at px_per_b
+ * pixels per b: the largest 1, 2 or 5 times a power of ten whose bar is at
+ * most w / 5 pixels long; 0 if px_per_b is not > 0. */
+double anet_images_scale_bar_length(double px_per_b, int w);
 
 /* 1 with a note in buf (size n) when the scene's movie has an odd width or
  * height, which the encoder rounds down to even (H.264 in yuv420p); else 0. */

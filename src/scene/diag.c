@@ -251,6 +251,7 @@ const char *sc_expected(key_kind kind)
         return "a list of times and \"end\"";
     case K_TIME:
     case K_AUTO:
+    case K_AUTO_INT:
         return sc_word_of(kind)->what;
     }
     return "a value";

@@ -54,6 +54,8 @@ static const char *type_text(key_kind kind)
     case K_TIME:
     case K_AUTO:
         return "number or string";
+    case K_AUTO_INT:
+        return "integer or string";
     case K_GROUP:
         return "group";
     case K_OUTPUT:

@@ -41,6 +41,10 @@
 #define ANET_SCENE_NODE_COLOR       "#404040"
 #define ANET_SCENE_BACKGROUND_COLOR "#ffffff"
 
+/* The default overlay text of the snapshots and the movie (scene/overlay.h):
+ * time, force and Rg, so that every picture says when and what it shows. */
+#define ANET_SCENE_OVERLAY "t = {t}   f = {f}   Rg = {rg}"
+
 #ifndef ANET_SCENE_DEFAULT_FONT
 #define ANET_SCENE_DEFAULT_FONT "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
 #endif
@@ -139,6 +143,11 @@ typedef struct {
     double range;       /* stress colours span sigma_mean in [-range, range] (K b^2), > 0;
                            0: "auto" */
     int colorbar;       /* boolean: a colour bar when the colours show stress */
+    int colormap;       /* the stress colours: an index of anet_scene_colormap_names() */
+    int legend;         /* boolean: the link kinds' legend when links are drawn (snapshot,
+                           movie) */
+    int scale_bar;      /* boolean: a scale bar in b where the image's scale is fixed
+                           (snapshot, movie) */
     char overlay[ANET_OVERLAY_MAX]; /* text template (scene/overlay.h); "": none */
     char font[ANET_PATH_MAX];       /* font file of every text */
     /* colours, "#rrggbb" (8-bit sRGB): passive links, active ON, active OFF,
@@ -233,12 +242,13 @@ typedef struct {
                                  the file of another image */
     double at;                /* absolute time from the start of the run; < 0: "end" */
     anet_layout_kind layout;  /* "lattice" | "network" */
-    int scale;                /* pixels per node cell, in [1, 64] (lattice) */
-    int colormap;             /* 0: "blue-white-red" (the only map so far) */
+    int scale;                /* pixels per node cell, in [1, 64] (lattice); 0: "auto"
+                                 (render/raster.h anet_raster_lattice_scale) */
+    int axes;                 /* boolean: i and j axes with tick labels (lattice) */
     int title;                /* boolean: a line "t = ..., f = ..." above */
     anet_scene_picture pic;   /* range (0: "auto", from the data: max |sigma_mean| at that
-                                 time), colorbar, font, font_size; the rest for "network": the
-                                 map's size and framing */
+                                 time), colorbar, colormap, font, font_size; the rest for
+                                 "network": the map's size and framing */
     int line;                 /* line of the item in its file (0 if not from a file; not written) */
 } anet_scene_heatmap;
 
@@ -290,6 +300,16 @@ const char *anet_scene_switching_name(anet_switching_kind k);
  * order (sim/stepper.c's anet_stepper_types(); tests/test_scene.c checks
  * the two agree), NULL-terminated: the table the parser reads. */
 const char *const *anet_scene_method_names(void);
+
+/* The colormap values a scene accepts (the render layer's maps, in its
+ * table's order, then the aliases; tests/test_scene.c checks them against
+ * render/colormap.h and docs/rendering.md), NULL-terminated: the table the
+ * parser reads; a picture's `colormap` is an index into it. */
+const char *const *anet_scene_colormap_names(void);
+
+/* The render layer's name of colormap value i (an alias gives the map it
+ * names: "blue-white-red" is "coolwarm"); NULL past the end. */
+const char *anet_scene_colormap(int i);
 
 /* Parses and validates a scene. `path` names a scene file, or is NULL for the
  * built-in default scene. `sets` are n_sets "KEY=VALUE" overrides applied in

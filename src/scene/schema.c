@@ -67,7 +67,11 @@ static const char *const switching_names[] = {"telegraph", "mean-field", "frozen
 static const char *const color_names[] = {"links", "stress", "both", NULL};
 static const char *const view_names[] = {"sheet", "fit", NULL};
 static const char *const layout_names[] = {"lattice", "network", NULL};
-static const char *const colormap_names[] = {"blue-white-red", NULL};
+/* The colour maps: the render layer's (render/colormap.h, in its table's
+ * order: tests/test_scene.c checks), then the aliases, each with the map it
+ * names. "blue-white-red", the one name of earlier versions, is coolwarm. */
+static const char *const colormap_names[] = {"coolwarm", "viridis", "blue-white-red", NULL};
+static const char *const colormap_maps[] = {"coolwarm", "viridis", "coolwarm", NULL};
 static const char *const trajectory_format_names[] = {"auto", "extxyz", "h5md", NULL};
 static const char *const preset_names[] = {"ultrafast", "superfast", "veryfast", "faster",
                                            "fast",      "medium",    "slow",     "slower",
@@ -91,9 +95,10 @@ static const char *const method_choices[] = {METHOD_NAMES, "auto", NULL};
                "of the run"
 #define IMAGE_COLOR                                                                                \
     .kind = K_ENUM, .sdef = "links", .choices = color_names,                                       \
-    .meaning = "what the colours show: links = each link by its kind (passive blue, active ON "    \
-               "red, active OFF pale red); stress = the deformed sheet's triangles shaded by "     \
-               "sigma_mean (blue-white-red); both = the shaded triangles with the links over them"
+    .meaning =                                                                                     \
+        "what the colours show: links = each link by its kind (passive blue, active ON "           \
+        "red, active OFF pale red); stress = the deformed sheet's triangles shaded by "            \
+        "sigma_mean (in its colormap); both = the shaded triangles with the links over them"
 #define IMAGE_SIZE(d)                                                                              \
     .kind = K_INT, .def = (d), .range = R_LO | R_HI, .lo = 16, .hi = 8192, .unit = "pixels"
 #define IMAGE_LINK_WIDTH                                                                           \
@@ -128,6 +133,26 @@ static const char *const method_choices[] = {METHOD_NAMES, "auto", NULL};
     .kind = K_BOOL, .def = 1,                                                                      \
     .meaning = "whether the image has a colour bar giving the stress scale (when its colours "     \
                "show stress)"
+#define IMAGE_COLORMAP                                                                             \
+    .kind = K_ENUM, .sdef = "coolwarm", .choices = colormap_names,                                 \
+    .meaning = "the colour map of the stress colours and their colour bar (docs/rendering.md): "   \
+               "coolwarm = Moreland's diverging blue - light grey - red, blue at -range "          \
+               "(compressed), its light grey centre at 0, red at +range (stretched); viridis = "   \
+               "sequential dark blue - green - yellow, -range to +range, 0 at its middle "         \
+               "(teal); blue-white-red = coolwarm, the name earlier versions used"
+#define IMAGE_LEGEND                                                                               \
+    .kind = K_BOOL, .def = 1,                                                                      \
+    .meaning = "whether the image names the link colours when links are drawn (color = links "     \
+               "or both): a key of passive, active ON and active OFF (the kinds the network "      \
+               "has) at the bottom left, in the image's own colours (Legend and scale bar below)"
+#define IMAGE_SCALE_BAR(when)                                                                      \
+    .kind = K_BOOL, .def = 1,                                                                      \
+    .meaning = "whether the image has a scale bar at the bottom right: a length of 1, 2 or 5 "     \
+               "times a power of ten b, at most a fifth of the width, labelled in b; " when
+#define SCALE_BAR_SNAPSHOT "a snapshot is one frame at one scale, in either view"
+#define SCALE_BAR_MOVIE                                                                            \
+    "drawn only with view = \"sheet\", where every frame has the same scale (with fit the "        \
+    "zoom changes from frame to frame)"
 #define IMAGE_OVERLAY(d)                                                                           \
     .kind = K_STRING, .sdef = (d), .check = overlay_check,                                         \
     .allowed = "text with {t}, {f}, {rg}, {step}, {n_on}",                                         \
@@ -137,9 +162,9 @@ static const char *const method_choices[] = {METHOD_NAMES, "auto", NULL};
     .kind = K_STRING, .sdef = (d), .check = color_check, .allowed = "`\"#rrggbb\"`",               \
     .meaning = "colour of " what " (8-bit sRGB, hexadecimal)"
 /* How a snapshot or the movie is drawn: the keys they share, with path
- * prefix P, fields through F, the "auto" range's meaning and the default
- * overlay. */
-#define IMAGE_DRAWING_KEYS(P, F, RANGE_WHAT, OVERLAY_DEF)                                          \
+ * prefix P, fields through F, the "auto" range's meaning and when the
+ * scale bar is drawn. */
+#define IMAGE_DRAWING_KEYS(P, F, RANGE_WHAT, SCALE_BAR_WHEN)                                       \
     {.path = P ".link_width", F(pic.link_width), IMAGE_LINK_WIDTH},                                \
         {.path = P ".node_radius", F(pic.node_radius), IMAGE_NODE_RADIUS},                         \
         {.path = P ".view", F(pic.view), IMAGE_VIEW},                                              \
@@ -147,7 +172,10 @@ static const char *const method_choices[] = {METHOD_NAMES, "auto", NULL};
         {.path = P ".samples", F(pic.samples), IMAGE_SAMPLES},                                     \
         {.path = P ".range", F(pic.range), IMAGE_RANGE(RANGE_WHAT)},                               \
         {.path = P ".colorbar", F(pic.colorbar), IMAGE_COLORBAR},                                  \
-        {.path = P ".overlay", F(pic.overlay), IMAGE_OVERLAY(OVERLAY_DEF)},                        \
+        {.path = P ".colormap", F(pic.colormap), IMAGE_COLORMAP},                                  \
+        {.path = P ".legend", F(pic.legend), IMAGE_LEGEND},                                        \
+        {.path = P ".scale_bar", F(pic.scale_bar), IMAGE_SCALE_BAR(SCALE_BAR_WHEN)},               \
+        {.path = P ".overlay", F(pic.overlay), IMAGE_OVERLAY(ANET_SCENE_OVERLAY)},                 \
         {.path = P ".font", F(pic.font), IMAGE_FONT},                                              \
     {                                                                                              \
         .path = P ".font_size", F(pic.font_size), IMAGE_FONT_SIZE(20)                              \
@@ -171,6 +199,8 @@ static const char *const method_choices[] = {METHOD_NAMES, "auto", NULL};
         IMAGE_COLOR_KEY(ANET_SCENE_BACKGROUND_COLOR, "the background")                             \
     }
 #define MV(m) SC(outputs.movie.m)
+/* A heat map's boolean key that is on by default. */
+#define HEATMAP_ON(what) .kind = K_BOOL, .def = 1, .meaning = what
 #define IMAGE_FONT                                                                                 \
     .kind = K_STRING, .sdef = ANET_SCENE_DEFAULT_FONT,                                             \
     .meaning = "font file (TrueType or OpenType) of the image's text"
@@ -680,7 +710,7 @@ const key sc_schema[] = {
      SN(pic.height),
      IMAGE_SIZE(720),
      .meaning = "height of the image"},
-    IMAGE_DRAWING_KEYS("outputs.snapshot.[]", SN, RANGE_FROM_DATA, ""),
+    IMAGE_DRAWING_KEYS("outputs.snapshot.[]", SN, RANGE_FROM_DATA, SCALE_BAR_SNAPSHOT),
     IMAGE_COLOR_KEYS("outputs.snapshot.[]", SN),
 
     {.path = "outputs.movie",
@@ -758,7 +788,7 @@ const key sc_schema[] = {
      .choices = preset_names,
      .meaning = "x264 preset: slower presets give smaller files at the same quality (on "
                 "anet's frames at most 15% smaller than veryfast, for 1.7 to 4 times the time)"},
-    IMAGE_DRAWING_KEYS("outputs.movie", MV, RANGE_FROM_FORCE, "t = {t}   f = {f}   Rg = {rg}"),
+    IMAGE_DRAWING_KEYS("outputs.movie", MV, RANGE_FROM_FORCE, SCALE_BAR_MOVIE),
     IMAGE_COLOR_KEYS("outputs.movie", MV),
 
     {.path = "outputs.heatmap",
@@ -780,28 +810,29 @@ const key sc_schema[] = {
                 "(i, j) in the lattice, row j = 0 at the bottom; network = the deformed sheet's "
                 "triangles shaded, values interpolated across each (drawn with OpenGL)"},
     {.path = "outputs.heatmap.[].scale",
-     .kind = K_INT,
+     .kind = K_AUTO_INT,
      HM(scale),
-     .def = 8,
+     .def = 0,
+     .shown = "`\"auto\"`",
      .range = R_LO | R_HI,
      .lo = 1,
      .hi = 64,
      .unit = "pixels",
-     .meaning = "side of a node's cell"},
+     .allowed = "an integer in [1, 64] or `\"auto\"`",
+     .meaning = "layout = \"lattice\": side of a node's cell; \"auto\": 8, or more on a small "
+                "sheet, so that the map's longer side is at least 400 pixels (ceil(400 / "
+                "max(rows, cols)), at most 64; fewer than 8 only where 8 would make the map longer "
+                "than 8192 pixels): a 12 x 12 sheet gets 34, a 50 x 50 one 8 (Heat maps below)"},
+    {.path = "outputs.heatmap.[].axes",
+     HM(axes),
+     HEATMAP_ON("layout = \"lattice\": whether the map has its i axis (node column, below) "
+                "and j axis (node row, left), with tick marks at the cells' centres and labels")},
     {.path = "outputs.heatmap.[].range", HM(pic.range), IMAGE_RANGE(RANGE_FROM_DATA)},
-    {.path = "outputs.heatmap.[].colormap",
-     .kind = K_ENUM,
-     HM(colormap),
-     .sdef = "blue-white-red",
-     .choices = colormap_names,
-     .meaning = "the colours: blue-white-red = diverging, blue at -range (compressed), white at "
-                "0, red at +range (stretched)"},
+    {.path = "outputs.heatmap.[].colormap", HM(pic.colormap), IMAGE_COLORMAP},
     {.path = "outputs.heatmap.[].colorbar", HM(pic.colorbar), IMAGE_COLORBAR},
     {.path = "outputs.heatmap.[].title",
-     .kind = K_BOOL,
      HM(title),
-     .def = 1,
-     .meaning = "whether a line \"t = ..., f = ...\" is written above the map"},
+     HEATMAP_ON("whether a line \"t = ..., f = ...\" is written above the map")},
     {.path = "outputs.heatmap.[].font", HM(pic.font), IMAGE_FONT},
     {.path = "outputs.heatmap.[].font_size", HM(pic.font_size), IMAGE_FONT_SIZE(14)},
     {.path = "outputs.heatmap.[].width",
@@ -812,6 +843,9 @@ const key sc_schema[] = {
      HM(pic.height),
      IMAGE_SIZE(640),
      .meaning = "layout = \"network\": height of the map"},
+    {.path = "outputs.heatmap.[].scale_bar",
+     HM(pic.scale_bar),
+     IMAGE_SCALE_BAR("layout = \"network\" only (the lattice map has its i, j axes)")},
     {.path = "outputs.heatmap.[].view", HM(pic.view), IMAGE_VIEW},
     {.path = "outputs.heatmap.[].margin", HM(pic.margin), IMAGE_MARGIN},
     {.path = "outputs.heatmap.[].samples", HM(pic.samples), IMAGE_SAMPLES},
@@ -889,7 +923,7 @@ void sc_concrete(char *dst, size_t n, const char *path, const char *index)
 void sc_range_text(char *out, size_t n, const key *k)
 {
     char lo[40], hi[40];
-    int ints = k->kind == K_INT || k->kind == K_SEED;
+    int ints = k->kind == K_INT || k->kind == K_SEED || k->kind == K_AUTO_INT;
     out[0] = '\0';
     if (ints) {
         snprintf(lo, sizeof lo, "%lld", (long long)k->lo);
@@ -927,12 +961,15 @@ const word_kind *sc_word_of(key_kind kind)
 {
     static const word_kind end = {"end", -1.0, "a time >= 0 or \"end\""};
     static const word_kind autov = {"auto", 0.0, "a number > 0 or \"auto\""};
+    static const word_kind auto_int = {"auto", 0.0, "an integer or \"auto\""};
+    if (kind == K_AUTO_INT)
+        return &auto_int;
     return kind == K_AUTO ? &autov : &end; /* K_TIME, and the items of K_TIMES */
 }
 
 int sc_is_word_kind(key_kind kind)
 {
-    return kind == K_TIME || kind == K_AUTO;
+    return kind == K_TIME || kind == K_AUTO || kind == K_AUTO_INT;
 }
 
 const list_desc sc_lists[N_IN] = {
@@ -1013,6 +1050,19 @@ const char *sc_list_path(int l)
         if (sc_schema[i].kind == K_LIST && sc_schema[i].items == l)
             return sc_schema[i].path;
     return "?";
+}
+
+const char *const *anet_scene_colormap_names(void)
+{
+    return colormap_names;
+}
+
+const char *anet_scene_colormap(int i)
+{
+    _Static_assert(sizeof colormap_names == sizeof colormap_maps,
+                   "every colormap name names a map");
+    int n = (int)(sizeof colormap_maps / sizeof colormap_maps[0]) - 1;
+    return i >= 0 && i < n ? colormap_maps[i] : NULL;
 }
 
 const char *const *anet_scene_method_names(void)

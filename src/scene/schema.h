@@ -43,9 +43,10 @@ typedef enum {
     K_ENUM,   /* a string from `choices`, stored as its index (an enum) */
     K_CHOICE, /* a string from `choices`, stored as the string itself */
     K_FORCE,
-    K_TIMES, /* a list of times and "end" (anet_scene_state) */
-    K_TIME,  /* one time >= 0 or "end" (a double, -1 for "end") */
-    K_AUTO   /* a number > 0 or "auto" (a double, 0 for "auto") */
+    K_TIMES,   /* a list of times and "end" (anet_scene_state) */
+    K_TIME,    /* one time >= 0 or "end" (a double, -1 for "end") */
+    K_AUTO,    /* a number > 0 or "auto" (a double, 0 for "auto") */
+    K_AUTO_INT /* an integer in range or "auto" (an int, 0 for "auto") */
 } key_kind;
 
 /* Where a key's value lives: in the scene, or in the current item of one of
@@ -119,7 +120,8 @@ typedef struct {
     const char *what;
 } word_kind;
 
-/* The word of K_TIME and the items of K_TIMES ("end"), or of K_AUTO ("auto"). */
+/* The word of K_TIME and the items of K_TIMES ("end"), or of K_AUTO and
+ * K_AUTO_INT ("auto"). */
 const word_kind *sc_word_of(key_kind kind);
 int sc_is_word_kind(key_kind kind);
 

@@ -226,6 +226,8 @@ static int get_word_number(ctx *c, const config_setting_t *e, const char *kpath,
     }
     if (!config_setting_is_number(e))
         return sc_bad(c, e, kpath, "expected %s, got %s", w->what, sc_type_name(e));
+    if (k->kind == K_AUTO_INT && config_setting_type(e) == CONFIG_TYPE_FLOAT)
+        return sc_bad_type(c, e, kpath, k->kind);
     int rc = get_number(c, e, kpath, v);
     if (rc != ANET_OK)
         return rc;
@@ -242,7 +244,9 @@ static int read_word_number(ctx *c, const config_setting_t *s, const char *kpath
 {
     double v = 0;
     int rc = get_word_number(c, s, kpath, k, &v);
-    if (rc == ANET_OK)
+    if (rc == ANET_OK && k->kind == K_AUTO_INT)
+        *(int *)sc_field(base_of(c, k), k) = (int)v;
+    else if (rc == ANET_OK)
         *(double *)sc_field(base_of(c, k), k) = v;
     return rc;
 }
@@ -294,6 +298,7 @@ static void set_default(void *base, const key *k)
     void *f = sc_field(base, k);
     switch (k->kind) {
     case K_INT:
+    case K_AUTO_INT:
         *(int *)f = (int)k->def;
         break;
     case K_SEED:
@@ -464,6 +469,7 @@ static int read_setting(ctx *c, const config_setting_t *s, const char *kpath, co
         return read_times(c, s, kpath, k);
     case K_TIME:
     case K_AUTO:
+    case K_AUTO_INT:
         return read_word_number(c, s, kpath, k);
     }
     return ANET_OK;

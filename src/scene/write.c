@@ -170,6 +170,14 @@ static void write_value(FILE *out, const key *k, int depth, const anet_scene *sc
     case K_AUTO:
         write_word_number(out, sc_word_of(k->kind), *(const double *)sc_cfield(base, k));
         break;
+    case K_AUTO_INT: {
+        int v = *(const int *)sc_cfield(base, k);
+        if (v == 0)
+            fprintf(out, "\"%s\"", sc_word_of(k->kind)->word);
+        else
+            fprintf(out, "%d", v);
+        break;
+    }
     default:
         break;
     }
