@@ -68,3 +68,14 @@ anet_cli_test(scene_defects_core_quick 0 "anet: 2000 steps \\(t = 20\\)"
   run ../../scenes/defects_core.scene -o ${CMAKE_CURRENT_BINARY_DIR}/scene_defects_core
   ${anet_small} --set network.keep=0.97
   "--set=protocol.[0].time=20.0" "--set=protocol.[0].average_from=18.0")
+# Scenes whose purpose is a picture draw one (issue 15): the folded diluted
+# sheet of defects_core and the final shape of a stochasticity sample, each
+# final.png at the default 1280 x 720, in the quick versions above.
+foreach(name defects_core stochasticity_core)
+  add_test(NAME cli_scene_${name}_picture
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/scene_picture.sh $<TARGET_FILE:anet>
+            ${CMAKE_CURRENT_BINARY_DIR}/scene_${name}_picture final.png 1280 720
+            ../../scenes/${name}.scene ${anet_small}
+            "--set=protocol.[0].time=20.0" "--set=protocol.[0].average_from=18.0"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+endforeach()
