@@ -42,7 +42,40 @@ if(NOT TARGET hdf5::hdf5)
     INTERFACE_LINK_LIBRARIES "${HDF5_C_LIBRARIES}")
 endif()
 find_package(Freetype REQUIRED)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# OSMesa (Debian 12's libosmesa6-dev), one of the two GL backends. Mesa 25.1
+# removed it, so it is optional: ANET_OSMESA=AUTO (the default) uses it when
+# pkg-config finds it, ON requires it, OFF does not even look for it. Without
+# it, EGL is the only backend and the default (docs/rendering.md).
+set(ANET_OSMESA AUTO CACHE STRING "OSMesa GL backend: AUTO (used when found), ON (required) or OFF")
+set_property(CACHE ANET_OSMESA PROPERTY STRINGS AUTO ON OFF)
+string(TOUPPER "${ANET_OSMESA}" anet_osmesa_mode)
+if(anet_osmesa_mode MATCHES "^(ON|YES|TRUE|Y|1)$")
+  set(anet_osmesa_mode ON)
+elseif(anet_osmesa_mode MATCHES "^(OFF|NO|FALSE|N|0)$")
+  set(anet_osmesa_mode OFF)
+elseif(NOT anet_osmesa_mode STREQUAL "AUTO")
+  message(FATAL_ERROR "anet: ANET_OSMESA=${ANET_OSMESA}: must be AUTO, ON or OFF")
+endif()
+set(ANET_HAVE_OSMESA OFF)
+if(anet_osmesa_mode STREQUAL "OFF")
+  set(ANET_OSMESA_ABSENT "it was configured with -DANET_OSMESA=OFF")
+else()
+  if(anet_osmesa_mode STREQUAL "ON")
+    pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  else()
+    pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
+  endif()
+  if(OSMESA_FOUND)
+    set(ANET_HAVE_OSMESA ON)
+  else()
+    set(ANET_OSMESA_ABSENT "OSMesa (pkg-config osmesa) was not found when it was configured")
+  endif()
+endif()
+if(ANET_HAVE_OSMESA)
+  message(STATUS "anet: GL backends: osmesa (the default), egl")
+else()
+  message(STATUS "anet: GL backends: egl only, the default (no OSMesa: ${ANET_OSMESA_ABSENT})")
+endif()
 # EGL (libglvnd's libEGL, Debian libegl-dev) for the surfaceless backend.
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
@@ -99,7 +132,6 @@ add_library(anet_core STATIC
   src/io/movie.c
   src/io/h5md.c
   src/render/glctx.c
-  src/render/glctx_osmesa.c
   src/render/glctx_egl.c
   src/render/gl.c
   src/render/render.c
@@ -132,8 +164,16 @@ endif()
 target_compile_definitions(anet_core PUBLIC _POSIX_C_SOURCE=200809L
   ANET_VERSION="${PROJECT_VERSION}")
 target_link_libraries(anet_core PUBLIC GSL::gsl PkgConfig::LIBCONFIG PNG::PNG ZLIB::ZLIB m)
-target_link_libraries(anet_core PRIVATE PkgConfig::OSMESA PkgConfig::EGL PkgConfig::LIBAV Freetype::Freetype
+target_link_libraries(anet_core PRIVATE PkgConfig::EGL PkgConfig::LIBAV Freetype::Freetype
                                         Threads::Threads hdf5::hdf5)
+if(ANET_HAVE_OSMESA)
+  target_sources(anet_core PRIVATE src/render/glctx_osmesa.c)
+  target_link_libraries(anet_core PRIVATE PkgConfig::OSMESA)
+  set_property(SOURCE src/render/glctx.c APPEND PROPERTY COMPILE_DEFINITIONS ANET_HAVE_OSMESA=1)
+else()
+  set_property(SOURCE src/render/glctx.c APPEND PROPERTY COMPILE_DEFINITIONS
+               "ANET_OSMESA_ABSENT=\"${ANET_OSMESA_ABSENT}\"")
+endif()
 
 add_executable(anet
   src/cli/main.c

@@ -112,6 +112,10 @@ int anet_cmd_render(int argc, char **argv);
 /* Help of one command (NULL: general help) to out; nonzero if unknown. */
 int anet_cli_help(const char *command, FILE *out);
 
+/* "GL backends (--gl) of this build: ..." to out: the default first, and
+ * when OSMesa is not among them, why (`anet --version`, the help). */
+void anet_cli_gl_backends(FILE *out);
+
 /* Progress line on stderr: updating on a terminal, every 10% otherwise. */
 typedef struct {
     int tty, quiet;

@@ -167,11 +167,13 @@ void anet_cli_deterministic_env(void)
 {
     /* 128-bit vectors: the code every x86-64 (SSE2) and AArch64 llvmpipe can
      * run, so machines with and without AVX2 run the same shader code;
-     * llvmpipe itself, not softpipe or a GPU driver (docs/ci.md). The
-     * rasterizer thread count is left alone: it does not change pixels
-     * (tested). */
+     * llvmpipe itself, not softpipe or a GPU driver (docs/ci.md): EGL, the
+     * default where the build has no OSMesa, would take a GPU unless told
+     * to stay in software. The rasterizer thread count is left alone: it
+     * does not change pixels (tested). */
     setenv("LP_NATIVE_VECTOR_WIDTH", "128", 0);
     setenv("GALLIUM_DRIVER", "llvmpipe", 0);
+    setenv("LIBGL_ALWAYS_SOFTWARE", "1", 0);
 }
 
 int anet_cli_parse_scene_opts(int argc, char **argv, int run, anet_cli_scene_opts *o,
@@ -214,16 +216,8 @@ int anet_cli_parse_scene_opts(int argc, char **argv, int run, anet_cli_scene_opt
         } else if (run && (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0)) {
             o->quiet = 1;
         } else if (run && (val = anet_cli_option_value(argc, argv, &i, "--gl", &missing)) != NULL) {
-            if (anet_gl_backend_lookup(val) == NULL) {
-                char names[128] = "";
-                const anet_gl_backend *b;
-                for (int k = 0; (b = anet_gl_backend_at(k)) != NULL; k++) {
-                    size_t n = strlen(names);
-                    snprintf(names + n, sizeof names - n, "%s%s", k > 0 ? ", " : "", b->name);
-                }
-                return anet_error_set(err, ANET_EUSAGE, "--gl: unknown GL backend '%s' (known: %s)",
-                                      val, names);
-            }
+            if (anet_gl_backend_find(val, "--gl", ANET_EUSAGE, err) == NULL)
+                return ANET_EUSAGE;
             o->gl = val;
         } else if (missing) {
             return anet_error_set(err, ANET_EUSAGE, "%s needs a value", a);
@@ -376,7 +370,8 @@ static const char run_help[] =
     "  -s, --set KEY=VALUE   override a scene key, VALUE as in a scene file, e.g.\n"
     "                        --set activity.force=1.5 --set protocol.[0].time=100.0\n"
     "  -q, --quiet           no progress line\n"
-    "  --gl NAME             GL context backend of the images: osmesa (default) or egl\n"
+    "  --gl NAME             GL context backend of the images: osmesa or egl (default:\n"
+    "                        osmesa where this build has it, else egl; listed below)\n"
     "  --deterministic       llvmpipe settings for pixels stable across machines\n"
     "                        (128-bit vectors, llvmpipe itself; docs/ci.md)\n"
     "  --compare-to DIR      after the run, compare every image output with DIR/<its\n"
@@ -570,13 +565,33 @@ static const char render_help[] =
     "between frames). The stress, where a picture shows it, is computed from the\n"
     "frame's positions and link states as the run computes it.\n";
 
+void anet_cli_gl_backends(FILE *out)
+{
+    fputs("GL backends (--gl) of this build:", out);
+    const anet_gl_backend *b;
+    for (int i = 0; (b = anet_gl_backend_at(i)) != NULL; i++)
+        fprintf(out, "%s %s%s", i > 0 ? "," : "", b->name, i == 0 ? " (the default)" : "");
+    fputc('\n', out);
+    const char *absent = anet_gl_osmesa_absent();
+    if (absent != NULL)
+        fprintf(out,
+                "no osmesa: %s;\n"
+                "  egl draws the same pixels; for OSMesa, build anet with -DANET_OSMESA=ON\n"
+                "  where Mesa still ships it (before Mesa 25.1; Debian 12: libosmesa6-dev)\n",
+                absent);
+}
+
 int anet_cli_help(const char *command, FILE *out)
 {
-    if (command == NULL)
+    if (command == NULL) {
         fputs(general_help, out);
-    else if (strcmp(command, "run") == 0)
-        fputs(run_help, out);
-    else if (strcmp(command, "info") == 0)
+        fputc('\n', out);
+        anet_cli_gl_backends(out);
+    } else if (strcmp(command, "run") == 0 || strcmp(command, "render") == 0) {
+        fputs(strcmp(command, "run") == 0 ? run_help : render_help, out);
+        fputc('\n', out);
+        anet_cli_gl_backends(out);
+    } else if (strcmp(command, "info") == 0)
         fputs(info_help, out);
     else if (strcmp(command, "bench") == 0)
         fputs(bench_help, out);
@@ -588,8 +603,6 @@ int anet_cli_help(const char *command, FILE *out)
         fputs(limits_help, out);
     else if (strcmp(command, "sweep") == 0)
         fputs(sweep_help, out);
-    else if (strcmp(command, "render") == 0)
-        fputs(render_help, out);
     else if (strcmp(command, "scene") == 0)
         anet_scene_reference(out);
     else if (strcmp(command, "help") == 0)

@@ -353,18 +353,10 @@ anet_renderer *anet_renderer_alloc(const anet_render_desc *desc, anet_error *err
 {
     if (check_desc(desc, err) != ANET_OK)
         return NULL;
-    const anet_gl_backend *backend = anet_gl_backend_lookup(desc->backend);
-    if (backend == NULL) {
-        char names[128] = "";
-        const anet_gl_backend *b;
-        for (int i = 0; (b = anet_gl_backend_at(i)) != NULL; i++) {
-            size_t n = strlen(names);
-            snprintf(names + n, sizeof names - n, "%s%s", i > 0 ? ", " : "", b->name);
-        }
-        anet_error_set(err, ANET_EINPUT, "render: unknown GL backend '%s' (known: %s)",
-                       desc->backend, names);
+    const anet_gl_backend *backend =
+        anet_gl_backend_find(desc->backend, "render", ANET_EINPUT, err);
+    if (backend == NULL)
         return NULL;
-    }
 
     const anet_colormap *cmap = anet_colormap_lookup(desc->colormap);
     if (cmap == NULL) {

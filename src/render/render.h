@@ -50,7 +50,7 @@ typedef struct {
        anet_images_colors) */
     float passive[3], active_on[3], active_off[3], node[3], background[3];
     double view[4];       /* world rectangle xmin, xmax, ymin, ymax to show */
-    const char *backend;  /* NULL or "osmesa" */
+    const char *backend;  /* "osmesa", "egl" (render/glctx.h); NULL: the build's default */
     const char *colormap; /* map of the shaded triangles (render/colormap.h); NULL: coolwarm */
 } anet_render_desc;
 
