@@ -1,6 +1,22 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
+# Tests of the OSMesa backend itself, or of anet run --gl osmesa: the label
+# osmesa. A build without OSMesa (ANET_OSMESA=OFF, or not found) still runs
+# them, and they say so first thing ("this build of anet has no OSMesa":
+# anet's own refusal of --gl osmesa, or test_render --osmesa's skip line):
+# ctest then reports them as skipped, never as passed (tests/egl_only.sh
+# checks that those are the only ones skipped). Every other test runs on the
+# build's default backend, EGL in such a build.
+function(anet_osmesa_tests)
+  foreach(t ${ARGN})
+    set_property(TEST ${t} APPEND PROPERTY LABELS osmesa)
+    if(NOT ANET_HAVE_OSMESA)
+      set_tests_properties(${t} PROPERTIES SKIP_REGULAR_EXPRESSION "this build of anet has no OSMesa")
+    endif()
+  endforeach()
+endfunction()
+
 # A cmocka unit/physics test: tests/<name>.c, linked with the core library.
 function(anet_unit_test name)
   add_executable(${name} ${name}.c)
@@ -65,6 +81,10 @@ else()
 endif()
 # The renderer when Mesa offers no 3.3 core context: a clear error, no crash.
 add_test(NAME test_render_no_context COMMAND test_render --no-context)
+# The OSMesa backend's own cases and EGL drawn against OSMesa.
+add_test(NAME test_render_osmesa COMMAND test_render --osmesa)
+set_tests_properties(test_render_osmesa PROPERTIES TIMEOUT 300)
+anet_osmesa_tests(test_render_osmesa)
 
 # The layers (docs/architecture.md): no file of src/ includes a higher
 # layer; and the check names a file that does (tests/layers/bad).
@@ -80,13 +100,15 @@ if(NOT ANET_SANITIZED)
   add_test(NAME sanitizers
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sanitizers.sh ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/sanitized)
-  set_tests_properties(sanitizers PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+  set_tests_properties(sanitizers PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE
+                       ENVIRONMENT ANET_OSMESA=${ANET_OSMESA})
 endif()
 
 # A short movie, two snapshots and a network heat map drawn by one anet run
 # under valgrind's memcheck (tests/valgrind.sh): no invalid access, no
-# uninitialised value, nothing lost but what Mesa's OSMesa loses itself
-# (tests/valgrind.supp). valgrind comes with scripts/install-deps.sh --test;
+# uninitialised value, nothing lost but what Mesa loses itself (OSMesa, or
+# EGL's driver in a build without OSMesa: tests/valgrind.supp), on the
+# build's default backend. valgrind comes with scripts/install-deps.sh --test;
 # not in the sanitized build (memcheck cannot run ASan's binaries).
 find_program(ANET_VALGRIND valgrind)
 if(NOT ANET_SANITIZED)
@@ -125,12 +147,25 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_tests.cmake)
 # EGL driver or run under mpirun run without leak checks. The driver and
 # OpenMPI's components are unloaded at their end, so their allocations have
 # no module name LeakSanitizer could suppress (tests/lsan.supp suppresses
-# OSMesa's and OpenMPI's libraries by name). Address and
-# undefined-behaviour checks stay on for them.
+# OSMesa's and OpenMPI's libraries by name; llvmpipe's driver loses 112
+# bytes in its first draw, tests/valgrind.supp). Address and
+# undefined-behaviour checks stay on for them. In a build without OSMesa,
+# EGL draws every picture, so that is every test that draws one; their leak
+# checks are in the test valgrind (a movie, snapshots and a heat map through
+# EGL, its suppressions naming the driver) and, where OSMesa exists, in the
+# sanitized build with it.
 if(ANET_SANITIZED)
-  foreach(t test_render cli_golden_egl cli_sweep_mpi)
+  set(egl_tests test_render test_render_osmesa cli_golden_egl cli_sweep_mpi)
+  if(NOT ANET_HAVE_OSMESA)
+    list(APPEND egl_tests test_snapshot cli_scene_mov1_active_core_quick cli_sweep
+         cli_sweep_scene_defects cli_interrupt cli_render cli_resume cli_movie_fidelity
+         cli_golden_tiny cli_golden_recoloured_link cli_golden_moved_links cli_golden_missing
+         golden_report_chromium golden_threads_identical golden_compare_files
+         cli_golden_portable_kernel cli_golden_deterministic cli_golden_softpipe)
+  endif()
+  foreach(t ${egl_tests})
     if(TEST ${t})
-      set_tests_properties(${t} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+      set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
     endif()
   endforeach()
 endif()

@@ -8,7 +8,9 @@
 # or SECONDS followed by "s" for a run of that long with a random seed
 # (docs/reliability.md). Any crash, leak or undefined behaviour fails, and
 # the input that caused it is saved in BUILD (crash-*, leak-*): add it to
-# tests/fuzz/regressions and to a test.
+# tests/fuzz/regressions and to a test. ANET_OSMESA in the environment
+# (default AUTO) is the CMake option of that name (the test passes its own
+# build's).
 set -eu
 src=$1; build=$2; limit=$3
 # (the checkpoint target resumes a run for each input it accepts, a
@@ -21,7 +23,7 @@ runs_of() {
 }
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g"
 CC=clang cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DANET_FUZZ=ON \
-    -DBUILD_TESTING=OFF -DCMAKE_C_FLAGS="$flags" \
+    -DBUILD_TESTING=OFF -DANET_OSMESA="${ANET_OSMESA:-AUTO}" -DCMAKE_C_FLAGS="$flags" \
     -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" > /dev/null
 cmake --build "$build" -j2 --target fuzz_scene fuzz_png fuzz_ckpt > "$build.log" 2>&1 || { tail -n 30 "$build.log"; exit 1; }
 export LSAN_OPTIONS=suppressions=$src/tests/lsan.supp:print_suppressions=0

@@ -1,6 +1,8 @@
 /* Tests of the off-screen renderer (src/render): a tiny known scene drawn
- * headless through OSMesa, checked pixel by pixel; and the EGL backend,
- * checked against OSMesa.
+ * headless through the build's default backend (OSMesa, or EGL in a build
+ * without OSMesa), checked pixel by pixel; and the EGL backend, checked
+ * against OSMesa (`test_render --osmesa`, the test test_render_osmesa,
+ * skipped with its reason in a build without OSMesa).
  *
  * The main scene is a 64 x 48 image of the world rectangle [0, 64] x [0, 48],
  * one pixel per world unit, so pixel (column i, row j from the top) has its
@@ -553,7 +555,10 @@ static void test_bad_input(void **state)
     anet_error_reset(&err);
     assert_null(anet_renderer_alloc(&d, &err));
     assert_int_equal(err.status, ANET_EINPUT);
-    assert_non_null(strstr(err.text, "osmesa"));
+    assert_non_null(strstr(err.text, "render: unknown GL backend 'nope' (known: "));
+    const anet_gl_backend *known;
+    for (int i = 0; (known = anet_gl_backend_at(i)) != NULL; i++)
+        assert_non_null(strstr(err.text, known->name));
     assert_non_null(strstr(err.text, "egl"));
 
     d = scene_desc();
@@ -571,7 +576,6 @@ static void test_bad_input(void **state)
 
     /* A link to a node that does not exist: refused, the renderer still works. */
     d = scene_desc();
-    d.backend = "osmesa";
     anet_renderer *r = make(&d);
     static const int bad_b[] = {1, 3, 6};
     anet_draw_list dl = scene();
@@ -627,10 +631,14 @@ static const anet_gl_backend *expect_no_context(const char *name, const char *wh
     return b;
 }
 
+/* The default backend (OSMesa, or EGL in a build without it) and a
+ * renderer on it. */
 static void test_no_context_is_an_error(void **state)
 {
     (void)state;
-    const anet_gl_backend *b = expect_no_context("osmesa", "no GL context (OSMesa)");
+    const char *what =
+        anet_gl_osmesa_absent() == NULL ? "no GL context (OSMesa)" : "no GL context (EGL)";
+    const anet_gl_backend *b = expect_no_context(anet_gl_backend_lookup(NULL)->name, what);
     assert_ptr_equal(anet_gl_backend_lookup(NULL), b);
     assert_null(anet_gl_backend_lookup("egl-none"));
     anet_render_desc d = scene_desc();
@@ -638,7 +646,77 @@ static void test_no_context_is_an_error(void **state)
     anet_error_reset(&err);
     assert_null(anet_renderer_alloc(&d, &err));
     assert_int_equal(err.status, ANET_EIO);
-    assert_non_null(strstr(err.text, "no GL context (OSMesa)"));
+    assert_non_null(strstr(err.text, what));
+}
+
+/* The backends this build has: with OSMesa, osmesa (the default) and egl;
+ * without it (-DANET_OSMESA=OFF, or not found), egl alone and the default,
+ * and osmesa asked for is bad input saying that this build has no OSMesa,
+ * why, and how to get it. */
+static void test_backends_of_this_build(void **state)
+{
+    (void)state;
+    const anet_gl_backend *egl = anet_gl_backend_lookup("egl");
+    assert_non_null(egl);
+    assert_string_equal(egl->name, "egl");
+    char names[128];
+    anet_gl_backend_names(names, sizeof names);
+    anet_error err;
+    anet_error_reset(&err);
+    const char *absent = anet_gl_osmesa_absent();
+    if (absent == NULL) {
+        const anet_gl_backend *osm = anet_gl_backend_lookup("osmesa");
+        assert_non_null(osm);
+        assert_string_equal(osm->name, "osmesa");
+        assert_ptr_equal(anet_gl_backend_lookup(NULL), osm);
+        assert_ptr_equal(anet_gl_backend_lookup(""), osm);
+        assert_ptr_equal(anet_gl_backend_at(0), osm);
+        assert_ptr_equal(anet_gl_backend_at(1), egl);
+        assert_null(anet_gl_backend_at(2));
+        assert_string_equal(names, "osmesa, egl");
+        assert_ptr_equal(anet_gl_backend_find("osmesa", "render", ANET_EINPUT, &err), osm);
+        assert_int_equal(err.status, ANET_OK);
+    } else {
+        print_message("this build has no OSMesa: %s\n", absent);
+        assert_true(strlen(absent) > 10);
+        assert_null(anet_gl_backend_lookup("osmesa"));
+        assert_ptr_equal(anet_gl_backend_lookup(NULL), egl);
+        assert_ptr_equal(anet_gl_backend_lookup(""), egl);
+        assert_ptr_equal(anet_gl_backend_at(0), egl);
+        assert_null(anet_gl_backend_at(1));
+        assert_string_equal(names, "egl");
+        assert_null(anet_gl_backend_find("osmesa", "render", ANET_EINPUT, &err));
+        print_message("osmesa asked for: %s\n", err.text);
+        assert_int_equal(err.status, ANET_EINPUT);
+        assert_non_null(
+            strstr(err.text, "render: GL backend 'osmesa': this build of anet has no OSMesa ("));
+        assert_non_null(strstr(err.text, absent));
+        assert_non_null(strstr(err.text, "libosmesa6-dev"));
+        assert_non_null(strstr(err.text, "-DANET_OSMESA=ON"));
+        /* and so does a renderer asked for it */
+        anet_render_desc d = scene_desc();
+        d.backend = "osmesa";
+        anet_error_reset(&err);
+        assert_null(anet_renderer_alloc(&d, &err));
+        assert_int_equal(err.status, ANET_EINPUT);
+        assert_non_null(strstr(err.text, "this build of anet has no OSMesa"));
+    }
+    assert_ptr_equal(anet_gl_backend_find("egl", "render", ANET_EINPUT, &err), egl);
+    assert_ptr_equal(anet_gl_backend_find(NULL, "render", ANET_EINPUT, &err),
+                     anet_gl_backend_lookup(NULL));
+    /* an unknown name: the status asked for, this build's names */
+    anet_error_reset(&err);
+    assert_null(anet_gl_backend_find("vulkan", "--gl", ANET_EUSAGE, &err));
+    assert_int_equal(err.status, ANET_EUSAGE);
+    char want[256];
+    snprintf(want, sizeof want, "--gl: unknown GL backend 'vulkan' (known: %s)", names);
+    assert_string_equal(err.text, want);
+    /* the names cut to a small buffer, still terminated */
+    char small[5];
+    memset(small, 'x', sizeof small);
+    anet_gl_backend_names(small, sizeof small);
+    assert_int_equal(strlen(small), absent == NULL ? 4 : 3);
+    assert_int_equal(strncmp(small, names, strlen(small)), 0);
 }
 
 /* A GALLIUM_DRIVER OSMesa cannot start is an error, not a crash in Mesa. */
@@ -649,6 +727,7 @@ static void test_bad_gallium_driver_is_an_error(void **state)
     char *saved = old != NULL ? strdup(old) : NULL;
     setenv("GALLIUM_DRIVER", "no-such-driver", 1);
     anet_render_desc d = scene_desc();
+    d.backend = "osmesa";
     anet_error err;
     anet_error_reset(&err);
     assert_null(anet_renderer_alloc(&d, &err));
@@ -917,6 +996,24 @@ int main(int argc, char **argv)
     /* The EGL tests compare with OSMesa, which is llvmpipe; on a machine
      * with a GPU Mesa's EGL would pick that instead. */
     setenv("LIBGL_ALWAYS_SOFTWARE", "1", 0);
+    if (argc > 1 && strcmp(argv[1], "--osmesa") == 0) {
+        /* The OSMesa backend's own tests, and EGL against it: a build
+         * without OSMesa cannot run them. ctest reports the test as skipped
+         * on this line (tests/CMakeLists.txt, SKIP_REGULAR_EXPRESSION), and
+         * the exit code is not 0, so it never reads as a pass. */
+        if (anet_gl_osmesa_absent() != NULL) {
+            printf("test_render --osmesa: skipped: this build of anet has no OSMesa (%s)\n",
+                   anet_gl_osmesa_absent());
+            return 77;
+        }
+        const struct CMUnitTest tests[] = {
+            cmocka_unit_test(test_renderers_in_sequence),
+            cmocka_unit_test(test_bad_gallium_driver_is_an_error),
+            cmocka_unit_test(test_egl_matches_osmesa),
+            cmocka_unit_test(test_egl_beside_osmesa),
+        };
+        return cmocka_run_group_tests(tests, NULL, NULL);
+    }
     if (argc > 1 && strcmp(argv[1], "--no-context") == 0) {
         /* Read by Mesa once per process, before the first context. */
         setenv("MESA_GL_VERSION_OVERRIDE", "3.0", 1);
@@ -931,18 +1028,15 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_scene_colours),
         cmocka_unit_test(test_nodes_drawn_over_links),
         cmocka_unit_test(test_aspect_ratio_kept),
-        cmocka_unit_test(test_renderers_in_sequence),
         cmocka_unit_test(test_same_list_same_pixels),
         cmocka_unit_test(test_faces_show_the_colour_map),
         cmocka_unit_test(test_links_by_value),
         cmocka_unit_test(test_single_sample_matches_msaa),
         cmocka_unit_test(test_bad_input),
-        cmocka_unit_test(test_bad_gallium_driver_is_an_error),
+        cmocka_unit_test(test_backends_of_this_build),
         cmocka_unit_test(test_info_and_default_view),
-        cmocka_unit_test(test_egl_matches_osmesa),
         cmocka_unit_test(test_egl_info_names_llvmpipe),
         cmocka_unit_test(test_egl_renderers_in_sequence),
-        cmocka_unit_test(test_egl_beside_osmesa),
         cmocka_unit_test(test_egl_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -281,5 +281,6 @@ if(NOT ANET_SANITIZED) # the sanitized build (tests/sanitizers.sh) has its own f
   anet_tool_test(fuzz_short fuzz_short.sh "${ANET_CLANG}" TRUE "clang (libFuzzer)")
 endif()
 if(TEST cli_fuzz_short)
-  set_tests_properties(cli_fuzz_short PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+  set_tests_properties(cli_fuzz_short PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE
+                       ENVIRONMENT ANET_OSMESA=${ANET_OSMESA})
 endif()

@@ -3,7 +3,8 @@
 set(GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden)
 set(GOLDEN_OUT ${CMAKE_CURRENT_BINARY_DIR}/golden)
 anet_cli_test(golden_osmesa 0 "links.png +ok .*text.png +ok .*lattice.png +ok .*network.png +ok .*every image within the tolerance"
-  run ${GOLDEN}/golden.scene -o ${GOLDEN_OUT}/osmesa --quiet --compare-to ${GOLDEN}/expected)
+  run ${GOLDEN}/golden.scene -o ${GOLDEN_OUT}/osmesa --quiet --gl osmesa --compare-to ${GOLDEN}/expected)
+anet_osmesa_tests(cli_golden_osmesa)
 anet_cli_test(golden_tiny 0 "tiny.png +ok"
   run ${GOLDEN}/tiny.scene -o ${GOLDEN_OUT}/tiny --quiet --compare-to ${GOLDEN}/expected)
 # one link recoloured (an ON active link, red) and the links moved by ~3 px: caught
@@ -59,5 +60,30 @@ set_tests_properties(cli_golden_softpipe PROPERTIES ENVIRONMENT GALLIUM_DRIVER=s
 # The EGL (surfaceless) backend: the same goldens, within the default tolerance.
 anet_cli_test(golden_egl 0 "links.png +ok .*text.png +ok .*lattice.png +ok .*network.png +ok .*every image within the tolerance"
   run ${GOLDEN}/golden.scene -o ${GOLDEN_OUT}/egl --quiet --gl egl --compare-to ${GOLDEN}/expected)
-anet_cli_test(gl_unknown 2 "--gl: unknown GL backend 'vulkan' \\(known: osmesa, egl\\)"
+if(ANET_HAVE_OSMESA)
+  set(known "osmesa, egl")
+else()
+  set(known "egl")
+endif()
+anet_cli_test(gl_unknown 2 "--gl: unknown GL backend 'vulkan' \\(known: ${known}\\)"
   run ${GOLDEN}/tiny.scene -o ${GOLDEN_OUT}/unknown --quiet --gl vulkan)
+# The backends this build has, in anet --version and the help (the default
+# first). In a build without OSMesa, --gl osmesa (anet run, anet render) is
+# bad input that says so, why and how to get it; a build with OSMesa has no
+# such case, so these two exist only in a build without it (the EGL-only
+# pass of CI, tests/egl_only.sh).
+if(ANET_HAVE_OSMESA)
+  anet_cli_test(version_backends 0 "^anet [0-9.]+ GL backends \\(--gl\\) of this build: osmesa \\(the default\\), egl *$"
+    --version)
+  anet_cli_test(help_backends 0 "GL backends \\(--gl\\) of this build: osmesa \\(the default\\), egl" help run)
+else()
+  string(REGEX REPLACE "([][()+*.^$?|\\])" "\\\\\\1" why "${ANET_OSMESA_ABSENT}")
+  anet_cli_test(version_backends 0 "^anet [0-9.]+ GL backends \\(--gl\\) of this build: egl \\(the default\\) no osmesa: ${why};"
+    --version)
+  anet_cli_test(help_backends 0 "GL backends \\(--gl\\) of this build: egl \\(the default\\) no osmesa: ${why};" help run)
+  set(no_osmesa "GL backend 'osmesa': this build of anet has no OSMesa \\(${why}\\); use egl.*-DANET_OSMESA=ON.*libosmesa6-dev")
+  anet_cli_test(gl_no_osmesa 2 "^anet: --gl: ${no_osmesa}"
+    run ${GOLDEN}/tiny.scene -o ${GOLDEN_OUT}/no_osmesa --quiet --gl osmesa)
+  anet_cli_test(render_gl_no_osmesa 2 "^anet: --gl: ${no_osmesa}"
+    render ${GOLDEN_OUT}/no_osmesa/trajectory.xyz --gl osmesa)
+endif()
