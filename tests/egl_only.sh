@@ -75,8 +75,8 @@ if out=$(PKG_CONFIG_LIBDIR=$pcdir cmake -S "$src" -B "$build/on" -DBUILD_TESTING
     printf '%s\n' "$out"
     fail "ANET_OSMESA=ON without osmesa.pc: configure succeeded"
 fi
-printf '%s\n' "$out" | grep -q "osmesa" ||
-    { printf '%s\n' "$out"; fail "ANET_OSMESA=ON without osmesa.pc: the error does not name osmesa"; }
+printf '%s\n' "$out" | grep -q "anet: ANET_OSMESA=ON, but pkg-config finds no osmesa" ||
+    { printf '%s\n' "$out"; fail "ANET_OSMESA=ON without osmesa.pc: not anet's error"; }
 echo "egl_only.sh: ANET_OSMESA=ON without osmesa.pc: configure refused"
 rm -rf "$pcdir" "$build/auto" "$build/on"
 t2=$(now)
