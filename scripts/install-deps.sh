@@ -7,6 +7,10 @@
 # readers of the trajectories: ASE for extended XYZ, python3-h5py and
 # hdf5-tools for H5MD). Idempotent: installs only what is missing.
 set -eu
+# libosmesa6-dev: the OSMesa GL backend, the default where it is there (on
+# Debian 12 it is, and is installed and used as before); Mesa 25.1 removed
+# OSMesa, so where the distribution has no libosmesa6-dev it is left out and
+# CMake (ANET_OSMESA=AUTO) builds anet with EGL alone.
 # libegl-dev, libegl-mesa0, libgl1-mesa-dri: the EGL (surfaceless) GL backend
 # and the llvmpipe driver it loads; gnuplot-nox: the charts of anet accuracy;
 # libhdf5-dev: the H5MD trajectories (Debian's serial HDF5).
@@ -33,6 +37,15 @@ if [ -n "$missing" ]; then
     fi
     export DEBIAN_FRONTEND=noninteractive
     apt-get update -q
+    case " $missing " in
+    *" libosmesa6-dev "*)
+        if ! apt-cache show libosmesa6-dev > /dev/null 2>&1; then
+            echo "install-deps: this distribution has no libosmesa6-dev (Mesa 25.1 removed OSMesa):" \
+                "anet is built with EGL alone" >&2
+            missing=$(echo "$missing" | sed 's/ libosmesa6-dev//')
+        fi
+        ;;
+    esac
     # shellcheck disable=SC2086
     apt-get install -y -q --no-install-recommends $missing
 fi
