@@ -67,22 +67,6 @@ static const char *tmp_path(const char *name)
     return scratch_path(tmpdir, name);
 }
 
-/* Fails if any file of the scratch folder looks like a rebuild's temporary. */
-static void assert_no_temporaries(void)
-{
-    DIR *d = opendir(tmpdir);
-    assert_non_null(d);
-    struct dirent *e;
-    while ((e = readdir(d)) != NULL)
-        if (strstr(e->d_name, ".tmp-") != NULL) {
-            char name[256];
-            snprintf(name, sizeof name, "%s", e->d_name);
-            closedir(d);
-            fail_msg("temporary left behind: %s", name);
-        }
-    closedir(d);
-}
-
 /* Writes frames 0 .. n-1 (variant 0) of the network to path and closes it. */
 static void write_file(const char *path, int n, int stress)
 {
@@ -436,7 +420,7 @@ static void test_resume_keeps_frames(void **state)
     assert_int_equal(anet_h5md_append(h, &f, &err), ANET_OK);
     assert_int_equal(anet_h5md_close(h, &err), ANET_OK);
     assert_frames(path, 4, v, 1);
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
 }
 
 /* Keeping more frames than the file holds is refused, the file untouched. */
@@ -531,7 +515,7 @@ static void test_resume_refuses_other_layout(void **state)
     assert_int_equal(err.status, ANET_EIO);
     assert_non_null(strstr(err.text, "missing.h5: cannot reopen to resume: No such file"));
     assert_no_open_ids();
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
 }
 
 /* A child writes n frames and kills itself (SIGKILL) before closing. */
@@ -585,7 +569,7 @@ static void test_resume_killed_writer(void **state)
     assert_int_equal(err.status, ANET_EINPUT);
     d = net_desc(1);
     assert_no_open_ids();
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
 
     anet_error_reset(&err);
     anet_h5md *h = anet_h5md_resume(path, &d, 2, &err);
@@ -598,7 +582,7 @@ static void test_resume_killed_writer(void **state)
     assert_int_equal(anet_h5md_close(h, &err), ANET_OK);
     const int v[3] = {0, 0, 1};
     assert_frames(path, 3, v, 1);
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
 
     /* killed again after resuming it: keeping every frame */
     write_killed(path, 2);
@@ -609,7 +593,7 @@ static void test_resume_killed_writer(void **state)
     assert_int_equal(anet_h5md_append(h, &f, &err), ANET_OK);
     assert_int_equal(anet_h5md_close(h, &err), ANET_OK);
     assert_frames(path, 3, v, 1);
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
 }
 
 /* Without stress and without active links: no such series; resumable. */

@@ -54,22 +54,6 @@ static const char *tmp_path(const char *name)
     return scratch_path(tmpdir, name);
 }
 
-/* Fails if a file of tmpdir looks like a "<path>.tmp-<pid>" temporary. */
-static void assert_no_temporaries(void)
-{
-    DIR *d = opendir(tmpdir);
-    assert_non_null(d);
-    struct dirent *e;
-    while ((e = readdir(d)) != NULL)
-        if (strstr(e->d_name, ".tmp-") != NULL) {
-            char name[256];
-            snprintf(name, sizeof name, "%s", e->d_name);
-            closedir(d);
-            fail_msg("temporary left behind: %s/%s", tmpdir, name);
-        }
-    closedir(d);
-}
-
 static anet_movie_desc desc_of(int width, int height, int fps)
 {
     anet_movie_desc d = {width, height, fps, -1, NULL, 0};
@@ -306,7 +290,7 @@ static void test_round_trip(void **state)
     const int w = 64, h = 48, fps = 15, n = 30;
     write_squares(path, w, h, fps, n);
     assert_true(file_exists(path));
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
 
     decoded dec = {0};
     decode_file(path, fps, &dec);
@@ -388,7 +372,7 @@ static void test_odd_size(void **state)
     for (int i = 0; i < 5; i++)
         assert_int_equal(anet_movie_frame(m, rgba, &err), ANET_OK);
     assert_int_equal(anet_movie_close(m, &err), ANET_OK);
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
 
     decoded dec = {0};
     decode_file(path, 10, &dec);
@@ -419,7 +403,7 @@ static void expect_input_error(anet_movie_desc d, const char *needle)
     if (strstr(err.text, needle) == NULL)
         fail_msg("error '%s' does not mention '%s'", err.text, needle);
     assert_false(file_exists(path));
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
 }
 
 static void test_bad_settings(void **state)
@@ -457,7 +441,7 @@ static void test_bad_settings(void **state)
         anet_movie_abort(m);
     }
     assert_false(file_exists(tmp_path("good.mp4")));
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
 }
 
 /* The preset names are libx264's to judge (movie.c keeps no list): a name
@@ -502,7 +486,7 @@ static void test_presets_from_x264(void **state)
         free(dec.first);
         assert_int_equal(remove(path), 0);
     }
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
 }
 
 static void test_missing_directory(void **state)
@@ -517,7 +501,7 @@ static void test_missing_directory(void **state)
     assert_non_null(strstr(err.text, path));
     assert_false(file_exists(path));
     assert_false(file_exists(tmp_path("missing")));
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
 }
 
 static void test_abort(void **state)
@@ -533,7 +517,7 @@ static void test_abort(void **state)
     assert_non_null(m);
     anet_movie_abort(m); /* right after opening */
     assert_false(file_exists(path));
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
 
     m = anet_movie_open(path, &d, &err);
     assert_non_null(m);
@@ -543,7 +527,7 @@ static void test_abort(void **state)
     }
     anet_movie_abort(m); /* with frames inside the encoder */
     assert_false(file_exists(path));
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
 
     anet_movie_abort(NULL);
     assert_int_equal(err.status, ANET_OK);
@@ -570,7 +554,7 @@ static void test_close_onto_directory(void **state)
     struct stat st;
     assert_int_equal(stat(path, &st), 0);
     assert_true(S_ISDIR(st.st_mode));
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
     assert_int_equal(rmdir(path), 0);
 }
 
@@ -843,7 +827,7 @@ static void test_same_bytes(void **state)
     }
     for (int i = 0; i < n; i++)
         free(frames[i]);
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
 }
 
 /* A frame of grey noise, new at every call (*r: the generator's state). */
@@ -929,7 +913,7 @@ static void test_worker_failure(void **state)
     assert_int_equal(rc_late, ANET_EIO);
     print_message("second movie: %s\n", late.text);
     assert_false(file_exists(tmp_path("too_big_2.mp4")));
-    assert_no_temporaries();
+    scratch_assert_no_temporaries(tmpdir);
 }
 
 int main(void)

@@ -45,22 +45,6 @@ static const char *tmp_path(const char *name)
     return scratch_path(tmpdir, name);
 }
 
-/* Fails if any file of dir looks like an anet_atomic temporary. */
-static void assert_no_temporaries(const char *dir)
-{
-    DIR *d = opendir(dir);
-    assert_non_null(d);
-    struct dirent *e;
-    while ((e = readdir(d)) != NULL)
-        if (strstr(e->d_name, ".tmp-") != NULL) {
-            char name[256];
-            snprintf(name, sizeof name, "%s", e->d_name);
-            closedir(d);
-            fail_msg("temporary left behind: %s/%s", dir, name);
-        }
-    closedir(d);
-}
-
 static unsigned char *read_bytes(const char *path, size_t *n)
 {
     FILE *f = fopen(path, "rb");
@@ -157,7 +141,7 @@ static void round_trip(const char *name, int width, int height, int channels, in
         anet_png_write(path, px, width, height, stride, channels, sample_text, N_SAMPLE_TEXT, &err),
         ANET_OK);
     assert_int_equal(err.status, ANET_OK);
-    assert_no_temporaries(tmpdir);
+    scratch_assert_no_temporaries(tmpdir);
 
     anet_png_image img;
     assert_int_equal(anet_png_read(path, &img, &err), ANET_OK);
@@ -227,7 +211,7 @@ static void test_overwrite(void **state)
     assert_int_equal(anet_png_read(path, &img, &err), ANET_OK);
     assert_pattern(&img, 7, 5, 4);
     anet_png_image_free(&img);
-    assert_no_temporaries(tmpdir);
+    scratch_assert_no_temporaries(tmpdir);
     free(px);
 }
 
@@ -244,7 +228,7 @@ static void expect_write_error(const char *path, const unsigned char *px, int w,
         fail_msg("error '%s' does not mention '%s'", err.text, needle);
     assert_null(strchr(err.text, '\n'));
     assert_false(file_exists(path));
-    assert_no_temporaries(tmpdir);
+    scratch_assert_no_temporaries(tmpdir);
 }
 
 static void test_write_bad_arguments(void **state)
@@ -312,7 +296,7 @@ static void test_write_onto_directory(void **state)
     anet_error_reset(&err);
     assert_int_equal(anet_png_write(path, px, 7, 5, 21, 3, NULL, 0, &err), ANET_EIO);
     assert_non_null(strstr(err.text, path));
-    assert_no_temporaries(tmpdir);
+    scratch_assert_no_temporaries(tmpdir);
     struct stat st;
     assert_int_equal(stat(path, &st), 0);
     assert_true(S_ISDIR(st.st_mode));
@@ -348,7 +332,7 @@ static void test_write_fails_midway(void **state)
     assert_int_equal(rc, ANET_EIO);
     assert_non_null(strstr(err.text, path));
     assert_false(file_exists(path));
-    assert_no_temporaries(tmpdir);
+    scratch_assert_no_temporaries(tmpdir);
     free(px);
 }
 

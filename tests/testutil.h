@@ -108,6 +108,23 @@ static inline const char *scratch_path(const char *dir, const char *name)
     return p;
 }
 
+/* Fails if a file of the folder dir looks like a "<path>.tmp-<pid>"
+ * temporary (a write that did not commit or clean up). */
+static inline void scratch_assert_no_temporaries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    assert_non_null(d);
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL)
+        if (strstr(e->d_name, ".tmp-") != NULL) {
+            char name[256];
+            snprintf(name, sizeof name, "%s", e->d_name);
+            closedir(d);
+            fail_msg("temporary left behind: %s/%s", dir, name);
+        }
+    closedir(d);
+}
+
 /* The whole file at path, NUL-terminated, malloc'd (free it), its length
  * in *len; fails the test if it cannot be opened. Reads pipes too. */
 static inline char *slurp(const char *path, size_t *len)
