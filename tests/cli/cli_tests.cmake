@@ -308,6 +308,9 @@ if(NOT ANET_SANITIZED) # the sanitized build (tests/sanitizers.sh) has its own f
   anet_tool_test(fuzz_short fuzz_short.sh "${ANET_CLANG}" TRUE "clang (libFuzzer)")
 endif()
 if(TEST cli_fuzz_short)
-  set_tests_properties(cli_fuzz_short PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE
+  # one core for its 2 to 3 minutes (the three fuzzers run one after the
+  # other, a fixed number of inputs each: nothing in it is timed): it starts
+  # first (COST) and runs beside the other tests rather than alone at the end
+  set_tests_properties(cli_fuzz_short PROPERTIES TIMEOUT 900 COST 100000
                        ENVIRONMENT ANET_OSMESA=${ANET_OSMESA})
 endif()
