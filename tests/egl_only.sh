@@ -93,7 +93,8 @@ exclude='^$'
 rc=$(cat "$log.rc")
 t3=$(now)
 
-skipped=$(sed -n 's/^[[:space:]]*[0-9][0-9]* - \(.*\) (Skipped)$/\1/p' "$log" | sort)
+# (the log holds the sanitized suite's summary too, with the same names)
+skipped=$(sed -n 's/^[[:space:]]*[0-9][0-9]* - \(.*\) (Skipped)$/\1/p' "$log" | sort -u)
 echo "egl_only.sh: skipped, each with its reason:"
 for t in $skipped; do
     why=$(awk -v t="$t" '$0 ~ "Testing: " t "$" {on = 1} on && /no OSMesa/ {print; exit}
