@@ -167,7 +167,7 @@ static int keep(const anet_sim *sim, const src_frame *fr, kept *k, anet_error *e
         return anet_error_set(err, ANET_EINPUT,
                               "%s: a frame of %d nodes; the scene's network has %d", fr->where,
                               fr->n, n);
-    if (fr->on == NULL && (fr->links_on == NULL || strlen(fr->links_on) != (size_t)sim->n_links))
+    if (fr->n >= 0 && (fr->links_on == NULL || strlen(fr->links_on) != (size_t)sim->n_links))
         return anet_error_set(err, ANET_EINPUT,
                               "%s: links_on holds %zu links; the scene's network has %d active "
                               "links",

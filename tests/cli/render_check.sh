@@ -97,6 +97,15 @@ head -c 4000 "$work/h5/t.h5" > "$work/cut.h5"
 bad h5cut "cut.h5: cannot open as an H5MD trajectory: truncated file" "$work/cut.h5" "$work/h5/resolved.scene"
 echo "from H5MD: the same snapshots, heat map and movie frames; another network, a cut file: exit 2"
 
+# a sheet without active links (no link states in the file): drawn the same
+"$anet" run "$scene" -o "$work/passive" --quiet --set activity.phi=0.0 \
+    --set 'outputs.trajectory={ file = "t.h5"; every = 5.0; }' \
+    --set 'outputs.snapshot=({ file = "s.png"; width = 320; height = 240; })' \
+    --set outputs.checkpoint.enabled=false 2> /dev/null || fail "the passive run failed"
+"$anet" render "$work/passive/t.h5" -o "$work/rp" --quiet 2> "$work/rp.err" ||
+    fail "render of a passive sheet's H5MD failed: $(cat "$work/rp.err")"
+cmp -s "$work/passive/s.png" "$work/rp/s.png" || fail "the passive sheet's snapshot differs"
+
 # a killed writer's H5MD file (read in SWMR mode): every frame it holds
 "$anet" run "$scene" -o "$work/killed" --quiet --set 'protocol.[0].time=1.0e6' \
     --set 'outputs.trajectory={ file = "t.h5"; every = 0.5; }' --set outputs.checkpoint.enabled=false \
