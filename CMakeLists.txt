@@ -82,19 +82,37 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavuti
 # OpenMPI (Debian's libopenmpi-dev), optional: anet sweep under mpirun.
 find_package(MPI COMPONENTS C)
 
-# GLSL shaders embedded into the binary (cmake/embed_shaders.cmake), so
-# anet never reads shader files at run time.
+# GLSL shaders and the study's scene files embedded into the binary
+# (cmake/embed_text.cmake), so anet never reads them at run time.
 set(ANET_SHADERS links.vert links.frag nodes.vert nodes.frag faces.vert faces.frag)
 list(TRANSFORM ANET_SHADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/shaders/
      OUTPUT_VARIABLE ANET_SHADER_FILES)
 list(JOIN ANET_SHADERS "," ANET_SHADERS_CSV)
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/anet_shaders.c
-  COMMAND ${CMAKE_COMMAND} -DSHADER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/shaders
-          -DSHADERS=${ANET_SHADERS_CSV} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/anet_shaders.c
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
-  DEPENDS ${ANET_SHADER_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/shaders
+          -DFILES=${ANET_SHADERS_CSV} -DPREFIX=anet_shader_ -DHEADER=render/shaders.h
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/anet_shaders.c
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${ANET_SHADER_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
   COMMENT "Embedding GLSL shaders"
+  VERBATIM)
+# `anet figure` writes the scenes of its parts from these (scenes/*.scene
+# and scenes/study/*.scene, by their paths under scenes/).
+file(GLOB ANET_SCENE_NAMES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/scenes CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/scenes/*.scene ${CMAKE_CURRENT_SOURCE_DIR}/scenes/study/*.scene)
+list(SORT ANET_SCENE_NAMES)
+list(TRANSFORM ANET_SCENE_NAMES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/scenes/
+     OUTPUT_VARIABLE ANET_SCENE_FILES)
+list(JOIN ANET_SCENE_NAMES "," ANET_SCENES_CSV)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/anet_scenes.c
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/scenes
+          -DFILES=${ANET_SCENES_CSV} -DPREFIX=anet_scene_file_ -DHEADER=study/figure.h
+          -DTABLE=anet_study_scene_files -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/anet_scenes.c
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${ANET_SCENE_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding the scene files"
   VERBATIM)
 
 add_library(anet_core STATIC
@@ -126,6 +144,7 @@ add_library(anet_core STATIC
   src/sim/checkpoint.c
   src/sim/stability.c
   src/io/csv.c
+  src/io/table.c
   src/io/ckpt.c
   src/io/extxyz.c
   src/io/png.c
@@ -152,6 +171,9 @@ add_library(anet_core STATIC
   src/study/steady.c
   src/study/limits.c
   src/study/sweep.c
+  src/study/figure.c
+  src/study/figures.c
+  ${CMAKE_CURRENT_BINARY_DIR}/anet_scenes.c
 )
 target_include_directories(anet_core PUBLIC src)
 if(MPI_C_FOUND)
@@ -185,6 +207,7 @@ add_executable(anet
   src/cli/cmd_limits.c
   src/cli/cmd_sweep.c
   src/cli/cmd_render.c
+  src/cli/cmd_figure.c
   src/cli/common.c
   src/cli/progress.c
 )

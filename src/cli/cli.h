@@ -118,6 +118,7 @@ int anet_cmd_accuracy(int argc, char **argv);
 int anet_cmd_limits(int argc, char **argv);
 int anet_cmd_sweep(int argc, char **argv);
 int anet_cmd_render(int argc, char **argv);
+int anet_cmd_figure(int argc, char **argv);
 
 /* Help of one command (NULL: general help) to out; nonzero if unknown. */
 int anet_cli_help(const char *command, FILE *out);

@@ -426,6 +426,10 @@ static const char general_help[] =
     "      [--samples N] [--seed-key KEY] [--shape-from KEY=VALUE] [--jobs N] [--quiet]\n"
     "                      the scene at every point of a grid of keys, each sampled over\n"
     "                      seeds, on every core; resumable; combined into CSV tables\n"
+    "  figure ID [-o DIR] [--quick] [--jobs N] [--scenes DIR] [--set KEY=VALUE]...\n"
+    "      [--plan] [--quiet]   (--list: the figures)\n"
+    "                      one of the study's figures from its scenes: the sweeps it needs\n"
+    "                      (resumable), its picture, its CSV and its claims checked\n"
     "  render TRAJ [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet] [--gl osmesa|egl]\n"
     "      [--deterministic]\n"
     "                      the scene's snapshots, heat maps and movie drawn again from a\n"
@@ -646,6 +650,34 @@ static const char sweep_help[] =
     "exit: 0 done, 2 bad command line or scene (nothing written), 3 some runs failed,\n"
     "4 an output could not be written.\n";
 
+static const char figure_help[] =
+    "usage: anet figure ID [-o DIR] [--quick] [--jobs N] [--scenes DIR]\n"
+    "                   [--set KEY=VALUE]... [--plan] [--quiet]\n"
+    "       anet figure --list\n"
+    "\n"
+    "Makes figure ID of the study (--list names them: 1, 3a, ..., mov1) in one\n"
+    "command. Its parts are sweeps of the project's scene files (built into anet; a\n"
+    "copy of each is written into DIR/scenes/), run into DIR/parts/PART (default DIR\n"
+    "./study, ./study-quick with --quick) on --jobs worker processes (default: every\n"
+    "core). Figures share parts: 3a, 3d and 5a read the same four sweeps, run once.\n"
+    "Resumable as anet sweep is: stopped and started again into DIR, it goes on.\n"
+    "\n"
+    "Once the parts are done it writes DIR/ID.png and .svg (gnuplot), DIR/ID.csv (the\n"
+    "numbers behind the picture) and DIR/ID_claims.csv: each of the study's\n"
+    "quantitative statements the figure tests, its value beside anet's with the 95 %\n"
+    "interval over the samples, and a verdict (agrees, disagrees, cannot tell), also\n"
+    "printed. docs/study.md has every figure, its command, its cost and its verdicts.\n"
+    "\n"
+    "--quick       the quick version: each part on a 12 x 12 sheet for 40 time units a\n"
+    "              force value, with few samples (verdicts \"quick\": not a test)\n"
+    "--scenes DIR  read the scene files from DIR (laid out as scenes/) instead of the\n"
+    "              built-in ones: change one thing and see what moves\n"
+    "--set K=V     on every run of every part (after the part's own keys)\n"
+    "--plan        the runs, those done before in DIR and the node-steps left; runs nothing\n"
+    "\n"
+    "exit: 0 drawn, 2 bad command line or scene, 3 some runs failed (not drawn),\n"
+    "4 an output could not be written; 128 + the signal when stopped.\n";
+
 static const char bench_help[] =
     "usage: anet bench [--steps N] [--rows R] [--cols C] [--method NAME]\n"
     "       anet bench --movie\n"
@@ -712,6 +744,8 @@ int anet_cli_help(const char *command, FILE *out)
         fputs(limits_help, out);
     else if (strcmp(command, "sweep") == 0)
         fputs(sweep_help, out);
+    else if (strcmp(command, "figure") == 0)
+        fputs(figure_help, out);
     else if (strcmp(command, "scene") == 0)
         anet_scene_reference(out);
     else if (strcmp(command, "help") == 0)

@@ -1,5 +1,5 @@
 /* The GLSL 330 core sources of the shaders in shaders/ (.vert, .frag), embedded at
- * build time by cmake/embed_shaders.cmake (the generated .c lives in the
+ * build time by cmake/embed_text.cmake (the generated .c lives in the
  * build directory), so the program never reads shader files at run time.
  * Each is one NUL-terminated string.
  */

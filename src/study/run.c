@@ -1,10 +1,14 @@
 /* The studies' run driver: one run of a method on the scene's sheet, with
  * its cost, and the statistics the studies share (study.h). */
+#include <errno.h>
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "sim/sim.h"
 #include "sim/stepper.h"
@@ -243,4 +247,52 @@ double anet_study_fit_order(const double *h, const double *err, int n)
     if (m < 2)
         return NAN;
     return (m * sxy - sx * sy) / (m * sxx - sx * sx);
+}
+
+int anet_study_in_child(int (*fn)(void *ctx, anet_error *err), void *ctx, anet_error *err)
+{
+    int fd[2];
+    if (pipe(fd) != 0)
+        return anet_error_set(err, ANET_EIO, "cannot make a pipe: %s", strerror(errno));
+    fflush(NULL);
+    const pid_t pid = fork();
+    if (pid < 0) {
+        close(fd[0]);
+        close(fd[1]);
+        return anet_error_set(err, ANET_EIO, "cannot fork: %s", strerror(errno));
+    }
+    if (pid == 0) {
+        close(fd[0]);
+        anet_error e;
+        anet_error_reset(&e);
+        e.status = fn(ctx, &e);
+        const char *p = (const char *)&e;
+        for (size_t n = 0; n < sizeof e;) {
+            const ssize_t w = write(fd[1], p + n, sizeof e - n);
+            if (w <= 0 && errno != EINTR)
+                _exit(1);
+            n += w > 0 ? (size_t)w : 0;
+        }
+        _exit(0);
+    }
+    close(fd[1]);
+    anet_error e;
+    size_t got = 0;
+    while (got < sizeof e) {
+        const ssize_t r = read(fd[0], (char *)&e + got, sizeof e - got);
+        if (r == 0 || (r < 0 && errno != EINTR))
+            break;
+        got += r > 0 ? (size_t)r : 0;
+    }
+    close(fd[0]);
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
+        ;
+    if (got < sizeof e)
+        return anet_error_set(err, ANET_EIO, "a drawing process ended without its result (%s %d)",
+                              WIFSIGNALED(st) ? "signal" : "exit",
+                              WIFSIGNALED(st) ? WTERMSIG(st) : WEXITSTATUS(st));
+    if (e.status != ANET_OK && err != NULL)
+        *err = e;
+    return e.status;
 }

@@ -92,6 +92,14 @@ int anet_study_sheet_of(const anet_scene *scene, int want_lambda, anet_study_she
  * protocol that runs none). ANET_OK, or ANET_ENOMEM with err set. */
 int anet_study_first_force(const anet_scene *scene, double *force, anet_error *err);
 
+/* Runs fn(ctx, err) in a child process (fork) and returns its status,
+ * with err as the child set it: for drawing with GL in a process that
+ * forks runs later. A GL driver (llvmpipe) keeps its threads and its
+ * screen for the life of the process, and a child forked after that
+ * inherits the screen without the threads and hangs on its first
+ * picture. ANET_EIO if the child cannot be made or dies. */
+int anet_study_in_child(int (*fn)(void *ctx, anet_error *err), void *ctx, anet_error *err);
+
 /* CPU seconds of the process; seconds on a monotonic clock. */
 double anet_study_cpu_now(void);
 double anet_study_wall_now(void);

@@ -20,6 +20,7 @@
 
 #include "io/csv.h"
 #include "io/png.h"
+#include "io/table.h"
 #include "render/render.h"
 #include "run/images.h"
 #include "run/run.h"
@@ -320,34 +321,6 @@ static int manifest_text(const sweep *sw, char **text, anet_error *err)
     return rc;
 }
 
-/* The whole file at path into *text (NULL if it does not exist). */
-static int read_all(const char *path, char **text, anet_error *err)
-{
-    *text = NULL;
-    FILE *f = fopen(path, "rb");
-    if (f == NULL)
-        return errno == ENOENT
-                   ? ANET_OK
-                   : anet_error_set(err, ANET_EIO, "%s: cannot read: %s", path, strerror(errno));
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    for (size_t got; buf != NULL && (got = fread(buf + n, 1, cap - n - 1, f)) > 0;) {
-        n += got;
-        if (n + 1 == cap) {
-            char *grown = realloc(buf, cap *= 2);
-            if (grown == NULL)
-                free(buf);
-            buf = grown;
-        }
-    }
-    fclose(f);
-    if (buf == NULL)
-        return anet_error_set(err, ANET_ENOMEM, "out of memory");
-    buf[n] = '\0';
-    *text = buf;
-    return ANET_OK;
-}
-
 static int write_all(const char *path, const char *text, anet_error *err)
 {
     anet_atomic a;
@@ -375,7 +348,7 @@ static int claim(const sweep *sw, anet_error *err)
         rc = manifest_text(sw, &want, err);
     snprintf(path, sizeof path, "%s/sweep.manifest", dir);
     if (rc == ANET_OK)
-        rc = read_all(path, &have, err);
+        rc = anet_read_file(path, &have, err);
     if (rc == ANET_OK && have == NULL) {
         DIR *dp = opendir(dir);
         int other = 0;
@@ -507,7 +480,7 @@ static void last_line(const char *dir, char *why, size_t n)
     anet_error scratch;
     snprintf(path, sizeof path, "%s/log", dir);
     snprintf(why, n, "no log");
-    if (read_all(path, &text, &scratch) != ANET_OK || text == NULL)
+    if (anet_read_file(path, &text, &scratch) != ANET_OK || text == NULL)
         return;
     size_t len = strlen(text);
     while (len > 0 && text[len - 1] == '\n')
@@ -796,86 +769,6 @@ static int work(sweep *sw, int n_ranks, const anet_sweep_observer *obs, int *fai
 
 /* ---- the combined tables ------------------------------------------------------ */
 
-/* The column of name in a CSV header line; -1 if none. */
-static int column_of(const char *header, const char *name)
-{
-    size_t len = strlen(name);
-    int c = 0;
-    for (const char *p = header; p != NULL; c++) {
-        if (strncmp(p, name, len) == 0 && (p[len] == ',' || p[len] == '\0'))
-            return c;
-        p = strchr(p, ',');
-        if (p != NULL)
-            p++;
-    }
-    return -1;
-}
-
-/* One run's summary: its header and rows, as text and as numbers. */
-typedef struct {
-    char *header;
-    int n_rows, n_cols;
-    char **row;  /* n_rows lines, without the newline */
-    double *num; /* n_rows x n_cols */
-} summary;
-
-static void summary_free(summary *t)
-{
-    for (int i = 0; t->row != NULL && i < t->n_rows; i++)
-        free(t->row[i]);
-    free(t->row);
-    free(t->num);
-    free(t->header);
-    memset(t, 0, sizeof *t);
-}
-
-static int summary_read(const char *path, summary *t, anet_error *err)
-{
-    memset(t, 0, sizeof *t);
-    char *text = NULL;
-    int rc = read_all(path, &text, err);
-    if (rc != ANET_OK)
-        return rc;
-    if (text == NULL)
-        return anet_error_set(err, ANET_EIO, "%s: missing (the run is marked done)", path);
-    int lines = 0;
-    for (const char *c = text; *c != '\0'; c++)
-        lines += *c == '\n';
-    char *save = NULL, *line = strtok_r(text, "\n", &save);
-    if (line == NULL) {
-        free(text);
-        return anet_error_set(err, ANET_EIO, "%s: empty", path);
-    }
-    t->header = strdup(line);
-    t->n_cols = 1;
-    for (const char *c = line; *c != '\0'; c++)
-        t->n_cols += *c == ',';
-    t->row = calloc((size_t)lines + 1, sizeof *t->row);
-    t->num = calloc(((size_t)lines + 1) * (size_t)t->n_cols, sizeof *t->num);
-    if (t->header == NULL || t->row == NULL || t->num == NULL)
-        rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
-    while (rc == ANET_OK && (line = strtok_r(NULL, "\n", &save)) != NULL) {
-        double *v = t->num + (size_t)t->n_rows * (size_t)t->n_cols;
-        const char *c = line;
-        for (int j = 0; j < t->n_cols; j++) {
-            char *end = NULL;
-            v[j] = strtod(c, &end);
-            if (end == c)
-                v[j] = NAN;
-            c = strchr(c, ',');
-            if (c == NULL)
-                break;
-            c++;
-        }
-        if ((t->row[t->n_rows++] = strdup(line)) == NULL)
-            rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
-    }
-    free(text);
-    if (rc != ANET_OK)
-        summary_free(t);
-    return rc;
-}
-
 /* v for a CSV field: quoted when it holds a comma, a quote or a space. */
 static void csv_field(FILE *f, const char *v)
 {
@@ -924,9 +817,9 @@ static void number(FILE *f, double x)
 
 /* The ensemble rows of point p from its samples' summaries t[0..n-1];
  * the last one with O's mean, sd and half-width when there are shapes. */
-static void ensemble_rows(FILE *f, const sweep *sw, int p, const summary *t, int n)
+static void ensemble_rows(FILE *f, const sweep *sw, int p, const anet_table *t, int n)
 {
-    const int rg_col = column_of(t[0].header, "rg_mean");
+    const int rg_col = anet_table_column(t[0].header, "rg_mean");
     double *x = malloc((size_t)(n > 0 ? n : 1) * sizeof *x);
     for (int j = 0; x != NULL && n > 0 && j < t[0].n_rows; j++) {
         fprintf(f, "%d", p);
@@ -1015,16 +908,16 @@ static void shape_free(shape *sh)
  * file) into sh. */
 static int last_state(const char *path, shape *sh, anet_error *err)
 {
-    summary t;
+    anet_table t;
     memset(sh, 0, sizeof *sh);
-    int rc = summary_read(path, &t, err);
+    int rc = anet_table_read(path, &t, err);
     if (rc != ANET_OK)
         return rc;
-    const int ct = column_of(t.header, "t"), cn = column_of(t.header, "node"),
-              ci = column_of(t.header, "i"), cj = column_of(t.header, "j"),
-              cx = column_of(t.header, "x"), cy = column_of(t.header, "y");
+    const int ct = anet_table_column(t.header, "t"), cn = anet_table_column(t.header, "node"),
+              ci = anet_table_column(t.header, "i"), cj = anet_table_column(t.header, "j"),
+              cx = anet_table_column(t.header, "x"), cy = anet_table_column(t.header, "y");
     if (ct < 0 || cn < 0 || ci < 0 || cj < 0 || cx < 0 || cy < 0 || t.n_rows == 0) {
-        summary_free(&t);
+        anet_table_free(&t);
         return anet_error_set(err, ANET_EIO, "%s: not a state file with t, node, i, j, x, y", path);
     }
     double last = -INFINITY;
@@ -1051,7 +944,7 @@ static int last_state(const char *path, shape *sh, anet_error *err)
         sh->i[k] = (int)v[ci];
         sh->j[k] = (int)v[cj];
     }
-    summary_free(&t);
+    anet_table_free(&t);
     if (rc != ANET_OK)
         shape_free(sh);
     return rc;
@@ -1152,6 +1045,40 @@ done:
     return rc;
 }
 
+typedef struct {
+    sweep *sw;
+    const shape *mean;
+    const int *count;
+    const char *dir;
+} shape_pictures_ctx;
+
+/* The picture of every point with samples: its mean shape and its first
+ * done sample, one renderer for all. */
+static int shape_pictures(void *vctx, anet_error *err)
+{
+    const shape_pictures_ctx *c = vctx;
+    sweep *sw = c->sw;
+    anet_renderer *renderer = NULL;
+    char path[PATH + ANET_PATH_MAX];
+    int rc = ANET_OK;
+    for (int p = 0; rc == ANET_OK && p < sw->points; p++) {
+        if (c->count[p] == 0)
+            continue;
+        int first = p * sw->d->samples;
+        while (!sw->run[first].done)
+            first++;
+        shape one;
+        state_path(sw, first, path, sizeof path);
+        if ((rc = last_state(path, &one, err)) != ANET_OK)
+            break;
+        snprintf(path, sizeof path, "%s/p%04d.png", c->dir, p);
+        rc = shape_picture(sw, p, &c->mean[p], &one, path, &renderer, err);
+        shape_free(&one);
+    }
+    anet_renderer_free(renderer);
+    return rc;
+}
+
 /* The mean shape of every point over its done samples (DIR/shapes/
  * pPPPP.csv), each done run's O from its reference's (DIR/shape.csv).
  * Nothing without a state output. */
@@ -1164,7 +1091,6 @@ static int shapes(sweep *sw, anet_error *err)
         return ANET_OK;
     shape *mean = calloc((size_t)sw->points, sizeof *mean);
     int *count = calloc((size_t)sw->points, sizeof *count);
-    anet_renderer *renderer = NULL;
     int rc =
         mean != NULL && count != NULL ? ANET_OK : anet_error_set(err, ANET_ENOMEM, "out of memory");
     char path[PATH + ANET_PATH_MAX], dir[PATH];
@@ -1210,18 +1136,11 @@ static int shapes(sweep *sw, anet_error *err)
                     mean[p].y[k], count[p]);
         if ((rc = anet_atomic_commit(&a, err)) != ANET_OK)
             break;
-        /* the picture: the mean shape and the point's first done sample */
-        int first = p * d->samples;
-        while (!sw->run[first].done)
-            first++;
-        shape one;
-        state_path(sw, first, path, sizeof path);
-        if ((rc = last_state(path, &one, err)) != ANET_OK)
-            break;
-        snprintf(path, sizeof path, "%s/p%04d.png", dir, p);
-        rc = shape_picture(sw, p, &mean[p], &one, path, &renderer, err);
-        shape_free(&one);
     }
+    /* the pictures, drawn in a child process: this one forks more runs */
+    shape_pictures_ctx pc = {sw, mean, count, dir};
+    if (rc == ANET_OK)
+        rc = anet_study_in_child(shape_pictures, &pc, err);
     /* O of each done run from its reference's mean shape */
     anet_atomic a;
     memset(&a, 0, sizeof a);
@@ -1265,7 +1184,6 @@ static int shapes(sweep *sw, anet_error *err)
     if (rc == ANET_OK)
         rc = anet_atomic_commit(&a, err);
     anet_atomic_abort(&a);
-    anet_renderer_free(renderer);
     for (int p = 0; mean != NULL && p < sw->points; p++)
         shape_free(&mean[p]);
     free(mean);
@@ -1280,7 +1198,7 @@ static int combine(const sweep *sw, anet_error *err)
     char path[PATH], epath[PATH];
     snprintf(path, sizeof path, "%s/sweep.csv", d->outdir);
     snprintf(epath, sizeof epath, "%s/ensemble.csv", d->outdir);
-    summary *t = calloc((size_t)d->samples, sizeof *t);
+    anet_table *t = calloc((size_t)d->samples, sizeof *t);
     anet_atomic a, e;
     memset(&a, 0, sizeof a);
     memset(&e, 0, sizeof e);
@@ -1296,7 +1214,7 @@ static int combine(const sweep *sw, anet_error *err)
                 continue;
             char sp[PATH];
             snprintf(sp, sizeof sp, "%s/runs/%s/%s", d->outdir, r->name, sw->summary);
-            if ((rc = summary_read(sp, &t[n], err)) != ANET_OK)
+            if ((rc = anet_table_read(sp, &t[n], err)) != ANET_OK)
                 break;
             if (header == NULL) {
                 header = strdup(t[n].header);
@@ -1323,7 +1241,7 @@ static int combine(const sweep *sw, anet_error *err)
         if (rc == ANET_OK)
             ensemble_rows(e.f, sw, p, t, n);
         for (int i = 0; i < n; i++)
-            summary_free(&t[i]);
+            anet_table_free(&t[i]);
     }
     free(header);
     free(t);

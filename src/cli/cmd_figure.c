@@ -1,0 +1,180 @@
+/* anet figure ID [-o DIR] [--quick] [--jobs N] [--scenes DIR] [--set KEY=VALUE]...
+ *             [--plan] [--quiet]
+ * anet figure --list
+ *
+ * The options, the progress and the claims table; the figures themselves
+ * are src/study/figure.h.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli/cli.h"
+#include "study/figure.h"
+
+typedef struct {
+    int quiet, tty, total, finished, failed;
+    double t0;
+} progress;
+
+static int fig_part(void *ctx, const char *name, int i, int n, anet_error *err)
+{
+    (void)err;
+    const progress *p = ctx;
+    if (!p->quiet)
+        fprintf(stderr, "anet: figure: part %d of %d: %s\n", i + 1, n, name);
+    return ANET_OK;
+}
+
+static int fig_begin(void *ctx, const anet_sweep_plan *pl, anet_error *err)
+{
+    (void)err;
+    progress *p = ctx;
+    p->total = pl->runs - pl->done_before;
+    p->t0 = anet_cli_now();
+    if (!p->quiet)
+        fprintf(stderr, "anet: figure:   %d runs, %d done before, %d to run (%.3g node-steps)\n",
+                pl->runs, pl->done_before, p->total, pl->steps);
+    return ANET_OK;
+}
+
+static int fig_end(void *ctx, const anet_sweep_item *r, int done, int failed, int running,
+                   anet_error *err)
+{
+    (void)err;
+    progress *p = ctx;
+    if (!r->ok)
+        fprintf(stderr, "%sanet: figure: run %s failed: %s\n", p->tty ? "\r\033[K" : "", r->name,
+                r->why);
+    if (p->quiet)
+        return ANET_OK;
+    const int finished = done + failed;
+    const double elapsed = anet_cli_now() - p->t0;
+    const double eta = finished > 0 ? elapsed / finished * (p->total - finished) : NAN;
+    if (p->tty || finished == p->total)
+        fprintf(stderr,
+                "%sanet: figure:   %d/%d runs ended (%d failed), %d running, %.0f s, ETA "
+                "%.0f s%s",
+                p->tty ? "\r\033[K" : "", finished, p->total, failed, running, elapsed, eta,
+                p->tty && finished < p->total ? "" : "\n");
+    return ANET_OK;
+}
+
+static int print_claim(void *ctx, const anet_figure_claim *c, anet_error *err)
+{
+    (void)ctx;
+    (void)err;
+    char m[80] = "-";
+    if (isfinite(c->measured) && isfinite(c->ci95))
+        snprintf(m, sizeof m, "%.4g +- %.2g %s", c->measured, c->ci95, c->unit);
+    else if (isfinite(c->measured))
+        snprintf(m, sizeof m, "%.4g %s", c->measured, c->unit);
+    printf("%-12s %s\n  study: %s; anet: %s\n  %s\n", c->verdict, c->statement, c->study, m,
+           c->note);
+    return ANET_OK;
+}
+
+static int list(void)
+{
+    printf("the study's figures (anet figure ID; docs/study.md):\n");
+    for (int i = 0; i < anet_figure_count(); i++)
+        printf("  %-5s %s\n", anet_figure_id(i), anet_figure_title(i));
+    return 0;
+}
+
+int anet_cmd_figure(int argc, char **argv)
+{
+    anet_error err;
+    anet_error_reset(&err);
+    static const char *sets[ANET_MAX_SETS];
+    int n_sets = 0, quick = 0, quiet = 0, plan = 0;
+    long jobs = sysconf(_SC_NPROCESSORS_ONLN);
+    const char *id = NULL, *outdir = NULL, *scenes = NULL;
+    int rc = ANET_OK;
+    for (int i = 2; i < argc && rc == ANET_OK; i++) {
+        const char *v;
+        int missing = 0;
+        if (strcmp(argv[i], "--list") == 0) {
+            return list();
+        } else if (strcmp(argv[i], "--quick") == 0) {
+            quick = 1;
+        } else if (strcmp(argv[i], "--quiet") == 0 || strcmp(argv[i], "-q") == 0) {
+            quiet = 1;
+        } else if (strcmp(argv[i], "--plan") == 0) {
+            plan = 1;
+        } else if ((v = anet_cli_option_value(argc, argv, &i, "--out", &missing)) != NULL ||
+                   (!missing && (v = anet_cli_option_value(argc, argv, &i, "-o", &missing)))) {
+            outdir = v;
+        } else if (!missing &&
+                   (v = anet_cli_option_value(argc, argv, &i, "--scenes", &missing)) != NULL) {
+            scenes = v;
+        } else if (!missing &&
+                   (v = anet_cli_option_value(argc, argv, &i, "--jobs", &missing)) != NULL) {
+            if (anet_cli_whole(v, 1, 4096, &jobs) != 0)
+                rc = anet_error_set(&err, ANET_EUSAGE, "--jobs '%s': a whole number, 1 to 4096", v);
+        } else if (!missing &&
+                   ((v = anet_cli_option_value(argc, argv, &i, "--set", &missing)) != NULL ||
+                    (!missing && (v = anet_cli_option_value(argc, argv, &i, "-s", &missing))))) {
+            if (n_sets == ANET_MAX_SETS)
+                rc = anet_error_set(&err, ANET_EUSAGE, "at most %d --set items", ANET_MAX_SETS);
+            else
+                sets[n_sets++] = v;
+        } else if (missing) {
+            rc = anet_error_set(&err, ANET_EUSAGE, "%s needs a value", argv[i]);
+        } else if (argv[i][0] == '-') {
+            rc = anet_error_set(&err, ANET_EUSAGE,
+                                "figure: unknown option '%s' (see `anet help figure`)", argv[i]);
+        } else if (id != NULL) {
+            rc = anet_error_set(&err, ANET_EUSAGE, "figure: one figure at a time ('%s', then '%s')",
+                                id, argv[i]);
+        } else {
+            id = argv[i];
+        }
+    }
+    if (rc == ANET_OK && id == NULL)
+        rc = anet_error_set(&err, ANET_EUSAGE,
+                            "figure: which figure? (anet figure --list names them)");
+    int figure = -1;
+    if (rc == ANET_OK && (figure = anet_figure_find(id)) < 0)
+        rc = anet_error_set(&err, ANET_EUSAGE, "figure: no figure '%s' (anet figure --list)", id);
+    if (rc != ANET_OK)
+        return anet_cli_fail(&err);
+    if (outdir == NULL)
+        outdir = quick ? "study-quick" : "study";
+    anet_figure_desc d = {.figure = figure,
+                          .scenes_dir = scenes,
+                          .sets = sets,
+                          .n_sets = n_sets,
+                          .quick = quick,
+                          .jobs = jobs > 0 ? (int)jobs : 1,
+                          .outdir = outdir,
+                          .stop = anet_cli_stop_requested,
+                          .run_setup = anet_cli_catch_signals_patient};
+    if (plan) {
+        anet_sweep_plan pl;
+        if ((rc = anet_figure_estimate(&d, &pl, &err)) != ANET_OK)
+            return anet_cli_fail(&err);
+        printf("figure %s: %d runs, %d done before in %s, %.3g node-steps to run\n", id, pl.runs,
+               pl.done_before, outdir, pl.steps);
+        return 0;
+    }
+    progress p = {.quiet = quiet, .tty = isatty(2)};
+    anet_figure_observer obs = {&p, fig_part, {&p, fig_begin, NULL, fig_end}, print_claim};
+    anet_cli_catch_signals();
+    const double t0 = anet_cli_now();
+    rc = anet_figure_run(&d, &obs, &err);
+    if (rc == ANET_EINTR) {
+        const int sig = anet_cli_stop_signal();
+        fprintf(stderr, "%sanet: %s (signal %d, %s)\n", isatty(2) ? "\r\033[K" : "", err.text, sig,
+                strsignal(sig));
+        return 128 + sig;
+    }
+    if (rc != ANET_OK)
+        return anet_cli_fail(&err);
+    if (!quiet)
+        fprintf(stderr, "anet: figure %s: wrote %s/%s.png, %s.csv and %s_claims.csv (%.1f s)\n", id,
+                outdir, id, id, id, anet_cli_now() - t0);
+    return 0;
+}
