@@ -211,10 +211,65 @@ static int state_observe(void *ctx, const anet_frame *fr, anet_error *err)
     return rc;
 }
 
+/* ---- switches.csv: every switch of the first links active links ---- */
+
+typedef struct {
+    anet_csv *csv;
+    int links;  /* the links recorded: 0 .. links - 1 */
+    int failed; /* a row could not be written: the error, kept for the close */
+    anet_error error;
+    char *buf; /* a step's rows */
+    size_t cap;
+} switches_obs;
+
+static int by_link(const void *a, const void *b)
+{
+    const int x = *(const int *)a, y = *(const int *)b;
+    return (x > y) - (x < y);
+}
+
+/* The sim's switched hook: a row "t,link,on" per recorded link that
+ * changed, in the order of the links (the switching's own order within a
+ * step is not kept across a resume), the step's rows written at once. */
+static void switches_log(void *ctx, const anet_sim *sim, const int *links, int n)
+{
+    switches_obs *o = ctx;
+    if (o->failed)
+        return;
+    const size_t need = (size_t)n * (64 + sizeof(int));
+    if (need > o->cap) {
+        char *grown = realloc(o->buf, need);
+        if (grown == NULL) {
+            o->failed = 1;
+            anet_error_set(&o->error, ANET_ENOMEM, "out of memory");
+            return;
+        }
+        o->buf = grown;
+        o->cap = need;
+    }
+    int *mine = (int *)(void *)o->buf, m = 0;
+    for (int c = 0; c < n; c++)
+        if (links[c] < o->links)
+            mine[m++] = links[c];
+    if (m == 0)
+        return;
+    qsort(mine, (size_t)m, sizeof *mine, by_link);
+    const unsigned char *on = anet_switching_states(sim->sw);
+    const double t = (double)anet_switching_step(sim->sw) * sim->dt;
+    char *text = o->buf + (size_t)n * sizeof(int);
+    const size_t room = o->cap - (size_t)n * sizeof(int);
+    size_t k = 0;
+    for (int c = 0; c < m; c++)
+        k += (size_t)snprintf(text + k, room - k, "%.10g,%d,%d\n", t, mine[c], on[mine[c]] ? 1 : 0);
+    if (anet_csv_text(o->csv, text, k, &o->error) != ANET_OK)
+        o->failed = 1;
+}
+
 struct run_outputs {
     series_obs obs;
     summary_obs sum;
     state_obs st;
+    switches_obs sw;
     run_trajectory *traj;
 };
 
@@ -375,6 +430,35 @@ static int open_state(run_outputs *ro, const anet_scene *scene, const anet_sim *
     return ANET_OK;
 }
 
+/* switches.csv, its first rows the states at t = 0 of the links it records. */
+static int open_switches(run_outputs *ro, const anet_scene *scene, const anet_sim *sim,
+                         const char *dir, anet_blob_in *r, const char *name, anet_error *err)
+{
+    const anet_scene_switches *w = &scene->outputs.switches;
+    switches_obs *o = &ro->sw;
+    o->links = w->links == 0 || w->links > sim->n_links ? sim->n_links : w->links;
+    char path[1100];
+    out_path(path, sizeof path, dir, w->file);
+    if ((o->csv = open_csv(path, "t,link,on", r, err)) == NULL)
+        return err->status;
+    if (r != NULL)
+        return anet_blob_left(r) != 0 ? bad_section(name, "SWCH", err) : ANET_OK;
+    const unsigned char *on = anet_switching_states(sim->sw);
+    int rc = ANET_OK;
+    for (int l = 0; l < o->links && rc == ANET_OK; l++)
+        rc = anet_csv_row(o->csv, err, "%.10g,%d,%d",
+                          (double)anet_switching_step(sim->sw) * sim->dt, l, on[l] ? 1 : 0);
+    return rc;
+}
+
+void run_outputs_switch_hook(run_outputs *ro, anet_sim_hooks *h)
+{
+    if (ro != NULL && ro->sw.csv != NULL) {
+        h->switched = switches_log;
+        h->switched_ctx = &ro->sw;
+    }
+}
+
 int run_outputs_open(run_outputs **out, const anet_scene *scene, const anet_sim *sim,
                      const char *dir, const void *ck, size_t ck_n, const char *ck_name,
                      anet_observer *obs, int *n_obs, anet_error *err)
@@ -395,6 +479,9 @@ int run_outputs_open(run_outputs **out, const anet_scene *scene, const anet_sim 
     if (rc == ANET_OK && so->state.enabled &&
         (rc = ck_section(ck, ck_n, "STAT", ck_name, &sec, &r, err)) == ANET_OK)
         rc = open_state(ro, scene, sim, dir, r, ck_name, obs, n_obs, err);
+    if (rc == ANET_OK && so->switches.enabled &&
+        (rc = ck_section(ck, ck_n, "SWCH", ck_name, &sec, &r, err)) == ANET_OK)
+        rc = open_switches(ro, scene, sim, dir, r, ck_name, err);
     if (rc == ANET_OK && so->trajectory.enabled &&
         (rc = ck_section(ck, ck_n, "TRAJ", ck_name, &sec, &r, err)) == ANET_OK &&
         (rc = run_trajectory_open(&ro->traj, scene, sim, dir, r, ck_name, &obs[*n_obs], err)) ==
@@ -435,6 +522,14 @@ int run_outputs_checkpoint(run_outputs *ro, anet_blob *b, anet_error *err)
         save_cursor(b, &links);
         anet_blob_end(b);
     }
+    if (rc == ANET_OK && ro->sw.failed)
+        rc = err != NULL ? (*err = ro->sw.error, ro->sw.error.status) : ro->sw.error.status;
+    if (rc == ANET_OK && ro->sw.csv != NULL &&
+        (rc = anet_csv_sync(ro->sw.csv, &at, err)) == ANET_OK) {
+        anet_blob_begin(b, "SWCH");
+        save_cursor(b, &at);
+        anet_blob_end(b);
+    }
     if (rc == ANET_OK && ro->traj != NULL)
         rc = run_trajectory_checkpoint(ro->traj, b, err);
     return rc;
@@ -449,6 +544,12 @@ int run_outputs_close(run_outputs *ro, anet_error *err)
     rc |= anet_csv_close(ro->st.nodes, err);
     rc |= anet_csv_close(ro->st.links, err);
     rc |= run_trajectory_close(ro->traj, err);
+    rc |= anet_csv_close(ro->sw.csv, err);
+    if (ro->sw.failed && rc == ANET_OK && err != NULL) {
+        *err = ro->sw.error;
+        rc = ro->sw.error.status;
+    }
+    free(ro->sw.buf);
     free(ro->obs.work);
     free(ro->sum.rg);
     free(ro->sum.rg_a);

@@ -21,8 +21,11 @@ int run_outputs_open(run_outputs **out, const anet_scene *scene, const anet_sim 
                      const char *dir, const void *ck, size_t ck_n, const char *ck_name,
                      anet_observer *obs, int *n_obs, anet_error *err);
 
+/* Sets h's switched hook to switches.csv's, when the scene writes it. */
+void run_outputs_switch_hook(run_outputs *o, anet_sim_hooks *h);
+
 /* At a checkpoint: the rows so far put on the disk, and the sections
- * "OBSV", "SUMM", "STAT", "TRAJ" (each file's place, each observer's
+ * "OBSV", "SUMM", "STAT", "SWCH", "TRAJ" (each file's place, each observer's
  * state) into b.
  * ANET_OK or ANET_EIO. */
 int run_outputs_checkpoint(run_outputs *o, anet_blob *b, anet_error *err);

@@ -205,6 +205,13 @@ typedef struct {
     double every; /* simulated time between checkpoints, >= 0 (0: only at stage ends and stops) */
 } anet_scene_checkpoint;
 
+/* outputs.switches: every switch of some active links (switches.csv). */
+typedef struct {
+    int enabled;
+    char file[ANET_PATH_MAX];
+    int links; /* the first this many active links; 0: every one */
+} anet_scene_switches;
+
 typedef struct {
     anet_scene_series observables; /* outputs.observables {file, every} */
     int stability;                 /* outputs.observables.stability: the dt limit columns */
@@ -213,6 +220,7 @@ typedef struct {
     anet_scene_state state;        /* outputs.state {file, at} */
     anet_scene_movie movie;        /* outputs.movie */
     anet_scene_trajectory trajectory;
+    anet_scene_switches switches;
     anet_scene_checkpoint checkpoint;
 } anet_scene_outputs;
 

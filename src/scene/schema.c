@@ -630,6 +630,28 @@ const key sc_schema[] = {
      .allowed = "times >= 0 or `\"end\"`, 1 to 64 items",
      .meaning = "times of the snapshots, counted from the start of the run; \"end\" is the end "
                 "of the run"},
+    {.path = "outputs.switches",
+     .kind = K_OUTPUT,
+     SC(outputs.switches.enabled),
+     .shown = "absent (off)",
+     .meaning = "Every switch of some active links between ON and OFF, with its time: waiting "
+                "times and switch counts (switches.csv below)."},
+    {.path = "outputs.switches.file",
+     .kind = K_FILE,
+     SC(outputs.switches.file),
+     .sdef = "switches.csv",
+     .meaning = "path of the CSV file"},
+    {.path = "outputs.switches.links",
+     .kind = K_INT,
+     SC(outputs.switches.links),
+     .def = 20,
+     .range = R_LO | R_HI,
+     .lo = 0,
+     .hi = 1e7,
+     .unit = "links",
+     .meaning = "the active links recorded: the first this many (in the order of their "
+                "bonds); 0 records every one (a 50 x 50 sheet's 1500 active links switch about "
+                "250 times a time unit at tau = 3)"},
     {.path = "outputs.trajectory",
      .kind = K_OUTPUT,
      SC(outputs.trajectory.enabled),

@@ -648,7 +648,8 @@ static int advance_piecewise(anet_sim *sim, int *logged)
     int n_ev = 0;
     int nc = anet_switching_advance_log(sim->sw, sim->changed, sim->ev_time, sim->ev_link,
                                         sim->ev_cap, &n_ev);
-    (void)nc;
+    if (sim->switched != NULL && nc > 0) /* the states of the step to come */
+        sim->switched(sim->switched_ctx, sim, sim->changed, nc);
     *logged = n_ev >= 0;
     if (n_ev < 0)
         return ANET_OK;
@@ -702,6 +703,8 @@ int anet_sim_advance(anet_sim *sim, int64_t to)
             int l = sim->changed[c];
             sim->fa[sim->link_slot[l]] = sim->force * anet_switching_weight(sim->sw, l);
         }
+        if (sim->switched != NULL && nc > 0)
+            sim->switched(sim->switched_ctx, sim, sim->changed, nc);
     }
     return ANET_OK;
 }
@@ -776,6 +779,8 @@ int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, const anet_sim_ho
     const double every = h->checkpoint != NULL ? h->checkpoint_every : 0.0;
     int64_t next_ckpt = checkpoint_after(sim, every, sim->step);
     int rc = ANET_OK, probe = 0, begun = sim->run_begun;
+    sim->switched = h->switched;
+    sim->switched_ctx = h->switched_ctx;
     if (h->progress) /* where it starts (a stop asked for already is seen at the first update) */
         h->progress(h->progress_ctx, sim, sim->step, sim->total_steps);
     for (int k = sim->run_segment; k < sim->n_segments && rc == ANET_OK; k++, begun = 0) {
@@ -860,6 +865,7 @@ int anet_sim_run(anet_sim *sim, anet_observer *obs, int n_obs, const anet_sim_ho
     }
     if (rc == ANET_OK && h->progress)
         h->progress(h->progress_ctx, sim, sim->step, sim->total_steps);
+    sim->switched = NULL;
     return rc;
 }
 

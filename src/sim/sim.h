@@ -94,6 +94,12 @@ typedef struct {
     int (*checkpoint)(void *ctx, const anet_sim *sim, anet_error *err);
     void *checkpoint_ctx;
     double checkpoint_every;
+    /* after each step whose switching changed links: the links (their
+     * indices among the active links) whose state for the switching's
+     * step (anet_switching_step(sim->sw)) differs from the step before;
+     * NULL: not told */
+    void (*switched)(void *ctx, const anet_sim *sim, const int *links, int n);
+    void *switched_ctx;
 } anet_sim_hooks;
 
 struct anet_sim {
@@ -117,7 +123,10 @@ struct anet_sim {
     int n_segments;
     anet_segment *segments;
     int64_t total_steps;
-    int *changed;    /* scratch for switching */
+    int *changed; /* scratch for switching */
+    /* anet_sim_run's hooks' switched, for its duration (NULL otherwise) */
+    void (*switched)(void *ctx, const anet_sim *sim, const int *links, int n);
+    void *switched_ctx;
     double *ev_time; /* events with a stepper that stops on switches: the step's switches */
     int *ev_link, ev_cap;
     double *stress[4];  /* sxx, syy, sxy, sigma_mean, allocated on first need */

@@ -130,6 +130,15 @@ UHYST(hyst_uniform_08, "0.8");
 UHYST(hyst_uniform_085, "0.85");
 UHYST(hyst_uniform_09, "0.9");
 
+/* Fig. 9: switching at tau = 3 (switching_tau3.scene), every switch of
+ * its first 50 active links recorded. */
+static const fig_part switching = {.name = "switching_tau3",
+                                   .scene = "switching_tau3.scene",
+                                   .sets = {"outputs.switches.links=50"},
+                                   .quick_sets = {QUICK_SHEET, "protocol.[0].time=400.0",
+                                                  "protocol.[0].average_from=360.0",
+                                                  "outputs.switches.links=0"}};
+
 /* The movies, as their scenes say. */
 static const fig_part mov1 = {.name = "mov1",
                               .scene = "mov1_active_core.scene",
@@ -1480,6 +1489,175 @@ static int draw_6(fig_ctx *c, anet_error *err)
               open08, open085, open09, tol);
     return ANET_OK;
 }
+
+/* ---- Fig. 9: switching statistics ---------------------------------------------- */
+
+#define WAIT_BINS 40 /* bins of one time unit; the last takes the tail */
+#define COUNT_MAX 16
+
+typedef struct {
+    double tau, lambda, window;
+} fig9_ctx;
+
+static void fig9_chart(FILE *f, int chart, const void *vctx)
+{
+    (void)chart;
+    const fig9_ctx *x = vctx;
+    csv_chart(f);
+    fprintf(f,
+            "set terminal pngcairo size 1400,600 font 'DejaVu Sans,11'\n"
+            "set multiplot layout 1,2 title 'Fig. 9: switching of the active links, tau = 3, P = "
+            "1/2'\n"
+            "set title \"waiting times between switches: exponential, {/Symbol t}' = %.4g\"\n"
+            "set xlabel 'waiting time (gamma/K)'\nset ylabel 'waits in a bin of 1'\n"
+            "set logscale y\nset style fill solid 0.5\nset key inside top right\n"
+            "plot '9.csv' index 0 every ::1::%d using (($2+$3)/2):4 with boxes lc rgb '#1f59d9' "
+            "title 'measured', '' index 0 every ::1::%d using (($2+$3)/2):5 with lines lw 2 lc "
+            "rgb '#d91a1a' title 'exponential law'\n"
+            "unset logscale y\n"
+            "set title \"switches of a link in a window of %g: Poisson, {/Symbol l} = %.4g\"\n"
+            "set xlabel 'switches in the window'\nset ylabel 'windows'\n"
+            "plot '9.csv' index 1 using 2:3 with boxes lc rgb '#1f59d9' title 'measured', '' "
+            "index 1 using 2:4 with linespoints pt 7 lw 2 lc rgb '#d91a1a' title 'Poisson law'\n"
+            "unset multiplot\n",
+            x->tau, WAIT_BINS - 1, WAIT_BINS - 1, x->window, x->lambda);
+}
+
+static int draw_9(fig_ctx *c, anet_error *err)
+{
+    anet_table t;
+    const char *file = "runs/p0000-s000/switches.csv";
+    int rc = fig_read(c, &switching, file, &t, err);
+    if (rc != ANET_OK)
+        return rc;
+    int ct, cl;
+    if ((rc = fig_column(&t, file, "t", &ct, err)) == ANET_OK)
+        rc = fig_column(&t, file, "link", &cl, err);
+    /* the run's length and the law's parameters from its resolved scene */
+    char path[ANET_PATH_MAX + 300];
+    snprintf(path, sizeof path, "%s/parts/%s/runs/p0000-s000/resolved.scene", c->d->outdir,
+             switching.name);
+    anet_scene *scene = rc == ANET_OK ? anet_scene_load(path, NULL, 0, err) : NULL;
+    if (rc == ANET_OK && scene == NULL)
+        rc = err->status;
+    int links = 0;
+    for (int r = 0; rc == ANET_OK && r < t.n_rows; r++)
+        if ((int)anet_table_get(&t, r, cl) + 1 > links)
+            links = (int)anet_table_get(&t, r, cl) + 1;
+    double *last = calloc((size_t)links + 1, sizeof *last);
+    double *waits = calloc((size_t)t.n_rows + 1, sizeof *waits);
+    if (rc == ANET_OK && (last == NULL || waits == NULL))
+        rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
+    double t_end = 0.0, dt = 0.01, p = 0.5, tau = 1.0;
+    anet_study_sheet sh;
+    if (rc == ANET_OK && (rc = anet_study_sheet_of(scene, 0, &sh, err)) == ANET_OK) {
+        t_end = sh.total_time;
+        dt = scene->dynamics.dt;
+        p = scene->activity.p_on;
+        tau = scene->activity.tau;
+    }
+    anet_scene_free(scene);
+    /* waits: from each switch of a link to its next (the first rows, the
+     * states at t = 0, start each link's clock without a switch) */
+    int n_w = 0;
+    const double window = 10.0;
+    const int n_win = (int)floor(t_end / window);
+    int *counts = calloc((size_t)links * (size_t)(n_win > 0 ? n_win : 1) + 1, sizeof *counts);
+    if (rc == ANET_OK && counts == NULL)
+        rc = anet_error_set(err, ANET_ENOMEM, "out of memory");
+    for (int l = 0; rc == ANET_OK && l < links; l++)
+        last[l] = NAN;
+    for (int r = 0; rc == ANET_OK && r < t.n_rows; r++) {
+        const double tr = anet_table_get(&t, r, ct);
+        const int l = (int)anet_table_get(&t, r, cl);
+        if (r < links) /* the states at t = 0 */
+            continue;
+        if (isfinite(last[l]))
+            waits[n_w++] = tr - last[l];
+        last[l] = tr;
+        const int w = (int)floor(tr / window);
+        if (w < n_win)
+            counts[(size_t)l * (size_t)n_win + (size_t)w]++;
+    }
+    anet_table_free(&t);
+    free(last);
+    if (rc == ANET_OK && (n_w < 2 || n_win < 2))
+        rc = anet_error_set(err, ANET_EINPUT, "%s/parts/%s/%s: too few switches (%d waits)",
+                            c->d->outdir, switching.name, file, n_w);
+    double tau_w = NAN, tau_h = NAN, lam = NAN, lam_h = NAN, fano = NAN, fano_h = NAN;
+    anet_atomic a;
+    if (rc == ANET_OK && (rc = fig_open(c, ".csv", &a, err)) == ANET_OK) {
+        double sum = 0.0;
+        for (int k = 0; k < n_w; k++)
+            sum += waits[k];
+        tau_w = sum / n_w; /* the exponential law's maximum-likelihood mean */
+        tau_h = 1.96 * tau_w / sqrt((double)n_w);
+        long hist[WAIT_BINS] = {0};
+        for (int k = 0; k < n_w; k++) {
+            int b = (int)floor(waits[k]);
+            hist[b < WAIT_BINS ? b : WAIT_BINS - 1]++;
+        }
+        fputs("block,lo,hi,count,law\n", a.f);
+        for (int b = 0; b < WAIT_BINS; b++) {
+            const double hi = b + 1 < WAIT_BINS ? b + 1.0 : INFINITY;
+            const double law = n_w * (exp(-b / tau_w) - (isfinite(hi) ? exp(-hi / tau_w) : 0.0));
+            fprintf(a.f, "waits,%d,%g,%ld,%.6g\n", b, isfinite(hi) ? hi : b + 1.0, hist[b], law);
+        }
+        next_block(a.f);
+        /* counts in windows: their mean, their variance over their mean */
+        const long m = (long)links * n_win;
+        double cs = 0.0, cq = 0.0;
+        long ch[COUNT_MAX + 1] = {0};
+        for (long k = 0; k < m; k++) {
+            cs += counts[k];
+            ch[counts[k] < COUNT_MAX ? counts[k] : COUNT_MAX]++;
+        }
+        lam = cs / m;
+        for (long k = 0; k < m; k++)
+            cq += (counts[k] - lam) * (counts[k] - lam);
+        fano = cq / (m - 1) / lam;
+        lam_h = 1.96 * sqrt(lam / m);
+        fano_h = 1.96 * sqrt(2.0 / (m - 1));
+        double pk = exp(-lam);
+        for (int k = 0; k <= COUNT_MAX; k++) {
+            fprintf(a.f, "counts,%d,%ld,%.6g\n", k, ch[k], m * pk);
+            pk *= lam / (k + 1);
+        }
+        rc = anet_atomic_commit(&a, err);
+    }
+    free(waits);
+    free(counts);
+    if (rc != ANET_OK)
+        return rc;
+    fig9_ctx x = {tau_w, lam, window};
+    const char *names[1] = {"9"};
+    if ((rc = fig_charts(c, "9", names, 1, fig9_chart, &x, err)) != ANET_OK)
+        return rc;
+    /* the exact laws of the discrete process (docs/model.md): a link leaves
+     * ON with probability q_on = (1 - P)(1 - e^{-dt/tau}) a step, OFF with
+     * q_off = P(1 - e^{-dt/tau}) */
+    const double e = 1.0 - exp(-dt / tau), q_on = (1 - p) * e, q_off = p * e;
+    const double mean_wait = 0.5 * (dt / q_on + dt / q_off);
+    const double rate = 2.0 * q_on * q_off / (q_on + q_off) / dt;
+    char study[80];
+    snprintf(study, sizeof study, "exponential, mean %.4g", mean_wait);
+    fig_claim(c, "waiting times between switches are exponential with mean tau/P = 2 tau", study,
+              mean_wait, mean_wait, tau_w, tau_h, "gamma/K",
+              "tau' fitted (maximum likelihood: the mean) to %d waits of %d links; the study's "
+              "law at P = 1/2, exact for the discrete steps: dt / q",
+              n_w, links);
+    snprintf(study, sizeof study, "Poisson, lambda = %.4g", rate * window);
+    fig_claim(c, "switch counts in a window are Poisson: mean", study, rate * window, rate * window,
+              lam, lam_h, "switches",
+              "lambda fitted (the mean count) over %d links x %d windows of %g", links, n_win,
+              window);
+    fig_claim(c, "switch counts in a window are Poisson: variance / mean = 1", "1", 1.0, 1.0, fano,
+              fano_h, "",
+              "the index of dispersion; its 95 %% interval for Poisson counts, 1.96 sqrt(2 / (m "
+              "- 1)), m windows");
+    return ANET_OK;
+}
+
 /* ---- the movies ----------------------------------------------------------------- */
 
 typedef struct {
@@ -1608,6 +1786,10 @@ const fig_def anet_fig_defs[] = {
      {&stoch_f1, &stoch_f03},
      draw_7},
     {"8", "defects, p = 1 .. 0.97: the folds and O from the intact mean shape", {&defects}, draw_8},
+    {"9",
+     "switching statistics at tau = 3: waiting times and counts in a window",
+     {&switching},
+     draw_9},
     {"mov1", "Mov1: the active core folding (movie and Rg(t))", {&mov1}, draw_mov1},
     {"mov2", "Mov2: the active periphery folding (movie and Rg(t))", {&mov2}, draw_mov2},
 };

@@ -314,3 +314,18 @@ if(TEST cli_fuzz_short)
   set_tests_properties(cli_fuzz_short PROPERTIES TIMEOUT 900 COST 100000
                        ENVIRONMENT ANET_OSMESA=${ANET_OSMESA})
 endif()
+
+# anet figure: the quick version of every figure of the study, its files,
+# its CSV's shape and the physics that is cheap to assert, against the
+# test's own computation (figure_check.sh, figure_check.py); bad input
+foreach(group steady phi loops pictures samples movies switching)
+  anet_script_test(figure_${group} figure_check.sh ${group})
+endforeach()
+anet_cli_test(figure_unknown 2 "figure: no figure '2' \\(anet figure --list\\)" figure 2)
+anet_cli_test(figure_none 2 "figure: which figure\\? \\(anet figure --list names them\\)" figure)
+anet_cli_test(figure_two 2 "figure: one figure at a time \\('1', then '3a'\\)" figure 1 3a)
+anet_cli_test(figure_bad_jobs 2 "--jobs '0': a whole number, 1 to 4096" figure 1 --jobs 0)
+anet_cli_test(figure_bad_option 2 "figure: unknown option '--fast'" figure 1 --fast)
+anet_cli_test(figure_list 0 "  1     the four patterns.*  3a    steady Rg.*  6     hysteresis.*  mov2 "
+  figure --list)
+anet_cli_test(help_figure 0 "usage: anet figure ID .*--quick.*--scenes DIR.*--plan" help figure)

@@ -3,7 +3,7 @@
 # (SIGINT and kill -9) and resumed give the uninterrupted run's outputs.
 #
 # A 30 x 30 sheet through a long stage (300 time units) and a force sweep, with a movie,
-# every CSV output and checkpoints every 10 time units, runs once straight.
+# every CSV output (every switch of every link too) and checkpoints every 10 time units, runs once straight.
 # Then runs of the same scene are stopped at random moments (a fraction
 # 0.15 to 0.9 of the straight run's wall time; the seed is printed, and
 # ANET_RESUME_SEED=S repeats it), one of them twice, and each time:
@@ -38,6 +38,7 @@ run() {
         --set 'protocol=({ time = 300.0; average_from = 10.0; }, { force = { from = 0.0; to = 0.4; step = 0.2; }; time = 5.0; average_from = 2.0; })' \
         --set 'outputs.movie={ file = "m.mp4"; every = 0.5; width = 64; height = 64; }' \
         --set 'outputs.state.at=(1.0, 50.0, "end")' \
+        --set 'outputs.switches={ file = "switches.csv"; links = 0; }' \
         --set 'outputs.checkpoint.every=10.0' "$@"
 }
 frames() { "$ffprobe" -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 "$1"; }
@@ -75,7 +76,7 @@ stop() {
     fi
     want=130; [ "$sig" = KILL ] && want=137
     [ $rc = $want ] || fail "$d: SIG$sig: exit $rc, expected $want: $(cat "$d.err")"
-    for f in observables.csv summary.csv state.csv state_links.csv; do
+    for f in observables.csv summary.csv state.csv state_links.csv switches.csv; do
         [ ! -s "$d/$f" ] || [ "$(tail -c 1 "$d/$f" | od -An -c | tr -d ' ')" = '\n' ] ||
             fail "$d: SIG$sig: $f does not end on a whole row"
     done
@@ -104,7 +105,7 @@ resume() {
     # (a resumed run the signal came too late for has completed already)
     [ "$(cat "$d/run.status")" = complete ] ||
         "$anet" run --resume "$d" --quiet 2> "$d.err" || fail "$d: --resume: $(cat "$d.err")"
-    for f in observables.csv summary.csv state.csv state_links.csv; do
+    for f in observables.csv summary.csv state.csv state_links.csv switches.csv; do
         cmp -s "$work/straight/$f" "$d/$f" || fail "$d: $f differs from the straight run's"
     done
     [ "$(cat "$d/run.status")" = complete ] || fail "$d: run.status says $(cat "$d/run.status")"
