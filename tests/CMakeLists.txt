@@ -164,7 +164,8 @@ if(ANET_SANITIZED)
          cli_golden_portable_kernel cli_golden_deterministic cli_golden_softpipe
          cli_timing_line cli_scene_stochasticity_core_quick cli_scene_defects_core_quick
          cli_scene_defects_core_picture cli_scene_stochasticity_core_picture
-         cli_golden_tiny_pixelmatch)
+         cli_golden_tiny_pixelmatch cli_figure_steady cli_figure_pictures cli_figure_samples
+         cli_figure_movies)
   endif()
   foreach(t ${egl_tests})
     if(TEST ${t})

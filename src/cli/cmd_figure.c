@@ -1,5 +1,6 @@
 /* anet figure ID [-o DIR] [--quick] [--jobs N] [--scenes DIR] [--set KEY=VALUE]...
  *             [--plan] [--quiet]
+ * anet figure all [...]   (every figure in turn)
  * anet figure --list
  *
  * The options, the progress and the claims table; the figures themselves
@@ -137,7 +138,8 @@ int anet_cmd_figure(int argc, char **argv)
         rc = anet_error_set(&err, ANET_EUSAGE,
                             "figure: which figure? (anet figure --list names them)");
     int figure = -1;
-    if (rc == ANET_OK && (figure = anet_figure_find(id)) < 0)
+    const int all = rc == ANET_OK && strcmp(id, "all") == 0;
+    if (rc == ANET_OK && !all && (figure = anet_figure_find(id)) < 0)
         rc = anet_error_set(&err, ANET_EUSAGE, "figure: no figure '%s' (anet figure --list)", id);
     if (rc != ANET_OK)
         return anet_cli_fail(&err);
@@ -152,29 +154,42 @@ int anet_cmd_figure(int argc, char **argv)
                           .outdir = outdir,
                           .stop = anet_cli_stop_requested,
                           .run_setup = anet_cli_catch_signals_patient};
+    int rank = 0;
+    d.rank = &rank;
+    const int first = all ? 0 : figure, last = all ? anet_figure_count() - 1 : figure;
     if (plan) {
-        anet_sweep_plan pl;
-        if ((rc = anet_figure_estimate(&d, &pl, &err)) != ANET_OK)
-            return anet_cli_fail(&err);
-        printf("figure %s: %d runs, %d done before in %s, %.3g node-steps to run\n", id, pl.runs,
-               pl.done_before, outdir, pl.steps);
+        for (int k = first; k <= last; k++) {
+            anet_sweep_plan pl;
+            d.figure = k;
+            if ((rc = anet_figure_estimate(&d, &pl, &err)) != ANET_OK)
+                return anet_cli_fail(&err);
+            printf("figure %s: %d runs, %d done before in %s, %.3g node-steps to run\n",
+                   anet_figure_id(k), pl.runs, pl.done_before, outdir, pl.steps);
+        }
         return 0;
     }
     progress p = {.quiet = quiet, .tty = isatty(2)};
     anet_figure_observer obs = {&p, fig_part, {&p, fig_begin, NULL, fig_end}, print_claim};
     anet_cli_catch_signals();
     const double t0 = anet_cli_now();
-    rc = anet_figure_run(&d, &obs, &err);
+    rc = ANET_OK;
+    for (int k = first; k <= last && rc == ANET_OK; k++) {
+        d.figure = k;
+        id = anet_figure_id(k);
+        if (all && rank == 0)
+            printf("# figure %s: %s\n", id, anet_figure_title(k));
+        rc = anet_figure_run(&d, &obs, &err);
+        if (rc == ANET_OK && rank == 0 && !quiet)
+            fprintf(stderr, "anet: figure %s: wrote %s/%s.png, %s.csv and %s_claims.csv (%.1f s)\n",
+                    id, outdir, id, id, id, anet_cli_now() - t0);
+    }
+    if (rank > 0) /* rank 0 reports */
+        return 0;
     if (rc == ANET_EINTR) {
         const int sig = anet_cli_stop_signal();
         fprintf(stderr, "%sanet: %s (signal %d, %s)\n", isatty(2) ? "\r\033[K" : "", err.text, sig,
                 strsignal(sig));
         return 128 + sig;
     }
-    if (rc != ANET_OK)
-        return anet_cli_fail(&err);
-    if (!quiet)
-        fprintf(stderr, "anet: figure %s: wrote %s/%s.png, %s.csv and %s_claims.csv (%.1f s)\n", id,
-                outdir, id, id, id, anet_cli_now() - t0);
-    return 0;
+    return rc == ANET_OK ? 0 : anet_cli_fail(&err);
 }

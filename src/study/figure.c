@@ -299,6 +299,36 @@ static void number(FILE *f, double x)
         fputs("nan", f);
 }
 
+/* x as the claims' tables write it: 4 significant digits, "-" for none. */
+static void md_number(FILE *f, double x, double h, const char *unit)
+{
+    if (!isfinite(x))
+        fputs("-", f);
+    else if (isfinite(h))
+        fprintf(f, "%.4g +- %.2g%s%s", x, h, unit[0] != '\0' ? " " : "", unit);
+    else
+        fprintf(f, "%.4g%s%s", x, unit[0] != '\0' ? " " : "", unit);
+}
+
+/* OUT/<id>_claims.md: the claims as a Markdown table (docs/study.md's). */
+static int write_claims_md(fig_ctx *c, anet_error *err)
+{
+    anet_atomic a;
+    int rc = fig_open(c, "_claims.md", &a, err);
+    if (rc != ANET_OK)
+        return rc;
+    fputs("| the study says | its value | anet measures (95 % interval) | verdict | how |\n"
+          "|---|---|---|---|---|\n",
+          a.f);
+    for (int i = 0; i < c->n_claims; i++) {
+        const anet_figure_claim *k = &c->claims[i];
+        fprintf(a.f, "| %s | %s | ", k->statement, k->study);
+        md_number(a.f, k->measured, k->ci95, k->unit);
+        fprintf(a.f, " | **%s** | %s |\n", k->verdict, k->note);
+    }
+    return anet_atomic_commit(&a, err);
+}
+
 /* OUT/<id>_claims.csv from the claims the drawing recorded. */
 static int write_claims(fig_ctx *c, anet_error *err)
 {
@@ -340,19 +370,27 @@ int anet_figure_run(const anet_figure_desc *d, const anet_figure_observer *obs, 
         return rc;
     static part_sweep s;
     const int n = n_parts(c.def);
+    int rank = 0;
     for (int i = 0; rc == ANET_OK && i < n; i++) {
         if ((rc = part_setup(&c, c.def->parts[i], &s, err)) != ANET_OK)
             break;
-        if (obs != NULL && obs->part != NULL)
+        s.desc.rank = &rank;
+        if (obs != NULL && obs->part != NULL && anet_sweep_launched_rank() == 0)
             rc = obs->part(obs->ctx, c.def->parts[i]->name, i, n, err);
         if (rc == ANET_OK)
             rc = anet_sweep_run(&s.desc, obs != NULL ? &obs->sweep : NULL, err);
         part_free(&s);
     }
+    if (d->rank != NULL)
+        *d->rank = rank;
+    if (rank > 0) /* rank 0 draws */
+        return ANET_OK;
     if (rc == ANET_OK)
         rc = c.def->draw(&c, err);
     if (rc == ANET_OK)
         rc = write_claims(&c, err);
+    if (rc == ANET_OK)
+        rc = write_claims_md(&c, err);
     for (int i = 0; rc == ANET_OK && obs != NULL && obs->claim != NULL && i < c.n_claims; i++)
         rc = obs->claim(obs->ctx, &c.claims[i], err);
     return rc;

@@ -49,6 +49,7 @@ typedef struct {
     const char *outdir; /* made if missing */
     int (*stop)(void);  /* as anet_sweep_desc's */
     void (*run_setup)(void);
+    int *rank; /* if not NULL: this process's MPI rank (0 without MPI); only rank 0 draws */
 } anet_figure_desc;
 
 /* One claim as checked. */

@@ -1482,6 +1482,17 @@ int anet_sweep_launched_ranks(void)
     return 1;
 }
 
+int anet_sweep_launched_rank(void)
+{
+    static const char *const vars[] = {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"};
+    for (size_t i = 0; i < sizeof vars / sizeof *vars; i++) {
+        const char *v = getenv(vars[i]);
+        if (v != NULL)
+            return atoi(v);
+    }
+    return 0;
+}
+
 /* The sweep of d, its runs not yet planned (free sw->run and sw->sets). */
 static int sweep_init(sweep *sw, const anet_sweep_desc *d, anet_error *err)
 {
@@ -1617,6 +1628,17 @@ int anet_sweep_estimate(const anet_sweep_desc *d, anet_sweep_plan *pl, anet_erro
     return rc;
 }
 
+#ifdef ANET_HAVE_MPI
+/* MPI ends with the process (atexit), after its last sweep. */
+static void mpi_end(void)
+{
+    int done = 0;
+    MPI_Finalized(&done);
+    if (!done)
+        MPI_Finalize();
+}
+#endif
+
 int anet_sweep_run(const anet_sweep_desc *d, const anet_sweep_observer *obs, anet_error *err)
 {
     sweep sw = {.d = d};
@@ -1628,8 +1650,10 @@ int anet_sweep_run(const anet_sweep_desc *d, const anet_sweep_observer *obs, ane
         setenv("OMPI_MCA_mpi_warn_on_fork", "0", 0); /* each run is a child process */
         int inited = 0;
         MPI_Initialized(&inited);
-        if (!inited)
+        if (!inited) { /* once a process: a figure runs a sweep per part */
             MPI_Init(NULL, NULL);
+            atexit(mpi_end);
+        }
         MPI_Comm_rank(MPI_COMM_WORLD, &rank);
         MPI_Comm_size(MPI_COMM_WORLD, &n_ranks);
         if (d->rank != NULL)
@@ -1655,10 +1679,6 @@ int anet_sweep_run(const anet_sweep_desc *d, const anet_sweep_observer *obs, ane
 #endif
         rc = ANET_OK; /* rank 0 reports */
     }
-#ifdef ANET_HAVE_MPI
-    if (n_ranks > 1)
-        MPI_Finalize();
-#endif
     free(sw.run);
     free(sw.sets);
     free(sw.rg);

@@ -131,6 +131,10 @@ int anet_sweep_estimate(const anet_sweep_desc *d, anet_sweep_plan *plan, anet_er
  * PMIX_SIZE). */
 int anet_sweep_launched_ranks(void);
 
+/* This process's rank as mpirun's environment gives it (OMPI_COMM_WORLD_RANK,
+ * PMI_RANK, PMIX_RANK); 0 without one. */
+int anet_sweep_launched_rank(void);
+
 /* Runs the sweep. A run not done before is started anew, or, when its
  * folder holds a checkpoint (run/run.h: an earlier sweep was stopped),
  * resumed from it. When d->stop() says so, no run is started any more,

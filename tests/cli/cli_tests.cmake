@@ -199,6 +199,7 @@ anet_cli_test(sweep_vary_needs_value 2 "--vary needs a value" sweep tiny.scene -
 # installs it, so CI always runs this)
 find_program(ANET_MPIRUN NAMES mpirun mpiexec)
 anet_tool_test(sweep_mpi sweep_mpi_check.sh "${ANET_MPIRUN}" "${MPI_C_FOUND}" "OpenMPI")
+anet_tool_test(figure_mpi figure_mpi_check.sh "${ANET_MPIRUN}" "${MPI_C_FOUND}" "OpenMPI")
 # the study's scenes carry their sweeps: quick versions of two of them
 anet_cli_test(sweep_scene_defects 0 "4 points x 2 samples = 8 runs.*wrote .*ensemble.csv"
   sweep ${PROJECT_SOURCE_DIR}/scenes/defects_core.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_defects

@@ -88,6 +88,11 @@ stop() {
         echo "  SIGINT at $(sed -n 's/^interrupted: interrupted at \(t = [0-9.e+]*\).*/\1/p' "$d/run.status"): exit 130, whole CSVs, a movie of $n frames"
         ;;
     KILL)
+        if [ "$(head -n 1 "$d/run.status")" = complete ]; then
+            # killed between writing its last output and its exit: it had ended
+            echo "  (KILL came as the run was exiting, its outputs complete: nothing to check)"
+            return 1
+        fi
         [ "$(head -n 1 "$d/run.status")" = running ] || fail "$d: after kill -9 run.status says $(cat "$d/run.status")"
         echo "  kill -9: whole CSVs, run.status running"
         ;;
