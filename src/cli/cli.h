@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "scene/scene.h"
 #include "sim/sim.h"
+#include "study/sweep.h"
 
 #define ANET_MAX_SETS 256
 
@@ -109,6 +110,23 @@ int anet_cli_fail(const anet_error *err);
 
 /* The command line joined by spaces, shell-quoted where needed (static buffer). */
 const char *anet_cli_command_line(int argc, char **argv);
+
+/* The progress of a sweep's runs: a line when it begins, then one line,
+ * updated on a terminal (else every tenth of the runs), and each failed
+ * run's reason (anet sweep, each part of anet figure). */
+typedef struct {
+    int quiet, tty, total;
+    double t0;
+    double run_wall; /* the runs' own wall-clock time, summed */
+    int jobs;
+} anet_cli_sweep_progress;
+
+anet_sweep_observer anet_cli_sweep_observer(anet_cli_sweep_progress *p);
+
+/* The exit code of a sweep or figure that returned rc: 128 + the signal
+ * when one stopped it (saying so: run it again to go on), else as
+ * anet_cli_fail. */
+int anet_cli_sweep_exit(int rc, const anet_error *err);
 
 int anet_cmd_run(int argc, char **argv);
 int anet_cmd_info(int argc, char **argv);

@@ -15,51 +15,12 @@
 #include "cli/cli.h"
 #include "study/figure.h"
 
-typedef struct {
-    int quiet, tty, total, finished, failed;
-    double t0;
-} progress;
-
 static int fig_part(void *ctx, const char *name, int i, int n, anet_error *err)
 {
     (void)err;
-    const progress *p = ctx;
+    const anet_cli_sweep_progress *p = ctx;
     if (!p->quiet)
         fprintf(stderr, "anet: figure: part %d of %d: %s\n", i + 1, n, name);
-    return ANET_OK;
-}
-
-static int fig_begin(void *ctx, const anet_sweep_plan *pl, anet_error *err)
-{
-    (void)err;
-    progress *p = ctx;
-    p->total = pl->runs - pl->done_before;
-    p->t0 = anet_cli_now();
-    if (!p->quiet)
-        fprintf(stderr, "anet: figure:   %d runs, %d done before, %d to run (%.3g node-steps)\n",
-                pl->runs, pl->done_before, p->total, pl->steps);
-    return ANET_OK;
-}
-
-static int fig_end(void *ctx, const anet_sweep_item *r, int done, int failed, int running,
-                   anet_error *err)
-{
-    (void)err;
-    progress *p = ctx;
-    if (!r->ok)
-        fprintf(stderr, "%sanet: figure: run %s failed: %s\n", p->tty ? "\r\033[K" : "", r->name,
-                r->why);
-    if (p->quiet)
-        return ANET_OK;
-    const int finished = done + failed;
-    const double elapsed = anet_cli_now() - p->t0;
-    const double eta = finished > 0 ? elapsed / finished * (p->total - finished) : NAN;
-    if (p->tty || finished == p->total)
-        fprintf(stderr,
-                "%sanet: figure:   %d/%d runs ended (%d failed), %d running, %.0f s, ETA "
-                "%.0f s%s",
-                p->tty ? "\r\033[K" : "", finished, p->total, failed, running, elapsed, eta,
-                p->tty && finished < p->total ? "" : "\n");
     return ANET_OK;
 }
 
@@ -168,8 +129,8 @@ int anet_cmd_figure(int argc, char **argv)
         }
         return 0;
     }
-    progress p = {.quiet = quiet, .tty = isatty(2)};
-    anet_figure_observer obs = {&p, fig_part, {&p, fig_begin, NULL, fig_end}, print_claim};
+    anet_cli_sweep_progress p = {.quiet = quiet, .tty = isatty(2), .jobs = (int)jobs};
+    anet_figure_observer obs = {&p, fig_part, anet_cli_sweep_observer(&p), print_claim};
     anet_cli_catch_signals();
     const double t0 = anet_cli_now();
     rc = ANET_OK;
@@ -185,11 +146,5 @@ int anet_cmd_figure(int argc, char **argv)
     }
     if (rank > 0) /* rank 0 reports */
         return 0;
-    if (rc == ANET_EINTR) {
-        const int sig = anet_cli_stop_signal();
-        fprintf(stderr, "%sanet: %s (signal %d, %s)\n", isatty(2) ? "\r\033[K" : "", err.text, sig,
-                strsignal(sig));
-        return 128 + sig;
-    }
-    return rc == ANET_OK ? 0 : anet_cli_fail(&err);
+    return anet_cli_sweep_exit(rc, &err);
 }

@@ -24,53 +24,6 @@ typedef struct {
     anet_cli_scene_opts scene;
 } options;
 
-/* The progress of the sweep: one line, updated on a terminal. */
-typedef struct {
-    int quiet, tty, total;
-    double t0;
-    double run_wall; /* the runs' own wall-clock time, summed */
-    int jobs;
-} progress;
-
-static int sweep_begin(void *ctx, const anet_sweep_plan *pl, anet_error *err)
-{
-    (void)err;
-    progress *p = ctx;
-    p->total = pl->runs - pl->done_before;
-    p->t0 = anet_cli_now();
-    if (!p->quiet)
-        fprintf(stderr,
-                "anet: sweep: %d point%s x %d sample%s = %d runs; %d done before, %d to run "
-                "(%d from their checkpoints; %.3g node-steps)\n",
-                pl->points, pl->points == 1 ? "" : "s", pl->samples, pl->samples == 1 ? "" : "s",
-                pl->runs, pl->done_before, p->total, pl->to_resume, pl->steps);
-    if (!p->quiet && pl->ranks > 1)
-        fprintf(stderr, "anet: sweep: %d MPI ranks\n", pl->ranks);
-    return ANET_OK;
-}
-
-static int sweep_end(void *ctx, const anet_sweep_item *r, int done, int failed, int running,
-                     anet_error *err)
-{
-    (void)err;
-    progress *p = ctx;
-    p->run_wall += r->wall;
-    if (!r->ok)
-        fprintf(stderr, "%sanet: sweep: run %s failed: %s\n", p->tty ? "\r\033[K" : "", r->name,
-                r->why);
-    if (p->quiet)
-        return ANET_OK;
-    const int finished = done + failed;
-    const double elapsed = anet_cli_now() - p->t0;
-    const double eta = finished > 0 ? elapsed / finished * (p->total - finished) : NAN;
-    if (p->tty || finished == p->total ||
-        (10 * finished) / p->total != (10 * (finished - 1)) / p->total)
-        fprintf(stderr, "%ssweep: %d/%d runs ended (%d failed), %d running, %.0f s, ETA %.0f s%s",
-                p->tty ? "\r\033[K" : "", finished, p->total, failed, running, elapsed, eta,
-                p->tty && finished < p->total ? "" : "\n");
-    return ANET_OK;
-}
-
 /* One of our options at argv[*i] into o (*used = 1), or not ours. */
 static int own_option(int argc, char **argv, int *i, options *o, int *used, anet_error *err)
 {
@@ -144,7 +97,7 @@ int anet_cmd_sweep(int argc, char **argv)
         o.samples = 1;
     anet_scene_free(scene); /* checked here; each run loads its own */
     if (rc == ANET_OK) {
-        progress p = {o.quiet, isatty(2), 0, 0.0, 0.0, (int)o.jobs};
+        anet_cli_sweep_progress p = {o.quiet, isatty(2), 0, 0.0, 0.0, (int)o.jobs};
         int rank = 0;
         anet_sweep_desc d = {.scene_path = o.scene.scene_path,
                              .sets = o.scene.sets,
@@ -161,7 +114,7 @@ int anet_cmd_sweep(int argc, char **argv)
                              .stop = anet_cli_stop_requested,
                              .run_setup = anet_cli_catch_signals_patient};
         anet_cli_catch_signals();
-        anet_sweep_observer obs = {&p, sweep_begin, NULL, sweep_end};
+        anet_sweep_observer obs = anet_cli_sweep_observer(&p);
         rc = anet_sweep_run(&d, &obs, &err);
         if (rank > 0) /* rank 0 reports */
             return 0;
@@ -179,11 +132,5 @@ int anet_cmd_sweep(int argc, char **argv)
     }
     for (int a = 0; a < o.n_axes; a++)
         anet_sweep_axis_free(&o.axes[a]);
-    if (rc == ANET_EINTR) {
-        const int sig = anet_cli_stop_signal();
-        fprintf(stderr, "%sanet: %s (signal %d, %s)\n", isatty(2) ? "\r\033[K" : "", err.text, sig,
-                strsignal(sig));
-        return 128 + sig;
-    }
-    return rc == ANET_OK ? 0 : anet_cli_fail(&err);
+    return anet_cli_sweep_exit(rc, &err);
 }

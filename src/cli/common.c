@@ -651,15 +651,16 @@ static const char sweep_help[] =
     "4 an output could not be written.\n";
 
 static const char figure_help[] =
-    "usage: anet figure ID [-o DIR] [--quick] [--jobs N] [--scenes DIR]\n"
+    "usage: anet figure ID|all [-o DIR] [--quick] [--jobs N] [--scenes DIR]\n"
     "                   [--set KEY=VALUE]... [--plan] [--quiet]\n"
     "       anet figure --list\n"
     "\n"
     "Makes figure ID of the study (--list names them: 1, 3a, ..., mov1; all: every\n"
-    "one in turn) in one command. Its parts are sweeps of the project's scene files (built into anet; a\n"
-    "copy of each is written into DIR/scenes/), run into DIR/parts/PART (default DIR\n"
-    "./study, ./study-quick with --quick) on --jobs worker processes (default: every\n"
-    "core). Figures share parts: 3a, 3d and 5a read the same four sweeps, run once.\n"
+    "one in turn) in one command. Its parts are sweeps of the project's scene files\n"
+    "(built into anet; a copy of each is written into DIR/scenes/), run into\n"
+    "DIR/parts/PART (default DIR ./study, ./study-quick with --quick) on --jobs\n"
+    "worker processes (default: every core). Figures share parts: 3a, 3d and 5a read\n"
+    "the same four sweeps, run once.\n"
     "Resumable as anet sweep is: stopped and started again into DIR, it goes on.\n"
     "\n"
     "Once the parts are done it writes DIR/ID.png and .svg (gnuplot), DIR/ID.csv (the\n"

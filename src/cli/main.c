@@ -10,11 +10,10 @@
 static const struct {
     const char *name;
     int (*fn)(int argc, char **argv);
-} commands[] = {{"run", anet_cmd_run},           {"info", anet_cmd_info},
-                {"bench", anet_cmd_bench},       {"compare", anet_cmd_compare},
-                {"accuracy", anet_cmd_accuracy}, {"limits", anet_cmd_limits},
-                {"sweep", anet_cmd_sweep},       {"figure", anet_cmd_figure},
-                {"render", anet_cmd_render}};
+} commands[] = {
+    {"run", anet_cmd_run},         {"info", anet_cmd_info},         {"bench", anet_cmd_bench},
+    {"compare", anet_cmd_compare}, {"accuracy", anet_cmd_accuracy}, {"limits", anet_cmd_limits},
+    {"sweep", anet_cmd_sweep},     {"figure", anet_cmd_figure},     {"render", anet_cmd_render}};
 #define N_COMMANDS ((int)(sizeof commands / sizeof *commands))
 
 /* "run, info, ..., help": every command's name. */

@@ -139,3 +139,60 @@ int anet_cli_progress_update(void *ctx, const anet_sim *sim, int64_t step, int64
     fflush(stderr);
     return 0;
 }
+
+/* ---- a sweep's progress (anet sweep, the parts of anet figure) ---- */
+
+static int sweep_begin(void *ctx, const anet_sweep_plan *pl, anet_error *err)
+{
+    (void)err;
+    anet_cli_sweep_progress *p = ctx;
+    p->total = pl->runs - pl->done_before;
+    p->t0 = anet_cli_now();
+    if (!p->quiet)
+        fprintf(stderr,
+                "anet: sweep: %d point%s x %d sample%s = %d runs; %d done before, %d to run "
+                "(%d from their checkpoints; %.3g node-steps)\n",
+                pl->points, pl->points == 1 ? "" : "s", pl->samples, pl->samples == 1 ? "" : "s",
+                pl->runs, pl->done_before, p->total, pl->to_resume, pl->steps);
+    if (!p->quiet && pl->ranks > 1)
+        fprintf(stderr, "anet: sweep: %d MPI ranks\n", pl->ranks);
+    return ANET_OK;
+}
+
+static int sweep_end(void *ctx, const anet_sweep_item *r, int done, int failed, int running,
+                     anet_error *err)
+{
+    (void)err;
+    anet_cli_sweep_progress *p = ctx;
+    p->run_wall += r->wall;
+    if (!r->ok)
+        fprintf(stderr, "%sanet: sweep: run %s failed: %s\n", p->tty ? "\r\033[K" : "", r->name,
+                r->why);
+    if (p->quiet)
+        return ANET_OK;
+    const int finished = done + failed;
+    const double elapsed = anet_cli_now() - p->t0;
+    const double eta = finished > 0 ? elapsed / finished * (p->total - finished) : NAN;
+    if (p->tty || finished == p->total ||
+        (10 * finished) / p->total != (10 * (finished - 1)) / p->total)
+        fprintf(stderr, "%ssweep: %d/%d runs ended (%d failed), %d running, %.0f s, ETA %.0f s%s",
+                p->tty ? "\r\033[K" : "", finished, p->total, failed, running, elapsed, eta,
+                p->tty && finished < p->total ? "" : "\n");
+    return ANET_OK;
+}
+
+anet_sweep_observer anet_cli_sweep_observer(anet_cli_sweep_progress *p)
+{
+    return (anet_sweep_observer){p, sweep_begin, NULL, sweep_end};
+}
+
+int anet_cli_sweep_exit(int rc, const anet_error *err)
+{
+    if (rc == ANET_EINTR) {
+        const int sig = anet_cli_stop_signal();
+        fprintf(stderr, "%sanet: %s (signal %d, %s)\n", isatty(2) ? "\r\033[K" : "", err->text, sig,
+                strsignal(sig));
+        return 128 + sig;
+    }
+    return rc == ANET_OK ? 0 : anet_cli_fail(err);
+}

@@ -229,7 +229,8 @@ int fig_charts(const fig_ctx *c, const char *base, const char *const *names, int
 }
 
 static anet_figure_claim *claim_slot(fig_ctx *c, const char *statement, const char *study,
-                                     double measured, double ci95, const char *unit)
+                                     double measured, double ci95, const char *unit,
+                                     const char *note, va_list ap)
 {
     if (c->n_claims == FIG_MAX_CLAIMS)
         return NULL; /* a figure with more claims than this is a bug; tests list each */
@@ -237,19 +238,19 @@ static anet_figure_claim *claim_slot(fig_ctx *c, const char *statement, const ch
     *k = (anet_figure_claim){.measured = measured, .ci95 = ci95, .unit = unit, .verdict = ""};
     snprintf(k->statement, sizeof k->statement, "%s", statement);
     snprintf(k->study, sizeof k->study, "%s", study);
+    vsnprintf(k->note, sizeof k->note, note, ap);
     return k;
 }
 
 void fig_claim(fig_ctx *c, const char *statement, const char *study, double lo, double hi,
                double measured, double ci95, const char *unit, const char *note, ...)
 {
-    anet_figure_claim *k = claim_slot(c, statement, study, measured, ci95, unit);
-    if (k == NULL)
-        return;
     va_list ap;
     va_start(ap, note);
-    vsnprintf(k->note, sizeof k->note, note, ap);
+    anet_figure_claim *k = claim_slot(c, statement, study, measured, ci95, unit, note, ap);
     va_end(ap);
+    if (k == NULL)
+        return;
     const double h = isfinite(ci95) ? ci95 : 0.0;
     if (c->d->quick) {
         k->verdict = "quick";
@@ -269,13 +270,12 @@ void fig_claim(fig_ctx *c, const char *statement, const char *study, double lo, 
 void fig_claim_open(fig_ctx *c, const char *statement, const char *study, double measured,
                     double ci95, const char *unit, const char *note, ...)
 {
-    anet_figure_claim *k = claim_slot(c, statement, study, measured, ci95, unit);
-    if (k == NULL)
-        return;
     va_list ap;
     va_start(ap, note);
-    vsnprintf(k->note, sizeof k->note, note, ap);
+    anet_figure_claim *k = claim_slot(c, statement, study, measured, ci95, unit, note, ap);
     va_end(ap);
+    if (k == NULL)
+        return;
     k->verdict = c->d->quick ? "quick" : "cannot tell";
 }
 
@@ -339,21 +339,17 @@ static int write_claims(fig_ctx *c, anet_error *err)
     fputs("figure,statement,study,measured,ci95,unit,verdict,note\n", a.f);
     for (int i = 0; i < c->n_claims; i++) {
         const anet_figure_claim *k = &c->claims[i];
-        quoted(a.f, c->def->id);
-        fputc(',', a.f);
-        quoted(a.f, k->statement);
-        fputc(',', a.f);
-        quoted(a.f, k->study);
-        fputc(',', a.f);
-        number(a.f, k->measured);
-        fputc(',', a.f);
-        number(a.f, k->ci95);
-        fputc(',', a.f);
-        quoted(a.f, k->unit);
-        fputc(',', a.f);
-        quoted(a.f, k->verdict);
-        fputc(',', a.f);
-        quoted(a.f, k->note);
+        const char *text[] = {c->def->id, k->statement, k->study,   NULL,
+                              NULL,       k->unit,      k->verdict, k->note};
+        const double num[] = {0, 0, 0, k->measured, k->ci95, 0, 0, 0};
+        for (int f = 0; f < 8; f++) {
+            if (f > 0)
+                fputc(',', a.f);
+            if (text[f] != NULL)
+                quoted(a.f, text[f]);
+            else
+                number(a.f, num[f]);
+        }
         fputc('\n', a.f);
     }
     return anet_atomic_commit(&a, err);

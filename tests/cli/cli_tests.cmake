@@ -329,4 +329,4 @@ anet_cli_test(figure_bad_jobs 2 "--jobs '0': a whole number, 1 to 4096" figure 1
 anet_cli_test(figure_bad_option 2 "figure: unknown option '--fast'" figure 1 --fast)
 anet_cli_test(figure_list 0 "  1     the four patterns.*  3a    steady Rg.*  6     hysteresis.*  mov2 "
   figure --list)
-anet_cli_test(help_figure 0 "usage: anet figure ID .*--quick.*--scenes DIR.*--plan" help figure)
+anet_cli_test(help_figure 0 "usage: anet figure ID[|]all .*--quick.*--scenes DIR.*--plan" help figure)

@@ -43,7 +43,8 @@ for f in $figs; do cp "$work/out/$f.csv" "$work/$f.before"; done
 f=${figs%% *}
 "$anet" figure "$f" --quick -o "$work/out" --jobs 2 > /dev/null 2> "$work/again.log" \
     || fail "anet figure $f again failed"
-grep -q 'runs, [0-9]* done before, 0 to run' "$work/again.log" \
+grep -q 'runs; [0-9]* done before, 0 to run' "$work/again.log" &&
+    ! grep -Eq 'done before, [1-9][0-9]* to run' "$work/again.log" \
     || fail "figure $f started again ran runs: $(cat "$work/again.log")"
 cmp -s "$work/out/$f.csv" "$work/$f.before" || fail "figure $f drawn again differs"
 /usr/bin/python3 "$here/figure_check.py" "$group" "$work/out" || fail "figure_check.py $group failed"
