@@ -865,12 +865,6 @@ static int draw_7(fig_ctx *c, anet_error *err)
     fig_claim(c, "samples of the active core differ in shape by O ~ b at f = 1", "O ~ b", 0.5, 2.0,
               o_mean[0], o_ci[0], "b",
               "mean O of %d samples from their mean shape; '~ b' read as 0.5 to 2 b", n_samples[0]);
-    fig_claim_open(c, "at f = 0.3 the samples' shapes differ less than at f = 1", "(a comparison)",
-                   o_mean[1], o_ci[1], "b", "O at f = 0.3 against %.3g +- %.2g b at f = 1: %s",
-                   o_mean[0], o_ci[0],
-                   o_mean[1] + o_ci[1] < o_mean[0] - o_ci[0]   ? "smaller, intervals apart"
-                   : o_mean[1] - o_ci[1] > o_mean[0] + o_ci[0] ? "larger, intervals apart"
-                                                               : "the intervals overlap");
     return ANET_OK;
 }
 
@@ -945,11 +939,7 @@ static int draw_8(fig_ctx *c, anet_error *err)
     const char *names[1] = {"8"};
     if ((rc = fig_charts(c, "8", names, 1, fig8_chart, &x, err)) != ANET_OK)
         return rc;
-    const int i1 = curve_at(&cv, 1.0), i97 = curve_at(&cv, 0.97);
-    fig_claim_open(c, "defects change the fold: O from the intact mean shape grows as p falls",
-                   "(a trend)", i97 >= 0 ? cv.v[0][i97] : NAN, i97 >= 0 ? cv.ci[0][i97] : NAN, "b",
-                   "O at p = 0.97 against %.3g +- %.2g b at p = 1 (the samples' own spread)",
-                   i1 >= 0 ? cv.v[0][i1] : NAN, i1 >= 0 ? cv.ci[0][i1] : NAN);
+    /* the study states no number for Fig. 8: O against p is in 8.csv */
     return ANET_OK;
 }
 
