@@ -8,6 +8,17 @@ foreach(path IN LISTS anet_ready_scenes)
   get_filename_component(name ${path} NAME_WE)
   anet_cli_test(scene_${name} 0 "nodes: 2500" info ../../scenes/${name}.scene)
 endforeach()
+# the figures' own scenes (scenes/study/, anet figure): valid 50 x 50 scenes
+# whose step counts are what their comments say
+file(GLOB anet_study_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/study/*.scene)
+foreach(path IN LISTS anet_study_scenes)
+  get_filename_component(name ${path} NAME_WLE)
+  anet_cli_test(scene_study_${name} 0 "nodes: 2500" info ../../scenes/study/${name}.scene)
+endforeach()
+anet_cli_test(scene_study_hysteresis_uniform_0.9_steps 0 "force_values: 46 .*steps: 196000000"
+  info ../../scenes/study/hysteresis_uniform_0.9.scene)
+anet_cli_test(scene_study_hysteresis_uniform_0.8_steps 0 "force_values: 41 .*steps: 146000000"
+  info ../../scenes/study/hysteresis_uniform_0.8.scene)
 
 # The study's protocols, as `anet info` counts them (20 us/step estimates in
 # the scenes' comments are based on these step counts).
