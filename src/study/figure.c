@@ -2,6 +2,9 @@
  * claims, and what the figures' drawing shares (figure_impl.h). */
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <time.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -355,6 +358,146 @@ static int write_claims(fig_ctx *c, anet_error *err)
     return anet_atomic_commit(&a, err);
 }
 
+/* The parts one after another, each sweep on every job (and under mpirun,
+ * on every rank). */
+static int parts_in_turn(fig_ctx *c, const anet_figure_observer *obs, int *rank, anet_error *err)
+{
+    static part_sweep s;
+    const int n = n_parts(c->def);
+    int rc = ANET_OK;
+    for (int i = 0; rc == ANET_OK && i < n; i++) {
+        if ((rc = part_setup(c, c->def->parts[i], &s, err)) != ANET_OK)
+            break;
+        s.desc.rank = rank;
+        if (obs != NULL && obs->part != NULL && anet_sweep_launched_rank() == 0)
+            rc = obs->part(obs->ctx, c->def->parts[i]->name, i, n, err);
+        if (rc == ANET_OK)
+            rc = anet_sweep_run(&s.desc, obs != NULL ? &obs->sweep : NULL, err);
+        part_free(&s);
+    }
+    return rc;
+}
+
+/* A part's sweep, as a child process's work. */
+typedef struct {
+    part_sweep s;
+    const anet_sweep_observer *obs;
+    anet_study_child ch;
+    int left; /* runs not done before */
+    int jobs; /* its share of the jobs while it runs */
+} part_job;
+
+static int part_child(void *ctx, anet_error *err)
+{
+    part_job *j = ctx;
+    return anet_sweep_run(&j->s.desc, j->obs, err);
+}
+
+static part_job jobs_of[FIG_MAX_PARTS];
+
+/* Whether the parts go together: on one machine with more than one job,
+ * when some part has runs left but fewer than the jobs (Fig. 6's loops are
+ * a run each: in turn, all but one core would wait). Sets up every part's
+ * sweep in jobs_of (freed by parts_together). */
+static int together(fig_ctx *c, const anet_figure_observer *obs)
+{
+    const int n = n_parts(c->def);
+    if (n < 2 || c->d->jobs < 2 || anet_sweep_launched_ranks() > 1)
+        return 0;
+    int small = 0;
+    for (int i = 0; i < n; i++) {
+        part_job *j = &jobs_of[i];
+        anet_error scratch;
+        anet_error_reset(&scratch);
+        anet_sweep_plan pl;
+        /* a part that cannot be set up is run in turn, which reports it */
+        if (part_setup(c, c->def->parts[i], &j->s, &scratch) != ANET_OK) {
+            for (int k = 0; k < i; k++)
+                part_free(&jobs_of[k].s);
+            return 0;
+        }
+        j->obs = obs != NULL ? &obs->sweep : NULL;
+        j->ch.pid = -1;
+        j->left = anet_sweep_estimate(&j->s.desc, &pl, &scratch) == ANET_OK
+                      ? pl.runs - pl.done_before
+                      : c->d->jobs;
+        small |= j->left > 0 && j->left < c->d->jobs;
+    }
+    if (!small)
+        for (int i = 0; i < n; i++)
+            part_free(&jobs_of[i].s);
+    return small;
+}
+
+/* The parts at once, each sweep in a child process with a share of the
+ * jobs (its runs left, at most what is free), the next part started as
+ * jobs come free. A stop asked for is passed to the parts going (SIGTERM:
+ * each stops its runs with their checkpoints). The first failure is
+ * returned once every part has ended. */
+static int parts_together(fig_ctx *c, const anet_figure_observer *obs, anet_error *err)
+{
+    const int n = n_parts(c->def);
+    int rc = ANET_OK, pool = c->d->jobs, next = 0, running = 0, told = 0;
+    while (next < n || running > 0) {
+        const int stopping = c->d->stop != NULL && c->d->stop();
+        while (rc == ANET_OK && !stopping && next < n && pool > 0) {
+            part_job *j = &jobs_of[next];
+            j->jobs = j->left < 1 ? 1 : j->left < pool ? j->left : pool;
+            j->s.desc.jobs = j->jobs;
+            if (obs != NULL && obs->part != NULL)
+                rc = obs->part(obs->ctx, c->def->parts[next]->name, next, n, err);
+            if (rc == ANET_OK &&
+                (rc = anet_study_child_start(part_child, j, &j->ch, err)) == ANET_OK) {
+                pool -= j->jobs;
+                running++;
+            }
+            next++;
+        }
+        if ((rc != ANET_OK || stopping) && next < n) { /* start no more */
+            for (int i = next; i < n; i++)
+                part_free(&jobs_of[i].s);
+            if (rc == ANET_OK)
+                rc = anet_error_set(err, ANET_EINTR,
+                                    "figure %s stopped: run the same command again to go on",
+                                    c->def->id);
+            next = n;
+        }
+        if (running == 0)
+            break;
+        if (stopping && !told) {
+            for (int i = 0; i < n; i++)
+                if (i < next && jobs_of[i].ch.pid > 0)
+                    kill(jobs_of[i].ch.pid, SIGTERM);
+            told = 1;
+        }
+        int st = 0;
+        const pid_t pid = waitpid(-1, &st, WNOHANG);
+        if (pid <= 0) {
+            if (pid < 0 && errno != EINTR && errno != ECHILD)
+                break;
+            nanosleep(&(struct timespec){0, 100000000}, NULL);
+            continue;
+        }
+        for (int i = 0; i < next; i++) {
+            part_job *j = &jobs_of[i];
+            if (j->ch.pid != pid)
+                continue;
+            anet_error e;
+            anet_error_reset(&e);
+            const int r = anet_study_child_wait(&j->ch, 1, st, &e);
+            if (r != ANET_OK && rc == ANET_OK) {
+                rc = r;
+                if (err != NULL)
+                    *err = e;
+            }
+            pool += j->jobs;
+            running--;
+            part_free(&j->s);
+        }
+    }
+    return rc;
+}
+
 int anet_figure_run(const anet_figure_desc *d, const anet_figure_observer *obs, anet_error *err)
 {
     int rc = check_desc(d, err);
@@ -364,19 +507,8 @@ int anet_figure_run(const anet_figure_desc *d, const anet_figure_observer *obs, 
     c = (fig_ctx){.d = d, .def = &anet_fig_defs[d->figure]};
     if ((rc = anet_mkdirs(d->outdir, err)) != ANET_OK)
         return rc;
-    static part_sweep s;
-    const int n = n_parts(c.def);
     int rank = 0;
-    for (int i = 0; rc == ANET_OK && i < n; i++) {
-        if ((rc = part_setup(&c, c.def->parts[i], &s, err)) != ANET_OK)
-            break;
-        s.desc.rank = &rank;
-        if (obs != NULL && obs->part != NULL && anet_sweep_launched_rank() == 0)
-            rc = obs->part(obs->ctx, c.def->parts[i]->name, i, n, err);
-        if (rc == ANET_OK)
-            rc = anet_sweep_run(&s.desc, obs != NULL ? &obs->sweep : NULL, err);
-        part_free(&s);
-    }
+    rc = together(&c, obs) ? parts_together(&c, obs, err) : parts_in_turn(&c, obs, &rank, err);
     if (d->rank != NULL)
         *d->rank = rank;
     if (rank > 0) /* rank 0 draws */

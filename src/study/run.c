@@ -249,7 +249,8 @@ double anet_study_fit_order(const double *h, const double *err, int n)
     return (m * sxy - sx * sy) / (m * sxx - sx * sx);
 }
 
-int anet_study_in_child(int (*fn)(void *ctx, anet_error *err), void *ctx, anet_error *err)
+int anet_study_child_start(int (*fn)(void *ctx, anet_error *err), void *ctx, anet_study_child *ch,
+                           anet_error *err)
 {
     int fd[2];
     if (pipe(fd) != 0)
@@ -273,26 +274,43 @@ int anet_study_in_child(int (*fn)(void *ctx, anet_error *err), void *ctx, anet_e
                 _exit(1);
             n += w > 0 ? (size_t)w : 0;
         }
+        fflush(NULL);
         _exit(0);
     }
     close(fd[1]);
+    ch->pid = pid;
+    ch->fd = fd[0];
+    return ANET_OK;
+}
+
+int anet_study_child_wait(anet_study_child *ch, int waited, int status, anet_error *err)
+{
     anet_error e;
     size_t got = 0;
     while (got < sizeof e) {
-        const ssize_t r = read(fd[0], (char *)&e + got, sizeof e - got);
+        const ssize_t r = read(ch->fd, (char *)&e + got, sizeof e - got);
         if (r == 0 || (r < 0 && errno != EINTR))
             break;
         got += r > 0 ? (size_t)r : 0;
     }
-    close(fd[0]);
-    int st = 0;
-    while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
-        ;
+    close(ch->fd);
+    int st = status;
+    if (!waited)
+        while (waitpid(ch->pid, &st, 0) < 0 && errno == EINTR)
+            ;
+    ch->pid = -1;
     if (got < sizeof e)
-        return anet_error_set(err, ANET_EIO, "a drawing process ended without its result (%s %d)",
+        return anet_error_set(err, ANET_EIO, "a child process ended without its result (%s %d)",
                               WIFSIGNALED(st) ? "signal" : "exit",
                               WIFSIGNALED(st) ? WTERMSIG(st) : WEXITSTATUS(st));
     if (e.status != ANET_OK && err != NULL)
         *err = e;
     return e.status;
+}
+
+int anet_study_in_child(int (*fn)(void *ctx, anet_error *err), void *ctx, anet_error *err)
+{
+    anet_study_child ch;
+    const int rc = anet_study_child_start(fn, ctx, &ch, err);
+    return rc != ANET_OK ? rc : anet_study_child_wait(&ch, 0, 0, err);
 }

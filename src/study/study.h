@@ -100,6 +100,18 @@ int anet_study_first_force(const anet_scene *scene, double *force, anet_error *e
  * picture. ANET_EIO if the child cannot be made or dies. */
 int anet_study_in_child(int (*fn)(void *ctx, anet_error *err), void *ctx, anet_error *err);
 
+/* The same in two halves, for several children at once: start fn in a
+ * child (ch: its pid and the pipe its result comes through), then, once
+ * it has ended (waited: its status was already reaped by the caller's
+ * waitpid, given in status) or waiting for it, its result. */
+typedef struct {
+    int pid; /* -1 once waited for */
+    int fd;
+} anet_study_child;
+int anet_study_child_start(int (*fn)(void *ctx, anet_error *err), void *ctx, anet_study_child *ch,
+                           anet_error *err);
+int anet_study_child_wait(anet_study_child *ch, int waited, int status, anet_error *err);
+
 /* CPU seconds of the process; seconds on a monotonic clock. */
 double anet_study_cpu_now(void);
 double anet_study_wall_now(void);

@@ -4,7 +4,7 @@
 # their files, the shape of their CSVs and the physics that is cheap to
 # assert, each against its own computation (docs/study.md, "Tests").
 #   steady:   1, 3a, 3d, 5a     phi:      3b, 5b, 4a
-#   loops:    3c, 6             pictures: 4b, 4c, 4d, 5c, 5d
+#   loops:    6, 3c             pictures: 4b, 4c, 4d, 5c, 5d
 #   samples:  7, 8              movies:   mov1, mov2
 #   switching: 9
 set -u
@@ -14,7 +14,7 @@ fail() { echo "figure_check.sh: $*" >&2; exit 1; }
 case $group in
     steady) figs="1 3a 3d 5a" ;;
     phi) figs="3b 5b 4a" ;;
-    loops) figs="3c 6" ;;
+    loops) figs="6 3c" ;;
     pictures) figs="4b 4c 4d 5c 5d" ;;
     samples) figs="7 8" ;;
     movies) figs="mov1 mov2" ;;
@@ -47,5 +47,45 @@ grep -q 'runs; [0-9]* done before, 0 to run' "$work/again.log" &&
     ! grep -Eq 'done before, [1-9][0-9]* to run' "$work/again.log" \
     || fail "figure $f started again ran runs: $(cat "$work/again.log")"
 cmp -s "$work/out/$f.csv" "$work/$f.before" || fail "figure $f drawn again differs"
+# on one job (Fig. 6's nine loops run in turn instead of two at once), the
+# same figure and the same runs, byte for byte
+"$anet" figure "$f" --quick -o "$work/one" --jobs 1 > /dev/null 2> "$work/one.log" \
+    || fail "anet figure $f --jobs 1 failed: $(cat "$work/one.log")"
+for x in "$f.csv" "${f}_claims.csv" "$f.png"; do
+    cmp -s "$work/out/$x" "$work/one/$x" || fail "figure $f: $x differs between --jobs 2 and --jobs 1"
+done
+for s in "$work/one/parts/"*/runs/*/summary.csv; do
+    rel=${s#"$work/one/"}
+    cmp -s "$s" "$work/out/$rel" || fail "$rel differs between --jobs 2 and --jobs 1"
+done
 /usr/bin/python3 "$here/figure_check.py" "$group" "$work/out" || fail "figure_check.py $group failed"
+if [ "$group" = loops ]; then
+    # Fig. 6 stopped by SIGINT while its loops run two at a time (longer
+    # values: 300 time units each), started again: it goes on from the
+    # runs' checkpoints, and its runs and picture are those of a run never
+    # stopped
+    long="--quick --set protocol.[*].time=300.0 --set protocol.[*].average_from=200.0"
+    "$anet" figure 6 $long -o "$work/whole" --jobs 2 -q > /dev/null 2>&1 || fail "figure 6 (long) failed"
+    "$anet" figure 6 $long -o "$work/stopped" --jobs 2 -q > /dev/null 2> "$work/stop.err" &
+    pid=$!
+    sleep 3
+    kill -INT $pid
+    wait $pid; rc=$?
+    if [ $rc = 130 ]; then
+        grep -q 'figure 6 stopped: run the same command again to go on' "$work/stop.err" ||
+            grep -q 'sweep stopped' "$work/stop.err" || fail "the stop's message: $(cat "$work/stop.err")"
+        "$anet" figure 6 $long -o "$work/stopped" --jobs 2 > /dev/null 2> "$work/again.err" ||
+            fail "figure 6 started again failed: $(cat "$work/again.err")"
+        grep -q 'from their checkpoints' "$work/again.err" || fail "nothing went on from a checkpoint"
+        for s in "$work/whole/parts/"*/runs/*/summary.csv; do
+            rel=${s#"$work/whole/"}
+            cmp -s "$s" "$work/stopped/$rel" || fail "$rel: stopped and gone on differs from whole"
+        done
+        cmp -s "$work/whole/6.csv" "$work/stopped/6.csv" || fail "6.csv: stopped and gone on differs"
+        echo "figure 6 stopped by SIGINT and started again: the whole run's files"
+    else
+        [ $rc = 0 ] || fail "figure 6 under SIGINT: exit $rc: $(cat "$work/stop.err")"
+        echo "(figure 6 ended before the SIGINT: nothing to check)"
+    fi
+fi
 echo "figure_check.sh: $group ($figs) passed"
