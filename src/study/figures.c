@@ -1212,6 +1212,28 @@ static double relaxation_time(const anet_table *t, int ct, int cr)
     return NAN;
 }
 
+/* How far a run's Rg still moves at its end: the mean of its last tenth
+ * minus that of the tenth before, over its whole change Rg(0) - Rg_end. */
+static double end_drift(const anet_table *t, int ct, int cr)
+{
+    const double t_end = anet_table_get(t, t->n_rows - 1, ct);
+    double s1 = 0.0, s2 = 0.0;
+    int n1 = 0, n2 = 0;
+    for (int r = 0; r < t->n_rows; r++) {
+        const double tr = anet_table_get(t, r, ct), v = anet_table_get(t, r, cr);
+        if (tr >= 0.9 * t_end) {
+            s1 += v;
+            n1++;
+        } else if (tr >= 0.8 * t_end) {
+            s2 += v;
+            n2++;
+        }
+    }
+    if (n1 == 0 || n2 == 0)
+        return NAN;
+    return (s1 / n1 - s2 / n2) / (anet_table_get(t, 0, cr) - s1 / n1);
+}
+
 typedef struct {
     char names[2][160];
 } fig3c_ctx;
@@ -1234,7 +1256,7 @@ static int draw_3c(fig_ctx *c, anet_error *err)
 {
     const fig_part *parts[2] = {&relax_core, &relax_uniform};
     const char *labels[2] = {"core", "uniform"};
-    double tau[2] = {NAN, NAN}, half[2] = {NAN, NAN};
+    double tau[2] = {NAN, NAN}, half[2] = {NAN, NAN}, drift[2] = {0, 0}, t_run[2] = {0, 0};
     int n_tau[2] = {0, 0}, n_samples[2] = {0, 0};
     anet_atomic a;
     int rc = fig_open(c, ".csv", &a, err);
@@ -1262,6 +1284,11 @@ static int draw_3c(fig_ctx *c, anet_error *err)
             if ((rc = fig_column(&t, file, "t", &ct, err)) == ANET_OK)
                 rc = fig_column(&t, file, "rg", &cr, err);
             const double ts = rc == ANET_OK ? relaxation_time(&t, ct, cr) : NAN;
+            if (rc == ANET_OK) {
+                const double dr = fabs(end_drift(&t, ct, cr));
+                drift[k] = dr > drift[k] || !isfinite(dr) ? dr : drift[k];
+                t_run[k] = anet_table_get(&t, t.n_rows - 1, ct);
+            }
             /* a point every 1 % of a decade is enough for the chart */
             double next = 0.0;
             for (int r = 0; rc == ANET_OK && r < t.n_rows; r++) {
@@ -1295,21 +1322,37 @@ static int draw_3c(fig_ctx *c, anet_error *err)
         return rc;
     const double ratio = tau[1] / tau[0];
     const double rh = ratio * hypot(isfinite(half[1]) ? half[1] / tau[1] : NAN, half[0] / tau[0]);
-    if (n_tau[1] < n_samples[1] || n_tau[0] < n_samples[0])
+    /* settled: every sample relaxed, and its Rg moving by less than 5 % of
+     * its change from the ninth tenth of the run to the last */
+    const int settled =
+        n_tau[1] == n_samples[1] && n_tau[0] == n_samples[0] && drift[0] < 0.05 && drift[1] < 0.05;
+    if (!settled && n_tau[0] == n_samples[0] && drift[0] < 0.05 && n_tau[1] < n_samples[1])
+        fig_claim_open(c,
+                       "the active core relaxes about 1e3 times faster than the uniform sheet "
+                       "at f = 1",
+                       "tau_uniform / tau_core ~ 1e3", 0.9 * t_run[1] / (tau[0] + half[0]), NAN, "",
+                       "a lower bound: %d of %d uniform samples have not relaxed by t = %g (tau: "
+                       "Rg - Rg_end down to 1/e), so tau_uniform > %g, against the core's %.3g "
+                       "+- %.2g; a run of several times the ratio claimed would decide it",
+                       n_samples[1] - n_tau[1], n_samples[1], 0.9 * t_run[1], 0.9 * t_run[1],
+                       tau[0], half[0]);
+    else if (!settled)
         fig_claim_open(c,
                        "the active core relaxes about 1e3 times faster than the uniform sheet "
                        "at f = 1",
                        "tau_uniform / tau_core ~ 1e3", ratio, rh, "",
-                       "%d of %d uniform and %d of %d core samples relaxed within the first 90 %% "
-                       "of the run (tau: Rg - Rg_end down to 1/e); a longer run would decide it",
-                       n_tau[1], n_samples[1], n_tau[0], n_samples[0]);
+                       "not settled: %d of %d uniform and %d of %d core samples relaxed within "
+                       "the first 90 %% of the run, and Rg still moves by %.2g (uniform) and "
+                       "%.2g (core) of its change over the last fifth; a longer run would decide "
+                       "it",
+                       n_tau[1], n_samples[1], n_tau[0], n_samples[0], drift[1], drift[0]);
     else
         fig_claim(c,
                   "the active core relaxes about 1e3 times faster than the uniform sheet at f = 1",
                   "tau_uniform / tau_core ~ 1e3", pow(10, 2.5), pow(10, 3.5), ratio, rh, "",
-                  "tau: the time Rg - Rg_end takes to fall to 1/e of its start, per sample, Rg_end "
-                  "the mean of the last 10 %%; core %.3g +- %.2g, uniform %.3g +- %.2g; '~ 1e3' "
-                  "read as within half a decade",
+                  "tau: the time Rg - Rg_end takes to fall to 1/e of its start, per sample, "
+                  "Rg_end the mean of the last 10 %%; core %.3g +- %.2g, uniform %.3g +- %.2g; "
+                  "'~ 1e3' read as within half a decade",
                   tau[0], half[0], tau[1], half[1]);
     return ANET_OK;
 }

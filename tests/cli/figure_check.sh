@@ -59,6 +59,25 @@ for s in "$work/one/parts/"*/runs/*/summary.csv; do
     cmp -s "$s" "$work/out/$rel" || fail "$rel differs between --jobs 2 and --jobs 1"
 done
 /usr/bin/python3 "$here/figure_check.py" "$group" "$work/out" || fail "figure_check.py $group failed"
+if [ "$group" = steady ]; then
+    # the full-scale figure into the quick one's folder: refused, naming the
+    # part's folder, nothing changed there
+    before=$(cat "$work/out/parts/patterns/sweep.manifest")
+    "$anet" figure 1 -o "$work/out" > /dev/null 2> "$work/mixed.err" && fail "a full figure 1 into the quick one's folder was not refused"
+    grep -q "parts/patterns holds another sweep" "$work/mixed.err" || fail "the refusal: $(cat "$work/mixed.err")"
+    [ "$(cat "$work/out/parts/patterns/sweep.manifest")" = "$before" ] || fail "the refused figure changed the part's manifest"
+    # --scenes from a folder without the figure's scene: exit 2 naming it
+    mkdir -p "$work/noscenes"
+    "$anet" figure 1 --quick --scenes "$work/noscenes" -o "$work/ns" > /dev/null 2> "$work/ns.err"; rc=$?
+    [ $rc = 2 ] && grep -q "noscenes/study/patterns.scene: missing: figure 1's part patterns reads this scene" "$work/ns.err" \
+        || fail "--scenes without the scene: exit $rc: $(cat "$work/ns.err")"
+    # --scenes from an edited copy: the change reaches the runs
+    mkdir -p "$work/edited/study"
+    sed 's/p_on = 1.0;/p_on = 0.5;/' "$here/../../scenes/study/patterns.scene" > "$work/edited/study/patterns.scene"
+    "$anet" figure 1 --quick --scenes "$work/edited" -o "$work/ed" -q > /dev/null 2>&1 || fail "figure 1 from an edited scene failed"
+    grep -q 'p_on = 0.5' "$work/ed/parts/patterns/runs/p0000-s000/resolved.scene" || fail "the edited scene did not reach the runs"
+    grep -q ',2$' "$work/ed/1.csv" || fail "with p_on = 0.5 no active link is OFF in 1.csv"
+fi
 if [ "$group" = loops ]; then
     # Fig. 6 stopped by SIGINT while its loops run two at a time (longer
     # values: 300 time units each), started again: it goes on from the
