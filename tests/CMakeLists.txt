@@ -155,7 +155,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_tests.cmake)
 # EGL, its suppressions naming the driver) and, where OSMesa exists, in the
 # sanitized build with it.
 if(ANET_SANITIZED)
-  set(egl_tests test_render test_render_osmesa cli_golden_egl cli_sweep_mpi)
+  set(egl_tests test_render test_render_osmesa cli_golden_egl cli_sweep_mpi cli_figure_mpi)
   if(NOT ANET_HAVE_OSMESA)
     list(APPEND egl_tests test_snapshot cli_scene_mov1_active_core_quick cli_sweep
          cli_sweep_scene_defects cli_interrupt cli_render cli_resume cli_movie_fidelity

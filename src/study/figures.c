@@ -1364,24 +1364,34 @@ typedef struct {
     char names[12][120];
 } fig6_ctx;
 
+/* The loops' look: a colour a pattern, the larger f_max solid, the
+ * smaller dashed (and dotted for the uniform sheet's middle one). */
+static const char *const loop_color[9] = {"#d91a1a", "#d91a1a", "#1f59d9", "#1f59d9", "#e08a00",
+                                          "#e08a00", "#2a9d3a", "#2a9d3a", "#2a9d3a"};
+static const int loop_dash[9] = {1, 2, 1, 2, 1, 2, 2, 3, 1};
+
 static void fig6_chart(FILE *f, int chart, const void *vctx)
 {
     (void)chart;
     const fig6_ctx *x = vctx;
     csv_chart(f);
-    fputs("set terminal pngcairo size 1400,700 font 'DejaVu Sans,11'\n"
+    fputs("set terminal pngcairo size 1600,700 font 'DejaVu Sans,11'\n"
           "set multiplot layout 1,2 title 'Fig. 6: hysteresis, f = 0 -> f_{max} -> -f_{max} -> "
           "f_{max} in steps of 0.1'\n"
-          "set xlabel 'f (K b)'\nset ylabel '1 - R_g / R_g(f = 0)'\nset key top left\n"
+          "set xlabel 'f (K b)'\nset ylabel '1 - R_g / R_g(f = 0)'\nset key inside top left\n"
           "plot ",
           f);
     for (int k = 0; k < x->n; k++)
-        fprintf(f, "%s'6.csv' index %d using 4:5 with linespoints pt 7 ps 0.6 lc %d title \"%s\"",
-                k > 0 ? ", " : "", k, k + 1, x->names[k]);
-    fputs("\nset ylabel 'd_{pl} (b)'\nplot ", f);
+        fprintf(f,
+                "%s'6.csv' index %d using 4:5 with linespoints pt 7 ps 0.5 lw 1.5 dt %d lc rgb "
+                "'%s' title \"%s\"",
+                k > 0 ? ", " : "", k, loop_dash[k], loop_color[k], x->names[k]);
+    fputs("\nset ylabel 'd_{pl} (b)'\nset key off\nplot ", f);
     for (int k = 0; k < x->n; k++)
-        fprintf(f, "%s'6.csv' index %d using 4:7 with linespoints pt 7 ps 0.6 lc %d notitle",
-                k > 0 ? ", " : "", k, k + 1);
+        fprintf(f,
+                "%s'6.csv' index %d using 4:7 with linespoints pt 7 ps 0.5 lw 1.5 dt %d lc rgb "
+                "'%s' notitle",
+                k > 0 ? ", " : "", k, loop_dash[k], loop_color[k]);
     fputs("\nunset multiplot\n", f);
 }
 
