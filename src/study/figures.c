@@ -178,7 +178,11 @@ static int curve_read(const fig_ctx *c, const fig_part *p, const char *xcol,
         if ((rc = fig_column(&t, "ensemble.csv", m, &cm[k], err)) == ANET_OK)
             rc = fig_column(&t, "ensemble.csv", h, &cc[k], err);
     }
-    for (int r = 0; rc == ANET_OK && r < t.n_rows && cv->n < MAX_ROWS; r++, cv->n++) {
+    if (rc == ANET_OK && t.n_rows > MAX_ROWS)
+        rc = anet_error_set(err, ANET_EINPUT,
+                            "%s/parts/%s/ensemble.csv: %d rows; a figure draws at most %d",
+                            c->d->outdir, p->name, t.n_rows, MAX_ROWS);
+    for (int r = 0; rc == ANET_OK && r < t.n_rows; r++, cv->n++) {
         cv->x[cv->n] = anet_table_get(&t, r, cx);
         cv->samples[cv->n] = anet_table_get(&t, r, cs);
         for (int k = 0; k < n_cols; k++) {
@@ -1264,10 +1268,10 @@ static int draw_3c(fig_ctx *c, anet_error *err)
         return rc;
     fputs("pattern,t,rg,color,sample,tau\n", a.f);
     for (int k = 0; k < 2 && rc == ANET_OK; k++) {
-        double taus[64];
+        static double taus[1000];
         if (k > 0)
             next_block(a.f);
-        for (int s = 0; s < 64 && rc == ANET_OK; s++) {
+        for (int s = 0; s < 1000 && rc == ANET_OK; s++) {
             char file[64];
             snprintf(file, sizeof file, "runs/p0000-s%03d/observables.csv", s);
             char dir[ANET_PATH_MAX + 300];
@@ -1417,7 +1421,11 @@ static int loop_read(const fig_ctx *c, const fig_part *p, loop *l, anet_error *e
         rc = fig_column(&t, file, "d_pl", &cd, err);
     l->n = 0;
     int leg = 0; /* 0 the way up, 1 down, 2 up again: where the force turns */
-    for (int r = 0; rc == ANET_OK && r < t.n_rows && l->n < 256; r++, l->n++) {
+    if (rc == ANET_OK && t.n_rows > 256)
+        rc = anet_error_set(err, ANET_EINPUT,
+                            "%s/parts/%s/%s: %d force values; a loop has at most 256", c->d->outdir,
+                            p->name, file, t.n_rows);
+    for (int r = 0; rc == ANET_OK && r < t.n_rows; r++, l->n++) {
         l->f[l->n] = anet_table_get(&t, r, cf);
         if (r > 0 && leg == 0 && l->f[l->n] < l->f[l->n - 1])
             leg = 1;
