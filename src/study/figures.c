@@ -91,16 +91,21 @@ PHI_AT(phi_periphery_f1, periphery, 1.0);
 PHI_AT(phi_uniform_f065, uniform, 0.65);
 
 /* Fig. 3c: Rg(t) from the flat sheet at f = 1, the core and the uniform
- * pattern, 4 samples each (relaxation_*.scene at f = 1). */
-#define RELAX(var, pat)                                                                            \
+ * pattern, 4 samples each (relaxation_*.scene at f = 1). The core settles
+ * within the scene's 20000 time units (its relaxation time is about
+ * 1250); the uniform sheet is still creeping then (Fig. 3a's runs: 1/e at
+ * about 5000, Rg moving 1 to 4 % of its change over the last fifth), so
+ * its runs are 10 times longer: 2e7 steps, a row every 10. */
+#define RELAX(var, pat, ...)                                                                       \
     static const fig_part var = {.name = "relaxation_" #pat "_f1",                                 \
                                  .scene = "relaxation_" #pat ".scene",                             \
-                                 .sets = {"activity.force=1.0"},                                   \
+                                 .sets = {"activity.force=1.0", __VA_ARGS__},                      \
                                  .samples = 4,                                                     \
                                  .quick_sets = {QUICK_SHEET, QUICK_TIME},                          \
                                  .quick_samples = 2}
-RELAX(relax_core, core);
-RELAX(relax_uniform, uniform);
+RELAX(relax_core, core, NULL);
+RELAX(relax_uniform, uniform, "protocol.[0].time=200000.0", "protocol.[0].average_from=180000.0",
+      "outputs.observables.every=10.0");
 
 /* Fig. 6: hysteresis loops 0 -> f_max -> -f_max -> f_max by 0.1, the
  * study's 2e6 steps a value (hysteresis_core.scene, its pattern set);
