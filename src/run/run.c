@@ -447,9 +447,13 @@ int anet_run_scene(const anet_scene *scene, anet_sim *sim, const anet_run_desc *
     }
     ck.outs = outs;
     ck.images = images;
-    anet_sim_hooks hooks = {desc->progress, desc->progress_ctx,
-                            checkpoints ? write_checkpoint : NULL, &ck, out->checkpoint.every,
-                            NULL, NULL};
+    anet_sim_hooks hooks = {desc->progress,
+                            desc->progress_ctx,
+                            checkpoints ? write_checkpoint : NULL,
+                            &ck,
+                            out->checkpoint.every,
+                            NULL,
+                            NULL};
     run_outputs_switch_hook(outs, &hooks);
     if (rc == ANET_OK && resuming)
         marked = (rc = mark(desc->outdir, "running", NULL, err)) == ANET_OK;
