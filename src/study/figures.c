@@ -1026,7 +1026,8 @@ static int power_law(const phi_sweep *ps, double f, double *nu, double *se, doub
 typedef struct {
     const char *title;
     char data[40];
-    int fit; /* 1: against 1 - phi on log axes with the fitted law; 0: against phi */
+    int fit;             /* 1: against 1 - phi on log axes with the fitted law; 0: against phi */
+    double lo[2], hi[2]; /* with fit: the range of 1 - phi and of Rg */
     int n_curves;
     char names[8][160];
 } phi_chart_ctx;
@@ -1037,7 +1038,13 @@ static void phi_chart(FILE *f, int chart, const void *vctx)
     const phi_chart_ctx *x = vctx;
     csv_chart(f);
     fprintf(f, "set title \"%s\"\nset ylabel 'R_g (b)'\n", x->title);
+    if (x->fit)
+        fprintf(f,
+                "set xrange [%g:%g]\nset yrange [%g:%g]\nset xtics (0.5, 0.6, 0.7, 0.8, 0.9, "
+                "1)\nset ytics (1, 1.5, 2, 3, 4, 5, 6, 8, 10, 12, 15, 20, 30)\n",
+                0.95 * x->lo[0], 1.03 * x->hi[0], 0.9 * x->lo[1], 1.1 * x->hi[1]);
     fputs(x->fit ? "set xlabel '1 - {/Symbol f} (realised)'\nset logscale xy\n"
+                   "set key inside top left\n"
                  : "set xlabel '{/Symbol f} (realised fraction of active links)'\n",
           f);
     fputs("set offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05\nplot ", f);
@@ -1075,6 +1082,16 @@ static int draw_phi(fig_ctx *c, const fig_part *const *parts, const char *const 
     x->fit = fit;
     snprintf(x->data, sizeof x->data, "%s.csv", c->def->id);
     x->n_curves = 0;
+    x->lo[0] = x->lo[1] = INFINITY;
+    x->hi[0] = x->hi[1] = -INFINITY;
+    for (int k = 0; k < n_parts; k++)
+        for (int i = 0; i < ps[k].cv.n; i++) {
+            const double u = 1.0 - ps[k].phi[i], v = ps[k].cv.v[0][i];
+            x->lo[0] = fmin(x->lo[0], u);
+            x->hi[0] = fmax(x->hi[0], u);
+            x->lo[1] = fmin(x->lo[1], v);
+            x->hi[1] = fmax(x->hi[1], v);
+        }
     for (int k = 0; k < n_parts; k++)
         for (int q = 0; q < n_forces[k] && x->n_curves < 8; q++) {
             const double f = forces[k][q];
