@@ -610,7 +610,15 @@ typedef struct {
     const char *data;
     char title[200];
     double range;
+    char range_what[120];
+    int rows, cols;
 } picture_ctx;
+
+static int by_value(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
 
 static void snapshot_chart(FILE *f, int chart, const void *vctx)
 {
@@ -632,10 +640,11 @@ static void heat_chart(FILE *f, int chart, const void *vctx)
             "set title \"%s\"\nset xlabel 'i (lattice column)'\nset ylabel 'j (lattice row)'\n"
             "set size ratio -1\nunset key\nunset grid\n"
             "set palette defined (0 '#3b4cc0', 0.5 '#dddddd', 1 '#b40426')\n"
-            "set cbrange [%g:%g]\nset cblabel 'sigma_mean (K b^2): blue compressed, red "
-            "stretched'\n"
+            "set cbrange [%g:%g]\nset cblabel \"{/Symbol s}_{mean} (K b^2): blue compressed, "
+            "red stretched; the scale is %s\"\n"
+            "set xrange [-0.5:%g]\nset yrange [-0.5:%g]\n"
             "plot '%s' using 1:2:3 with image\n",
-            x->title, -x->range, x->range, x->data);
+            x->title, -x->range, x->range, x->range_what, x->cols - 0.5, x->rows - 0.5, x->data);
 }
 
 /* Picture `kind` (0 snapshot, 1 heat map) of point `point` of the steady
@@ -668,12 +677,30 @@ static int draw_picture(fig_ctx *c, int point, int kind, const char *what, anet_
         fputs("picture,x1,y1,x2,y2,kind\n", a.f);
         segments(a.f, c->def->id, &s);
     } else {
+        /* the colours span the 98th percentile of |sigma_mean|: a few nodes
+         * at the folds' tips carry several times the rest's stress, and the
+         * largest would leave every other node pale; those beyond it take
+         * the end colours (the CSV has every value) */
+        double *mag = malloc((size_t)s.n_nodes * sizeof *mag);
+        if (mag == NULL) {
+            anet_atomic_abort(&a);
+            state_free(&s);
+            return anet_error_set(err, ANET_ENOMEM, "out of memory");
+        }
         fputs("i,j,sigma_mean\n", a.f);
+        double top = 0.0;
         for (int k = 0; k < s.n_nodes; k++) {
             fprintf(a.f, "%d,%d,%.6g\n", s.i[k], s.j[k], s.sigma[k]);
-            if (fabs(s.sigma[k]) > x.range)
-                x.range = fabs(s.sigma[k]);
+            mag[k] = fabs(s.sigma[k]);
+            top = fmax(top, mag[k]);
+            x.cols = s.i[k] + 1 > x.cols ? s.i[k] + 1 : x.cols;
+            x.rows = s.j[k] + 1 > x.rows ? s.j[k] + 1 : x.rows;
         }
+        qsort(mag, (size_t)s.n_nodes, sizeof *mag, by_value);
+        x.range = mag[(int)floor(0.98 * (s.n_nodes - 1))];
+        free(mag);
+        snprintf(x.range_what, sizeof x.range_what,
+                 "the 98th percentile of |{/Symbol s}_{mean}|, %.3g (largest %.3g)", x.range, top);
     }
     snprintf(x.title, sizeof x.title, "Fig. %s: %s at t = %g (Rg = %.3f b)", c->def->id, what, s.t,
              sqrt(rg2));
@@ -698,17 +725,17 @@ static int draw_5c(fig_ctx *c, anet_error *err)
 
 static int draw_4c(fig_ctx *c, anet_error *err)
 {
-    return draw_picture(c, 0, 1, "sigma_mean of the active core at f = 3 K b", err);
+    return draw_picture(c, 0, 1, "{/Symbol s}_{mean} of the active core at f = 3 K b", err);
 }
 
 static int draw_4d(fig_ctx *c, anet_error *err)
 {
-    return draw_picture(c, 2, 1, "sigma_mean of the uniform sheet at f = 0.8 K b", err);
+    return draw_picture(c, 2, 1, "{/Symbol s}_{mean} of the uniform sheet at f = 0.8 K b", err);
 }
 
 static int draw_5d(fig_ctx *c, anet_error *err)
 {
-    return draw_picture(c, 1, 1, "sigma_mean of the active periphery at f = 3 K b", err);
+    return draw_picture(c, 1, 1, "{/Symbol s}_{mean} of the active periphery at f = 3 K b", err);
 }
 
 /* ---- Fig. 7: temporal stochasticity --------------------------------------------- */
