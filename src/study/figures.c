@@ -1265,8 +1265,12 @@ static double relaxation_time(const anet_table *t, int ct, int cr)
     return NAN;
 }
 
-/* How far a run's Rg still moves at its end: the mean of its last tenth
- * minus that of the tenth before, over its whole change Rg(0) - Rg_end. */
+/* How far a run's Rg still moves in its second half: the mean of its
+ * last tenth minus that of the tenth around its middle, over its whole
+ * change Rg(0) - Rg_end. (Between its last two tenths is too short a
+ * look for a sheet creeping on in log time: the uniform sheet at f = 1
+ * moves 3 % of its change over its last fifth, and 15 % over its last
+ * half.) */
 static double end_drift(const anet_table *t, int ct, int cr)
 {
     const double t_end = anet_table_get(t, t->n_rows - 1, ct);
@@ -1277,7 +1281,7 @@ static double end_drift(const anet_table *t, int ct, int cr)
         if (tr >= 0.9 * t_end) {
             s1 += v;
             n1++;
-        } else if (tr >= 0.8 * t_end) {
+        } else if (tr >= 0.45 * t_end && tr < 0.55 * t_end) {
             s2 += v;
             n2++;
         }
@@ -1299,6 +1303,7 @@ static void fig3c_chart(FILE *f, int chart, const void *vctx)
     fprintf(f,
             "set title 'Fig. 3c: relaxation of R_g(t) from the flat sheet at f = 1 K b (each "
             "sample)'\nset xlabel 't (gamma/K)'\nset ylabel 'R_g (b)'\nset logscale x\n"
+            "set key inside bottom left\n"
             "plot '3c.csv' index 0 using ($2>0?$2:1/0):3:4 with lines lc variable lw 1 title "
             "\"%s\", '3c.csv' index 1 using ($2>0?$2:1/0):3:4 with lines lc variable lw 1 title "
             "\"%s\"\n",
@@ -1376,28 +1381,33 @@ static int draw_3c(fig_ctx *c, anet_error *err)
     const double ratio = tau[1] / tau[0];
     const double rh = ratio * hypot(isfinite(half[1]) ? half[1] / tau[1] : NAN, half[0] / tau[0]);
     /* settled: every sample relaxed, and its Rg moving by less than 5 % of
-     * its change from the ninth tenth of the run to the last */
-    const int settled =
-        n_tau[1] == n_samples[1] && n_tau[0] == n_samples[0] && drift[0] < 0.05 && drift[1] < 0.05;
-    if (!settled && n_tau[0] == n_samples[0] && drift[0] < 0.05 && n_tau[1] < n_samples[1])
+     * its change over the run's second half */
+    const int core_settled = n_tau[0] == n_samples[0] && drift[0] < 0.05;
+    const int uni_settled = n_tau[1] == n_samples[1] && drift[1] < 0.05;
+    if (core_settled && !uni_settled) {
+        /* against a Rg_end still falling, 1/e is reached early: the
+         * uniform sheet's tau (or, unrelaxed, 90 % of its run) is a lower
+         * bound */
+        const double low = n_tau[1] == n_samples[1] ? tau[1] - half[1] : 0.9 * t_run[1];
         fig_claim_open(c,
                        "the active core relaxes about 1e3 times faster than the uniform sheet "
                        "at f = 1",
-                       "tau_uniform / tau_core ~ 1e3", 0.9 * t_run[1] / (tau[0] + half[0]), NAN, "",
-                       "a lower bound: %d of %d uniform samples have not relaxed by t = %g (tau: "
-                       "Rg - Rg_end down to 1/e), so tau_uniform > %g, against the core's %.3g "
-                       "+- %.2g; a run of several times the ratio claimed would decide it",
-                       n_samples[1] - n_tau[1], n_samples[1], 0.9 * t_run[1], 0.9 * t_run[1],
-                       tau[0], half[0]);
-    else if (!settled)
+                       "tau_uniform / tau_core ~ 1e3", low / (tau[0] + half[0]), NAN, "",
+                       "a lower bound: the uniform sheet is still collapsing at t = %g (its Rg "
+                       "moves by %.2g of its change over the run's second half; %d of %d samples "
+                       "down to 1/e of it), so its tau is at least %.3g, against the core's %.3g "
+                       "+- %.2g (settled); a run several times longer would decide it",
+                       t_run[1], drift[1], n_tau[1], n_samples[1], low, tau[0], half[0]);
+    } else if (!core_settled || !uni_settled)
         fig_claim_open(c,
                        "the active core relaxes about 1e3 times faster than the uniform sheet "
                        "at f = 1",
                        "tau_uniform / tau_core ~ 1e3", ratio, rh, "",
                        "not settled: %d of %d uniform and %d of %d core samples relaxed within "
                        "the first 90 %% of the run, and Rg still moves by %.2g (uniform) and "
-                       "%.2g (core) of its change over the last fifth; a longer run would decide "
-                       "it",
+                       "%.2g (core) of its change over the run's second half (the ratio of taus "
+                       "so measured is low if the uniform sheet's end is still falling); a longer "
+                       "run would decide it",
                        n_tau[1], n_samples[1], n_tau[0], n_samples[0], drift[1], drift[0]);
     else
         fig_claim(c,

@@ -80,14 +80,14 @@ if [ "$group" = steady ]; then
 fi
 if [ "$group" = loops ]; then
     # Fig. 6 stopped by SIGINT while its loops run two at a time (longer
-    # values: 300 time units each), started again: it goes on from the
+    # values: 150 time units each), started again: it goes on from the
     # runs' checkpoints, and its runs and picture are those of a run never
     # stopped
-    long="--quick --set protocol.[*].time=300.0 --set protocol.[*].average_from=200.0"
+    long="--quick --set protocol.[*].time=150.0 --set protocol.[*].average_from=100.0"
     "$anet" figure 6 $long -o "$work/whole" --jobs 2 -q > /dev/null 2>&1 || fail "figure 6 (long) failed"
     "$anet" figure 6 $long -o "$work/stopped" --jobs 2 -q > /dev/null 2> "$work/stop.err" &
     pid=$!
-    sleep 3
+    sleep 2
     kill -INT $pid
     wait $pid; rc=$?
     if [ $rc = 130 ]; then
