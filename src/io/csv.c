@@ -288,3 +288,18 @@ int anet_mkdirs(const char *path, anet_error *err)
         return anet_error_set(err, ANET_EIO, "%s: not a directory", path);
     return ANET_OK;
 }
+
+void anet_csv_field(FILE *f, const char *v)
+{
+    if (strpbrk(v, ",\" \t") == NULL) {
+        fputs(v, f);
+        return;
+    }
+    fputc('"', f);
+    for (; *v != '\0'; v++) {
+        if (*v == '"')
+            fputc('"', f);
+        fputc(*v, f);
+    }
+    fputc('"', f);
+}

@@ -43,6 +43,10 @@ int anet_csv_sync(anet_csv *csv, anet_csv_cursor *at, anet_error *err);
 int anet_csv_row(anet_csv *csv, anet_error *err, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* Writes v as one CSV field: as it is, or in double quotes (quotes
+ * doubled) when it holds a comma, a quote, a space or a tab. */
+void anet_csv_field(FILE *f, const char *v);
+
 /* Closes; returns ANET_EIO if the final flush failed. NULL is a no-op. */
 int anet_csv_close(anet_csv *csv, anet_error *err);
 

@@ -282,16 +282,7 @@ void fig_claim_open(fig_ctx *c, const char *statement, const char *study, double
     k->verdict = c->d->quick ? "quick" : "cannot tell";
 }
 
-/* A CSV field, quoted (the claims' text holds commas). */
-static void quoted(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (; *s != '\0'; s++) {
-        if (*s == '"')
-            fputc('"', f);
-        fputc(*s, f);
-    }
-    fputc('"', f);
+fputc('"', f);
 }
 
 static void number(FILE *f, double x)
@@ -349,7 +340,7 @@ static int write_claims(fig_ctx *c, anet_error *err)
             if (f > 0)
                 fputc(',', a.f);
             if (text[f] != NULL)
-                quoted(a.f, text[f]);
+                anet_csv_field(a.f, text[f]);
             else
                 number(a.f, num[f]);
         }

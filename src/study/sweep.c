@@ -769,22 +769,6 @@ static int work(sweep *sw, int n_ranks, const anet_sweep_observer *obs, int *fai
 
 /* ---- the combined tables ------------------------------------------------------ */
 
-/* v for a CSV field: quoted when it holds a comma, a quote or a space. */
-static void csv_field(FILE *f, const char *v)
-{
-    if (strpbrk(v, ",\" \t") == NULL) {
-        fputs(v, f);
-        return;
-    }
-    fputc('"', f);
-    for (; *v != '\0'; v++) {
-        if (*v == '"')
-            fputc('"', f);
-        fputc(*v, f);
-    }
-    fputc('"', f);
-}
-
 /* Mean, standard deviation and the 95 % half-width of x[0..n-1]
  * (Student's t with n - 1 degrees of freedom); NAN where undefined. */
 static void moments(const double *x, int n, double *mean, double *sd, double *half)
@@ -825,7 +809,7 @@ static void ensemble_rows(FILE *f, const sweep *sw, int p, const anet_table *t, 
         fprintf(f, "%d", p);
         for (int a = 0; a < sw->d->n_axes; a++) {
             fputc(',', f);
-            csv_field(f, value_of(sw, p, a));
+            anet_csv_field(f, value_of(sw, p, a));
         }
         int m = 0; /* the samples with this row */
         for (int i = 0; i < n; i++)
@@ -1175,7 +1159,7 @@ static int shapes(sweep *sw, anet_error *err)
             fprintf(a.f, "%d,%d", ri->point, ri->sample);
             for (int ax = 0; ax < d->n_axes; ax++) {
                 fputc(',', a.f);
-                csv_field(a.f, value_of(sw, ri->point, ax));
+                anet_csv_field(a.f, value_of(sw, ri->point, ax));
             }
             fprintf(a.f, ",%llu,%d,%.12g\n", (unsigned long long)ri->seed, q, ri->o);
         }
@@ -1232,7 +1216,7 @@ static int combine(const sweep *sw, anet_error *err)
                 fprintf(a.f, "%d,%d", p, s);
                 for (int ax = 0; ax < d->n_axes; ax++) {
                     fputc(',', a.f);
-                    csv_field(a.f, value_of(sw, p, ax));
+                    anet_csv_field(a.f, value_of(sw, p, ax));
                 }
                 fprintf(a.f, ",%llu,%s\n", (unsigned long long)r->seed, t[n].row[j]);
             }
