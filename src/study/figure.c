@@ -282,9 +282,6 @@ void fig_claim_open(fig_ctx *c, const char *statement, const char *study, double
     k->verdict = c->d->quick ? "quick" : "cannot tell";
 }
 
-fputc('"', f);
-}
-
 static void number(FILE *f, double x)
 {
     if (isfinite(x))
