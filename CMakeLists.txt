@@ -121,6 +121,7 @@ add_library(anet_core STATIC
   src/core/rng.c
   src/core/stats.c
   src/core/blob.c
+  src/core/team.c
   src/scene/schema.c
   src/scene/fmt.c
   src/scene/diag.c

@@ -28,9 +28,11 @@ typedef struct {
     const char *resume;     /* --resume DIR: go on from DIR's checkpoint (outdir = DIR) */
     int restart;            /* --restart: start over a run that could go on */
     int outdir_given;       /* -o was given */
+    char threads_set[40];   /* --threads N: "dynamics.threads=N", one of sets */
 } anet_cli_scene_opts;
 
-/* Parses [SCENE] [--set K=V]... and, for anet run (run = 1), [-o DIR]
+/* Parses [SCENE] [--set K=V]... [--threads N|auto] (a --set of
+ * dynamics.threads) and, for anet run (run = 1), [-o DIR]
  * [--quiet] [--gl NAME] [--compare-to DIR [--update-golden]]
  * [--deterministic] [--resume DIR | --restart] and the tolerance options. Returns ANET_OK or
  * ANET_EUSAGE with err set. */

@@ -380,6 +380,7 @@ static int bench_movie(void)
 
 typedef struct {
     long steps, rows, cols;
+    long threads; /* --threads T: the threads' figures too (0: not asked) */
     const char *method;
     int movie; /* --movie: the movie's figures instead */
 } options;
@@ -405,6 +406,8 @@ static int parse(int argc, char **argv, options *o, anet_error *err)
             rc = parse_int(a, v, 2, 10000, &o->rows, err);
         else if (strcmp(a, "--cols") == 0)
             rc = parse_int(a, v, 2, 10000, &o->cols, err);
+        else if (strcmp(a, "--threads") == 0)
+            rc = parse_int(a, v, 1, 256, &o->threads, err);
         else if (strcmp(a, "--method") == 0 && v != NULL)
             o->method = v;
         else
@@ -432,6 +435,7 @@ static int build_sheet(const options *o, anet_scene **scene, anet_sim **sim, ane
                           "activity.phi=0.2",
                           "activity.switching=\"telegraph\"",
                           "activity.force=1.0",
+                          "dynamics.threads=1",
                           "protocol=({time=1.0e9;})"};
     return anet_cli_build(NULL, sets, (int)(sizeof sets / sizeof *sets), scene, sim, err);
 }
@@ -576,6 +580,105 @@ static void print_timings(const options *o, const anet_sim *sim, const timings *
     printf("switches_per_step: %.3f\n", (double)t->switches / (REPS * steps));
 }
 
+/* ---- anet bench --threads T ------------------------------------------ */
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* Wall time per step of the whole step (switching included) on 1 and on
+ * T threads, the same sheet switched between the two every repetition so
+ * that both see the same machine; then whether two runs from the same
+ * start, on 1 and on T threads, end with the same bits. */
+static int bench_threads(const options *o, anet_sim *sim, anet_error *err)
+{
+    anet_forces *fw = anet_stepper_forces(sim->stepper);
+    double one[REPS], many[REPS], f_one[REPS], f_many[REPS];
+    const int n = sim->lat->n_nodes;
+    size_t bytes = (size_t)n * sizeof(double);
+    double *fx = malloc(bytes), *fy = malloc(bytes);
+    if (fx == NULL || fy == NULL) {
+        free(fx);
+        free(fy);
+        return anet_error_set(err, ANET_ENOMEM, "bench: out of memory");
+    }
+    int rc = ANET_OK;
+    for (int r = 0; r < REPS && rc == ANET_OK; r++)
+        for (int k = 0; k < 2 && rc == ANET_OK; k++) {
+            if (anet_forces_set_threads(fw, k == 0 ? 1 : (int)o->threads) != 0) {
+                rc =
+                    anet_error_set(err, ANET_ENOMEM, "bench: cannot start %ld threads", o->threads);
+                break;
+            }
+            double t0 = wall_now();
+            rc = bench_advance(sim, sim->step + o->steps, err);
+            (k == 0 ? one : many)[r] = (wall_now() - t0) / o->steps;
+            /* the force evaluation alone (F at the sheet's positions) */
+            anet_forces_out fo = {.fx = fx, .fy = fy};
+            t0 = wall_now();
+            for (long s = 0; s < o->steps; s++)
+                anet_forces_eval(fw, sim->x, sim->y, sim->fa, &fo);
+            (k == 0 ? f_one : f_many)[r] = (wall_now() - t0) / o->steps;
+        }
+    free(fx);
+    free(fy);
+    if (rc != ANET_OK)
+        return rc;
+    const int used = anet_forces_threads(fw);
+    /* the same bits: from one state, o->steps / 10 steps on each count */
+    double *x0 = malloc(bytes), *y0 = malloc(bytes), *x1 = malloc(bytes), *y1 = malloc(bytes);
+    double *fa = malloc((size_t)sim->lat->n_slots * sizeof(double));
+    if (!x0 || !y0 || !x1 || !y1 || !fa)
+        rc = anet_error_set(err, ANET_ENOMEM, "bench: out of memory");
+    int same = 1;
+    if (rc == ANET_OK) {
+        memcpy(x0, sim->x, bytes);
+        memcpy(y0, sim->y, bytes);
+        memcpy(fa, sim->fa, (size_t)sim->lat->n_slots * sizeof(double));
+        memcpy(x1, sim->x, bytes);
+        memcpy(y1, sim->y, bytes);
+        long check = o->steps / 10 > 100 ? o->steps / 10 : 100;
+        for (int k = 0; k < 2 && rc == ANET_OK; k++) {
+            anet_forces_set_threads(fw, k == 0 ? 1 : (int)o->threads);
+            double *x = k == 0 ? x0 : x1, *y = k == 0 ? y0 : y1;
+            for (long s = 0; s < check && rc == ANET_OK; s++)
+                rc = anet_stepper_apply(sim->stepper, fa, sim->dt, x, y);
+        }
+        same = memcmp(x0, x1, bytes) == 0 && memcmp(y0, y1, bytes) == 0;
+    }
+    free(x0);
+    free(y0);
+    free(x1);
+    free(y1);
+    free(fa);
+    if (rc != ANET_OK)
+        return rc == err->status ? rc : anet_error_set(err, rc, "bench: a step failed");
+    sort_times(one);
+    sort_times(many);
+    sort_times(f_one);
+    sort_times(f_many);
+    printf("threads: %d (timing: wall clock, best of %d alternating repetitions of %ld steps, "
+           "median in brackets)\n",
+           used, REPS, o->steps);
+    printf("us_per_step_1_thread: %.3f (%.3f)\n", 1e6 * one[0], 1e6 * one[REPS / 2]);
+    printf("us_per_step_%d_threads: %.3f (%.3f)\n", used, 1e6 * many[0], 1e6 * many[REPS / 2]);
+    printf("speedup_threads: %.2f\n", one[0] / many[0]);
+    printf("us_per_force_eval_1_thread: %.3f (%.3f)\n", 1e6 * f_one[0], 1e6 * f_one[REPS / 2]);
+    printf("us_per_force_eval_%d_threads: %.3f (%.3f)\n", used, 1e6 * f_many[0],
+           1e6 * f_many[REPS / 2]);
+    printf("speedup_threads_force_eval: %.2f\n", f_one[0] / f_many[0]);
+    printf("ns_per_node_step_1_thread: %.3f\n", 1e9 * one[0] / n);
+    printf("ns_per_node_step_%d_threads: %.3f\n", used, 1e9 * many[0] / n);
+    printf("threads_same_bits: %s\n", same ? "yes" : "NO");
+    return same
+               ? ANET_OK
+               : anet_error_set(err, ANET_ENUMERIC,
+                                "bench: %d threads gave other bits than 1 (a bug: forces.c)", used);
+}
+
 int anet_cmd_bench(int argc, char **argv)
 {
     anet_error err;
@@ -593,6 +696,8 @@ int anet_cmd_bench(int argc, char **argv)
     int rc = measure(scene, sim, o.steps, &t, &err);
     if (rc == ANET_OK)
         print_timings(&o, sim, &t);
+    if (rc == ANET_OK && o.threads > 0)
+        rc = bench_threads(&o, sim, &err);
     anet_cli_release(scene, sim);
     return rc == ANET_OK ? 0 : anet_cli_fail(&err);
 }

@@ -167,7 +167,9 @@ int anet_cmd_run(int argc, char **argv)
     char resolved[1200];
     const char *scene_path = o.scene_path;
     if (o.resume != NULL && scene_path == NULL) {
-        if (o.n_sets > 0) {
+        /* --threads changes how, not what: it may come with the run's own scene */
+        const int only_threads = o.n_sets == 1 && o.sets[0] == o.threads_set;
+        if (o.n_sets > 0 && !only_threads) {
             anet_error_set(&err, ANET_EUSAGE,
                            "--resume %s: --set needs the scene it applies to (the run's own "
                            "resolved.scene already holds its settings)",

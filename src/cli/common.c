@@ -267,6 +267,20 @@ int anet_cli_parse_scene_opts(int argc, char **argv, int run, anet_cli_scene_opt
             val = argv[++i];
         } else if (strncmp(a, "--set=", 6) == 0) {
             val = a + 6;
+        } else if ((val = anet_cli_option_value(argc, argv, &i, "--threads", &missing)) != NULL) {
+            long t = 0;
+            if (strcmp(val, "auto") != 0 && anet_cli_whole(val, 1, 256, &t) != 0)
+                return anet_error_set(err, ANET_EUSAGE,
+                                      "--threads: expected an integer in [1, 256] or auto, got "
+                                      "'%s'",
+                                      val);
+            if (t > 0)
+                snprintf(o->threads_set, sizeof o->threads_set, "dynamics.threads=%ld", t);
+            else
+                snprintf(o->threads_set, sizeof o->threads_set, "dynamics.threads=\"auto\"");
+            val = o->threads_set;
+        } else if (missing) {
+            return anet_error_set(err, ANET_EUSAGE, "%s needs a value", a);
         }
         if (val != NULL) {
             if (o->n_sets == ANET_MAX_SETS)
@@ -402,15 +416,15 @@ static const char general_help[] =
     "usage: anet COMMAND [ARGS]   (`anet help COMMAND` explains each option)\n"
     "\n"
     "commands:\n"
-    "  run [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet] [--gl osmesa|egl]\n"
+    "  run [SCENE] [-o DIR] [--set KEY=VALUE]... [--threads N] [--quiet] [--gl osmesa|egl]\n"
     "      [--deterministic] [--compare-to DIR [--update-golden]] [tolerances] [--restart]\n"
     "                      run a scene (default: the built-in active-core sheet)\n"
     "  run [SCENE [--set KEY=VALUE]...] --resume DIR [--quiet] [--gl ...] [--deterministic]\n"
     "                      go on with a run that was stopped, from its checkpoint\n"
-    "  info [SCENE] [--set KEY=VALUE]...\n"
+    "  info [SCENE] [--set KEY=VALUE]... [--threads N]\n"
     "                      what a scene builds, its stability limits and what it will compute\n"
-    "  bench [--steps N] [--rows R] [--cols C] [--method NAME]\n"
-    "                      speed of the force kernel and of a method's step\n"
+    "  bench [--steps N] [--rows R] [--cols C] [--method NAME] [--threads T]\n"
+    "                      speed of the force kernel and of a method's step (on T threads)\n"
     "  bench --movie       speed of filming: render, encode and the pipeline at 720p\n"
     "  compare EXPECTED.png ACTUAL.png [--diff OUT.png] [--json] [tolerances]\n"
     "                      compare two images for CI (exit 0 same, 1 different, 2 error)\n"
@@ -448,7 +462,8 @@ static const char general_help[] =
     "when a run or sweep is stopped by one (README.md).\n";
 
 static const char run_help[] =
-    "usage: anet run [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet] [--gl osmesa|egl]\n"
+    "usage: anet run [SCENE] [-o DIR] [--set KEY=VALUE]... [--threads N] [--quiet]\n"
+    "                [--gl osmesa|egl]\n"
     "                [--deterministic] [--compare-to DIR [--update-golden]] [tolerances]\n"
     "                [--restart]\n"
     "       anet run [SCENE [--set KEY=VALUE]...] --resume DIR [--quiet] ...\n"
@@ -462,6 +477,10 @@ static const char run_help[] =
     "  -s, --set KEY=VALUE   override a scene key, VALUE as in a scene file, e.g.\n"
     "                        --set activity.force=1.5 --set protocol.[0].time=100.0;\n"
     "                        [*] is every item: --set 'protocol.[*].time=2.0'\n"
+    "  --threads N           threads of the run's force evaluations (N or auto; the\n"
+    "                        scene key dynamics.threads): the same results, to the\n"
+    "                        bit, for any N; auto takes every core for sheets of\n"
+    "                        10000 nodes and more, one below (docs/benchmarks.md)\n"
     "  -q, --quiet           no progress line\n"
     "  --gl NAME             GL context backend of the images: osmesa or egl (default:\n"
     "                        osmesa where this build has it, else egl; listed below)\n"
@@ -492,7 +511,7 @@ static const char run_help[] =
     "kill -9 or a crash of the machine, --resume goes on from the last checkpoint.\n";
 
 static const char info_help[] =
-    "usage: anet info [SCENE] [--set KEY=VALUE]...\n"
+    "usage: anet info [SCENE] [--set KEY=VALUE]... [--threads N]\n"
     "\n"
     "Builds the scene's network without running it and prints `key: value` lines:\n"
     "nodes, bonds, mean_coordination, active_links, phi, active_nodes, the\n"
@@ -500,7 +519,9 @@ static const char info_help[] =
     "frozen-state energy E = H + f sum|r_i - r_j| at the start, every active link\n"
     "counted ON: the worst case), lambda_max_springs (H alone), the stability\n"
     "limits dt_max_euler, dt_max_heun, dt_max_rk4 they imply, the steps, and what\n"
-    "the run will compute and write.\n";
+    "the run will compute and write; memory (the heap the scene and its simulation\n"
+    "take, and per node), threads (what dynamics.threads or --threads gives) and\n"
+    "kernel (avx512 or portable).\n";
 
 static const char compare_help[] =
     "usage: anet compare EXPECTED.png ACTUAL.png [--diff OUT.png] [--json]\n"
@@ -680,12 +701,16 @@ static const char figure_help[] =
     "4 an output could not be written; 128 + the signal when stopped.\n";
 
 static const char bench_help[] =
-    "usage: anet bench [--steps N] [--rows R] [--cols C] [--method NAME]\n"
+    "usage: anet bench [--steps N] [--rows R] [--cols C] [--method NAME] [--threads T]\n"
     "       anet bench --movie\n"
     "\n"
     "Times the study's Heun step (or NAME) on the R x C (default 50 x 50) uniform\n"
     "sheet, phi = 0.2, telegraph switching on, single thread, and prints\n"
     "us_per_step, us_per_force_eval, us_per_switching_step and steps_per_second.\n"
+    "--threads T also times the whole step and the force evaluation by the wall\n"
+    "clock on 1 and on T threads, the sheet switched between the two at every\n"
+    "repetition, and prints the speed-ups, ns per node-step and whether both\n"
+    "counts end with the same bits (threads_same_bits: yes; exit 3 if not).\n"
     "\n"
     "--movie times filming the default scene: 300 frames of 1280 x 720 at its movie\n"
     "settings (crf 9, veryfast), wall clock, best of 3; prints render_fps, encode_fps,\n"

@@ -224,9 +224,23 @@ void anet_scene_note_overrides(anet_scene *sc, const char *const *sets, int n_se
     char *d = sc->description;
     const size_t cap = sizeof sc->description;
     size_t n = strlen(d);
-    for (int i = 0; i < n_sets && n < cap; i++)
-        n += (size_t)snprintf(d + n, cap - n, "%s%s", i == 0 ? " (with --set " : ", ", sets[i]);
-    if (n < cap)
+    int noted = 0;
+    for (int i = 0; i < n_sets && n < cap; i++) {
+        /* a key the results do not depend on (the threads) is not the scene's */
+        const char *name;
+        size_t len;
+        char path[KEY_MAX];
+        if (anet_scene_set_key(sets[i], &name, &len) == ANET_OK && len < sizeof path) {
+            memcpy(path, name, len);
+            path[len] = '\0';
+            const key *k = sc_find_key(path);
+            if (k != NULL && k->unwritten)
+                continue;
+        }
+        n += (size_t)snprintf(d + n, cap - n, "%s%s", noted++ == 0 ? " (with --set " : ", ",
+                              sets[i]);
+    }
+    if (noted > 0 && n < cap)
         n += (size_t)snprintf(d + n, cap - n, ")");
     if (n >= cap) /* cut short: say so */
         memcpy(d + cap - 5, "...)", 5);

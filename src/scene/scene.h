@@ -99,6 +99,8 @@ typedef struct {
                                    method (b), > 0 */
     int allow_unstable;         /* dynamics.allow_unstable: run a dt beyond the method's
                                    predicted stability limit */
+    int threads;                /* dynamics.threads: threads of one run's force evaluations;
+                                   0: auto (anet_sim_auto_threads) */
 } anet_scene_dynamics;
 
 typedef struct {

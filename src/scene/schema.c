@@ -419,6 +419,22 @@ const key sc_schema[] = {
      .unit = "gamma/K",
      .meaning = "time between checks that every position is finite and, for methods with a "
                 "stability limit, that the frozen-state energy does not rise over a step"},
+    {.path = "dynamics.threads",
+     .kind = K_AUTO_INT,
+     SC(dynamics.threads),
+     .def = 0,
+     .shown = "`\"auto\"`",
+     .range = R_LO | R_HI,
+     .lo = 1,
+     .hi = 256,
+     .allowed = "an integer in [1, 256] or `\"auto\"`",
+     .unwritten = 1,
+     .meaning = "threads that share one run's force evaluations, each a block of whole rows; "
+                "the results are the same to the last bit for any number, so it is left out of "
+                "resolved scenes and sweep manifests; \"auto\": one below the size where "
+                "threads pay (docs/benchmarks.md, \"Threads\"), else the cores this run may use "
+                "(all of them for `anet run`; a sweep's cores over its jobs); `--threads N` sets "
+                "it on the command line"},
     {.path = "dynamics.allow_unstable",
      .kind = K_BOOL,
      SC(dynamics.allow_unstable),

@@ -83,6 +83,10 @@ typedef struct {
     const char *meaning;
     /* K_STRING: 0 if the value is acceptable, else -1 with why */
     int (*check)(const char *v, char *why, size_t n);
+    /* 1: how to compute, not what: the results do not depend on it, so the
+     * resolved scene (write.c) leaves it out, and with it a sweep's
+     * manifest (a sweep resumed with another value is the same sweep) */
+    int unwritten;
 } key;
 
 /* The schema: every key, each group before its keys, in the order the

@@ -187,6 +187,8 @@ static void write_value(FILE *out, const key *k, int depth, const anet_scene *sc
 static void write_key(FILE *out, const key *k, int depth, const anet_scene *sc, const void *item)
 {
     const void *base = k->in != IN_SCENE ? item : (const void *)sc;
+    if (k->unwritten)
+        return;
     switch (k->kind) {
     case K_ITEM:
         return;

@@ -1,5 +1,6 @@
 #include "sim/forces.h"
 
+#include "core/team.h"
 #include "sim/bond.h"
 
 #include <math.h>
@@ -11,17 +12,37 @@
 #define ANET_HAVE_AVX512 1
 #endif
 
+static int imax(int a, int b)
+{
+    return a > b ? a : b;
+}
+
+static int imin(int a, int b)
+{
+    return a < b ? a : b;
+}
+
+/* A block of rows j0 .. j1-1: the whole sheet, or one thread's share, with
+ * its own scratch. */
+typedef struct {
+    int j0, j1;
+    double *pending;           /* AVX-512 row kernel: 2 pending rows, 32 doubles per chunk */
+    double *lo_x, *lo_y;       /* threads: a copy of row j0-1 (j0 > 0) */
+    double *hi_x, *hi_y;       /* threads: a copy of row j1 (j1 < rows) */
+    double *tx, *ty, *ux, *uy; /* portable: per-run scratch rows */
+} rows_block;
+
 struct anet_forces {
     const anet_lattice *lat;
-    int simd;       /* 1: the AVX-512 kernel */
-    double ls, ils; /* soft length (bond.h) and its inverse (0 for ls = 0) */
-    double ls2;     /* the row kernel's test: max(ls^2, ANET_BOND_TINY2) */
-    int max_len;
-    double *tx, *ty, *ux, *uy; /* per-run scratch rows */
-    double *node[2];           /* portable eval: F when the caller does not keep it */
-    double *pending;           /* AVX-512 row kernel: 2 pending rows, 32 doubles per chunk */
-    unsigned char *kmask;      /* per row and chunk: kept-bond lane masks (h, v, d) */
-    int chunks;                /* chunks of 8 nodes per row */
+    int simd;             /* 1: the AVX-512 kernel */
+    double ls, ils;       /* soft length (bond.h) and its inverse (0 for ls = 0) */
+    double ls2;           /* the row kernel's test: max(ls^2, ANET_BOND_TINY2) */
+    double *node[2];      /* portable eval: F when the caller does not keep it */
+    unsigned char *kmask; /* per row and chunk: kept-bond lane masks (h, v, d) */
+    int chunks;           /* chunks of 8 nodes per row */
+    int threads;          /* blocks, one per member of team */
+    rows_block *blocks;
+    anet_team *team; /* NULL for one thread */
 };
 
 /* The AVX-512 kernel walks the sheet row by row and finds a node's slots by
@@ -89,6 +110,73 @@ static int unit_stiffness(const anet_lattice *lat)
     return 1;
 }
 
+/* Frees the blocks and the team. */
+static void free_blocks(anet_forces *fw)
+{
+    anet_team_free(fw->team);
+    fw->team = NULL;
+    for (int t = 0; fw->blocks != NULL && t < fw->threads; t++) {
+        rows_block *b = &fw->blocks[t];
+        free(b->pending);
+        double *arrays[] = {b->lo_x, b->lo_y, b->hi_x, b->hi_y, b->tx, b->ty, b->ux, b->uy};
+        for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++)
+            free(arrays[i]);
+    }
+    free(fw->blocks);
+    fw->blocks = NULL;
+    fw->threads = 0;
+}
+
+/* The longest stretch of a run's slots that nodes n0 .. n1-1 need. */
+static int slots_needed(const anet_lattice *lat, int n0, int n1)
+{
+    int m = 1;
+    for (int r = 0; r < lat->n_runs; r++) {
+        const anet_run *run = &lat->runs[r];
+        int k0 = imax(0, n0 - run->a0), k1 = imin(run->len + run->off, n1 - run->a0);
+        int s0 = imax(0, k0 - run->off), s1 = imin(run->len, k1);
+        m = imax(m, s1 - s0);
+    }
+    return m;
+}
+
+/* Splits the rows into `threads` blocks (as even as whole rows allow) with
+ * their scratch, and the team that runs them. */
+static int make_blocks(anet_forces *fw, int threads)
+{
+    const anet_lattice *lat = fw->lat;
+    const int rows = lat->rows, cols = lat->cols;
+    fw->threads = threads;
+    fw->blocks = calloc((size_t)threads, sizeof *fw->blocks);
+    if (fw->blocks == NULL)
+        return -1;
+    for (int t = 0; t < threads; t++) {
+        rows_block *b = &fw->blocks[t];
+        b->j0 = (int)((long)rows * t / threads);
+        b->j1 = (int)((long)rows * (t + 1) / threads);
+        b->pending = aligned_alloc(64, (size_t)2 * fw->chunks * 32 * sizeof(double));
+        if (b->pending == NULL)
+            return -1;
+        memset(b->pending, 0, (size_t)2 * fw->chunks * 32 * sizeof(double));
+        if (threads > 1) {
+            double **halo[] = {&b->lo_x, &b->lo_y, &b->hi_x, &b->hi_y};
+            for (int i = 0; i < 4; i++)
+                if ((*halo[i] = malloc((size_t)cols * sizeof(double))) == NULL)
+                    return -1;
+        }
+        if (!fw->simd) {
+            size_t m = (size_t)slots_needed(lat, b->j0 * cols, b->j1 * cols);
+            double **scratch[] = {&b->tx, &b->ty, &b->ux, &b->uy};
+            for (int i = 0; i < 4; i++)
+                if ((*scratch[i] = malloc(m * sizeof(double))) == NULL)
+                    return -1;
+        }
+    }
+    if (threads > 1 && (fw->team = anet_team_alloc(threads)) == NULL)
+        return -1;
+    return 0;
+}
+
 anet_forces *anet_forces_alloc(const anet_lattice *lat, double cutoff)
 {
     anet_forces *fw = calloc(1, sizeof *fw);
@@ -104,42 +192,46 @@ anet_forces *anet_forces_alloc(const anet_lattice *lat, double cutoff)
                __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2") &&
                !(env && strcmp(env, "portable") == 0);
 #endif
-    for (int r = 0; r < lat->n_runs; r++)
-        if (lat->runs[r].len > fw->max_len)
-            fw->max_len = lat->runs[r].len;
-    size_t m = (size_t)(fw->max_len > 0 ? fw->max_len : 1);
-    fw->tx = malloc(m * sizeof(double));
-    fw->ty = malloc(m * sizeof(double));
-    fw->ux = malloc(m * sizeof(double));
-    fw->uy = malloc(m * sizeof(double));
+    if (fw->simd && !(rows_layout(lat) && unit_stiffness(lat)))
+        fw->simd = 0;
     for (int i = 0; i < 2; i++)
         fw->node[i] = malloc((size_t)lat->n_nodes * sizeof(double));
     fw->chunks = (lat->cols + 7) / 8;
-    fw->pending = aligned_alloc(64, (size_t)2 * fw->chunks * 32 * sizeof(double));
     fw->kmask = calloc((size_t)lat->rows * fw->chunks * 3, 1);
-    if (!fw->tx || !fw->ty || !fw->ux || !fw->uy || !fw->node[0] || !fw->node[1] || !fw->pending ||
-        !fw->kmask) {
+    if (!fw->node[0] || !fw->node[1] || !fw->kmask || make_blocks(fw, 1) != 0) {
         anet_forces_free(fw);
         return NULL;
     }
-    if (fw->simd && !(rows_layout(lat) && unit_stiffness(lat)))
-        fw->simd = 0;
     if (fw->simd)
         build_kmask(fw);
     return fw;
+}
+
+int anet_forces_set_threads(anet_forces *fw, int threads)
+{
+    threads = imax(1, imin(threads, fw->lat->rows));
+    if (threads == fw->threads)
+        return 0;
+    free_blocks(fw);
+    if (make_blocks(fw, threads) == 0)
+        return 0;
+    free_blocks(fw);
+    (void)make_blocks(fw, 1);
+    return -1;
+}
+
+int anet_forces_threads(const anet_forces *fw)
+{
+    return fw->threads;
 }
 
 void anet_forces_free(anet_forces *fw)
 {
     if (fw == NULL)
         return;
-    free(fw->tx);
-    free(fw->ty);
-    free(fw->ux);
-    free(fw->uy);
+    free_blocks(fw);
     for (int i = 0; i < 2; i++)
         free(fw->node[i]);
-    free(fw->pending);
     free(fw->kmask);
     free(fw);
 }
@@ -409,11 +501,14 @@ __attribute__((target("avx512f"))) static inline __m256d upper(__m512d v)
  * and (i, j) to (i+1, j+1) for odd j (lattice.h), so in both cases lane i of
  * a chunk holds slot sd0 + i and one of its ends needs a lane shift:
  *   even j: F_j(i) += t_d(i-1), P_{j+1}(i) = t_v(i) + t_d(i)
- *   odd j:  F_j(i) += t_d(i),   P_{j+1}(i) = t_v(i) + t_d(i-1). */
+ *   odd j:  F_j(i) += t_d(i),   P_{j+1}(i) = t_v(i) + t_d(i-1).
+ * xr, yr: row j's positions; xu, yu: row j+1's (either may be a copy, see
+ * rows_block); pending: the block's two pending rows. */
 __attribute__((target("avx512f,avx512vl,fma,bmi2"), always_inline)) static inline void
-row_pass(anet_forces *fw, const double *x, const double *y, const double *fa,
-         const anet_forces_out *out, int j, const int split, const int want_f, const int want_h,
-         const int want_o, const int want_g, const int even, const int up)
+row_pass(anet_forces *fw, const double *xr, const double *yr, const double *xu, const double *yu,
+         const double *fa, const anet_forces_out *out, int j, double *pending, const int split,
+         const int want_f, const int want_h, const int want_o, const int want_g, const int even,
+         const int up)
 {
     const anet_lattice *lat = fw->lat;
     const int rows = lat->rows, cols = lat->cols, n = lat->n_nodes;
@@ -422,9 +517,8 @@ row_pass(anet_forces *fw, const double *x, const double *y, const double *fa,
     const double *fad = fa ? fa + (n - 1) + (rows - 1) * cols + j * (cols - 1) : NULL;
     const unsigned char *mk = fw->kmask + (size_t)j * fw->chunks * 3;
     /* pending rows: per chunk 8 x, 8 y of the forces, then 8 x, 8 y of the split part */
-    const double *pin = fw->pending + (size_t)(j % 2) * fw->chunks * 32;
-    double *pout = fw->pending + (size_t)((j + 1) % 2) * fw->chunks * 32;
-    const double *xr = x + base, *yr = y + base, *xu = xr + cols, *yu = yr + cols;
+    const double *pin = pending + (size_t)(j % 2) * fw->chunks * 32;
+    double *pout = pending + (size_t)((j + 1) % 2) * fw->chunks * 32;
     const __m512d zero = _mm512_setzero_pd();
     carry512 k = {zero, zero, zero, zero, zero, zero, zero, zero};
     int i = 0;
@@ -443,20 +537,41 @@ row_pass(anet_forces *fw, const double *x, const double *y, const double *fa,
     }
 }
 
+/* Rows j0 .. j1-1 of the sheet (the whole sheet, or one thread's block).
+ * The forces on row j0 from the bonds of row j0-1 are that row's pending
+ * share: a block that starts above row 0 computes them first, by a pass
+ * over row j0-1 that writes nothing else (the same arithmetic as the pass
+ * of the block below, so every node's force has the same bits for any
+ * split). Rows outside the block are read from lo (row j0-1) and hi (row
+ * j1), copies made before any block writes: a stage may update the
+ * positions in place. */
 __attribute__((target("avx512f,avx512vl,fma,bmi2"), always_inline)) static inline void
 rows_body(anet_forces *fw, const double *x, const double *y, const double *fa,
-          const anet_forces_out *out, const int has_fa, const int want_f, const int want_h,
-          const int want_o, const int want_g)
+          const anet_forces_out *out, const rows_block *b, const int has_fa, const int want_f,
+          const int want_h, const int want_o, const int want_g)
 {
-    const int rows = fw->lat->rows;
+    const int rows = fw->lat->rows, cols = fw->lat->cols;
     const int split = want_h && has_fa;
     if (!has_fa)
         fa = NULL;
     /* pending rows, double-buffered: read row j, write row j+1 */
-    memset(fw->pending, 0, (size_t)2 * fw->chunks * 32 * sizeof(double));
-    for (int j = 0; j < rows; j++) {
+    memset(b->pending, 0, (size_t)2 * fw->chunks * 32 * sizeof(double));
+    if (b->j0 > 0) {
+        const int j = b->j0 - 1;
+        const double *xu = x + (size_t)b->j0 * cols, *yu = y + (size_t)b->j0 * cols;
+        if (j % 2 == 0)
+            row_pass(fw, b->lo_x, b->lo_y, xu, yu, fa, out, j, b->pending, split, 0, 0, 0, 0, 1, 1);
+        else
+            row_pass(fw, b->lo_x, b->lo_y, xu, yu, fa, out, j, b->pending, split, 0, 0, 0, 0, 0, 1);
+    }
+    for (int j = b->j0; j < b->j1; j++) {
         const int up = j < rows - 1;
-#define ROW(e, u) row_pass(fw, x, y, fa, out, j, split, want_f, want_h, want_o, want_g, e, u)
+        const double *xr = x + (size_t)j * cols, *yr = y + (size_t)j * cols;
+        const int own = j + 1 < b->j1 || b->hi_x == NULL;
+        const double *xu = own ? xr + cols : b->hi_x, *yu = own ? yr + cols : b->hi_y;
+#define ROW(e, u)                                                                                  \
+    row_pass(fw, xr, yr, xu, yu, fa, out, j, b->pending, split, want_f, want_h, want_o, want_g, e, \
+             u)
         if (up && j % 2 == 0)
             ROW(1, 1);
         else if (up)
@@ -472,9 +587,9 @@ rows_body(anet_forces *fw, const double *x, const double *y, const double *fa,
 #define ROWS_VARIANT(fa_, f_, h_, o_, g_)                                                          \
     __attribute__((target("avx512f,avx512vl,fma,bmi2"))) static void rows_##fa_##f_##h_##o_##g_(   \
         anet_forces *fw, const double *x, const double *y, const double *fa,                       \
-        const anet_forces_out *out)                                                                \
+        const anet_forces_out *out, const rows_block *b)                                           \
     {                                                                                              \
-        rows_body(fw, x, y, fa, out, fa_, f_, h_, o_, g_);                                         \
+        rows_body(fw, x, y, fa, out, b, fa_, f_, h_, o_, g_);                                      \
     }
 #define ROWS_G(fa_, f_, h_)                                                                        \
     ROWS_VARIANT(fa_, f_, h_, 0, 0) ROWS_VARIANT(fa_, f_, h_, 1, 0) ROWS_VARIANT(fa_, f_, h_, 1, 1)
@@ -485,7 +600,7 @@ ROWS_H(1, 0)
 ROWS_H(1, 1)
 
 typedef void (*rows_fn)(anet_forces *, const double *, const double *, const double *,
-                        const anet_forces_out *);
+                        const anet_forces_out *, const rows_block *);
 
 /* [has fa][f][h][o mode: none, o, o + a g] */
 static const rows_fn rows_variants[2][2][2][3] = {
@@ -495,49 +610,45 @@ static const rows_fn rows_variants[2][2][2][3] = {
      {{rows_11000, rows_11010, rows_11011}, {rows_11100, rows_11110, rows_11111}}}};
 
 static void eval_rows_avx512(anet_forces *fw, const double *x, const double *y, const double *fa,
-                             const anet_forces_out *out)
+                             const anet_forces_out *out, const rows_block *b)
 {
     int o = out->ox == NULL ? 0 : out->gx == NULL ? 1 : 2;
-    rows_variants[fa != NULL][out->fx != NULL][out->hx != NULL][o](fw, x, y, fa, out);
+    rows_variants[fa != NULL][out->fx != NULL][out->hx != NULL][o](fw, x, y, fa, out, b);
 }
 #endif
 
-/* Adds a run's slot forces to the nodes: node a0+k gets +t[k] (first end of
- * slot k) and -t[k-off] (second end of slot k-off), in one pass over the
- * len+off nodes the run touches; with assign, the nodes are overwritten
- * instead (the first run covers every node, which saves clearing). */
+/* Adds a run's slot forces to its nodes a0+k, k0 <= k < k1, of the
+ * a0 .. a0+len+off-1 the run touches: node a0+k gets +t(k) (first end of
+ * slot k) and -t(k-off) (second end of slot k-off), where t[i] is slot
+ * s0 + i. With assign, the nodes are overwritten instead (the first run
+ * covers every node, which saves clearing). Each node's sum is formed the
+ * same way whatever the range, so a split into ranges gives the same bits. */
 ANET_CLONES
-static void accumulate(int len, int off, int assign, const double *restrict t, double *restrict f)
+static void accumulate(int len, int off, int assign, const double *restrict t, int s0,
+                       double *restrict f, int k0, int k1)
 {
-    int lo = off < len ? off : len;
+    const int lo = imin(off, len);
+    const int a0 = imax(0, k0), a1 = imin(lo, k1);                     /* first ends only */
+    const int b0 = imax(lo, k0), b1 = imin(len, k1);                   /* both */
+    const int c0 = imax(imax(len, off), k0), c1 = imin(len + off, k1); /* second ends only */
+    const int d0 = imax(len, k0), d1 = imin(off, k1);                  /* neither (off > len) */
     if (assign) {
-        for (int k = 0; k < lo; k++)
-            f[k] = t[k];
-        for (int k = lo; k < len; k++)
-            f[k] = t[k] - t[k - off];
-        for (int k = len > off ? len : off; k < len + off; k++)
-            f[k] = -t[k - off];
-        for (int k = len; k < off; k++)
+        for (int k = a0; k < a1; k++)
+            f[k] = t[k - s0];
+        for (int k = b0; k < b1; k++)
+            f[k] = t[k - s0] - t[k - off - s0];
+        for (int k = c0; k < c1; k++)
+            f[k] = -t[k - off - s0];
+        for (int k = d0; k < d1; k++)
             f[k] = 0.0;
     } else {
-        for (int k = 0; k < lo; k++)
-            f[k] += t[k];
-        for (int k = lo; k < len; k++)
-            f[k] += t[k] - t[k - off];
-        for (int k = len > off ? len : off; k < len + off; k++)
-            f[k] -= t[k - off];
+        for (int k = a0; k < a1; k++)
+            f[k] += t[k - s0];
+        for (int k = b0; k < b1; k++)
+            f[k] += t[k - s0] - t[k - off - s0];
+        for (int k = c0; k < c1; k++)
+            f[k] -= t[k - off - s0];
     }
-}
-
-static void bonds(const anet_forces *fw, const anet_run *run, const double *x, const double *y,
-                  const double *fa, int split)
-{
-    const anet_lattice *lat = fw->lat;
-    const double *xa = x + run->a0, *ya = y + run->a0;
-    const double *xb = xa + run->off, *yb = ya + run->off;
-    const double *km = lat->km + run->s0, *f = fa ? fa + run->s0 : NULL;
-    double *ux = split ? fw->ux : NULL, *uy = split ? fw->uy : NULL;
-    bonds_portable(run->len, xa, ya, xb, yb, km, f, fw->ls, fw->ils, fw->tx, fw->ty, ux, uy);
 }
 
 /* The first run (horizontal, a0 = 0, n-1 slots, off = 1) touches every node;
@@ -547,15 +658,17 @@ static int covers_all(const anet_lattice *lat, const anet_run *run)
     return run->a0 == 0 && run->len + run->off >= lat->n_nodes;
 }
 
-/* The portable kernel: F (and, with hx, the split part) run by run. */
-static void portable(anet_forces *fw, const double *x, const double *y, const double *fa,
-                     double *fx, double *fy, double *hx, double *hy)
+/* The portable kernel on nodes n0 .. n1-1 (a block's rows): F (and, with
+ * hx, the split part) run by run. Per run it computes the slots those
+ * nodes need into the block's scratch rows, then adds them up. */
+static void portable(anet_forces *fw, const rows_block *blk, const double *x, const double *y,
+                     const double *fa, double *fx, double *fy, double *hx, double *hy, int n0,
+                     int n1)
 {
     const anet_lattice *lat = fw->lat;
-    int n = lat->n_nodes;
     if (hx != NULL && fa == NULL) { /* springs only: the split part is half the total */
-        portable(fw, x, y, NULL, fx, fy, NULL, NULL);
-        for (int i = 0; i < n; i++) {
+        portable(fw, blk, x, y, NULL, fx, fy, NULL, NULL, n0, n1);
+        for (int i = n0; i < n1; i++) {
             hx[i] = 0.5 * fx[i];
             hy[i] = 0.5 * fy[i];
         }
@@ -564,22 +677,33 @@ static void portable(anet_forces *fw, const double *x, const double *y, const do
     int split = hx != NULL;
     int assign = lat->n_runs > 0 && covers_all(lat, &lat->runs[0]);
     if (!assign) {
-        memset(fx, 0, (size_t)n * sizeof *fx);
-        memset(fy, 0, (size_t)n * sizeof *fy);
+        size_t m = (size_t)(n1 - n0) * sizeof *fx;
+        memset(fx + n0, 0, m);
+        memset(fy + n0, 0, m);
         if (split) {
-            memset(hx, 0, (size_t)n * sizeof *hx);
-            memset(hy, 0, (size_t)n * sizeof *hy);
+            memset(hx + n0, 0, m);
+            memset(hy + n0, 0, m);
         }
     }
     for (int r = 0; r < lat->n_runs; r++) {
         const anet_run *run = &lat->runs[r];
+        /* the run's nodes in the range, k0 <= k < k1, and the slots they need */
+        int k0 = imax(0, n0 - run->a0), k1 = imin(run->len + run->off, n1 - run->a0);
+        if (k0 >= k1)
+            continue;
+        int s0 = imax(0, k0 - run->off), s1 = imin(run->len, k1);
         int first = assign && r == 0;
-        bonds(fw, run, x, y, fa, split);
-        accumulate(run->len, run->off, first, fw->tx, fx + run->a0);
-        accumulate(run->len, run->off, first, fw->ty, fy + run->a0);
+        if (s0 < s1) {
+            const double *xa = x + run->a0 + s0, *ya = y + run->a0 + s0;
+            const double *km = lat->km + run->s0 + s0, *f = fa ? fa + run->s0 + s0 : NULL;
+            bonds_portable(s1 - s0, xa, ya, xa + run->off, ya + run->off, km, f, fw->ls, fw->ils,
+                           blk->tx, blk->ty, split ? blk->ux : NULL, split ? blk->uy : NULL);
+        }
+        accumulate(run->len, run->off, first, blk->tx, s0, fx + run->a0, k0, k1);
+        accumulate(run->len, run->off, first, blk->ty, s0, fy + run->a0, k0, k1);
         if (split) {
-            accumulate(run->len, run->off, first, fw->ux, hx + run->a0);
-            accumulate(run->len, run->off, first, fw->uy, hy + run->a0);
+            accumulate(run->len, run->off, first, blk->ux, s0, hx + run->a0, k0, k1);
+            accumulate(run->len, run->off, first, blk->uy, s0, hy + run->a0, k0, k1);
         }
     }
 }
@@ -598,33 +722,83 @@ void anet_forces_apply_split(anet_forces *fw, const double *x, const double *y, 
     anet_forces_eval(fw, x, y, fa, &o);
 }
 
-/* o = b + a g + c f over the nodes (portable epilogue) */
-static void affine(int n, double *o, const double *b, double a, const double *g, double c,
+/* o = b + a g + c f over nodes n0 .. n1-1 (portable epilogue) */
+static void affine(int n0, int n1, double *o, const double *b, double a, const double *g, double c,
                    const double *f)
 {
     if (g != NULL)
-        for (int i = 0; i < n; i++)
+        for (int i = n0; i < n1; i++)
             o[i] = b[i] + a * g[i] + c * f[i];
     else
-        for (int i = 0; i < n; i++)
+        for (int i = n0; i < n1; i++)
             o[i] = b[i] + c * f[i];
+}
+
+/* One evaluation, shared by the team's members. */
+typedef struct {
+    anet_forces *fw;
+    const double *x, *y, *fa;
+    const anet_forces_out *out;
+    double *fx, *fy; /* portable: where F goes */
+    int phase;       /* portable: 0 the forces, 1 the stage's epilogue */
+} eval_job;
+
+static void eval_block(void *ctx, int index, int n)
+{
+    (void)n;
+    const eval_job *e = ctx;
+    anet_forces *fw = e->fw;
+    const rows_block *b = &fw->blocks[index];
+#ifdef ANET_HAVE_AVX512
+    if (fw->simd) {
+        eval_rows_avx512(fw, e->x, e->y, e->fa, e->out, b);
+        return;
+    }
+#endif
+    const int cols = fw->lat->cols, n0 = b->j0 * cols, n1 = b->j1 * cols;
+    const anet_forces_out *out = e->out;
+    if (e->phase == 0)
+        portable(fw, b, e->x, e->y, e->fa, e->fx, e->fy, out->hx, out->hy, n0, n1);
+    if (out->ox != NULL && (e->phase == 1 || fw->threads == 1)) {
+        affine(n0, n1, out->ox, out->bx, out->a, out->gx, out->c, e->fx);
+        affine(n0, n1, out->oy, out->by, out->a, out->gy, out->c, e->fy);
+    }
 }
 
 void anet_forces_eval(anet_forces *fw, const double *x, const double *y, const double *fa,
                       const anet_forces_out *out)
 {
-#ifdef ANET_HAVE_AVX512
-    if (fw->simd) {
-        eval_rows_avx512(fw, x, y, fa, out);
+    eval_job e = {.fw = fw, .x = x, .y = y, .fa = fa, .out = out};
+    e.fx = out->fx ? out->fx : fw->node[0];
+    e.fy = out->fy ? out->fy : fw->node[1];
+    if (fw->threads == 1) {
+        eval_block(&e, 0, 1);
         return;
     }
-#endif
-    int n = fw->lat->n_nodes;
-    double *fx = out->fx ? out->fx : fw->node[0], *fy = out->fy ? out->fy : fw->node[1];
-    portable(fw, x, y, fa, fx, fy, out->hx, out->hy);
+    if (fw->simd) {
+        /* the rows each block reads beyond its own, as they are before any
+         * block writes */
+        const size_t row = (size_t)fw->lat->cols * sizeof(double);
+        for (int t = 0; t < fw->threads; t++) {
+            rows_block *b = &fw->blocks[t];
+            if (b->j0 > 0) {
+                memcpy(b->lo_x, x + (size_t)(b->j0 - 1) * fw->lat->cols, row);
+                memcpy(b->lo_y, y + (size_t)(b->j0 - 1) * fw->lat->cols, row);
+            }
+            if (b->j1 < fw->lat->rows) {
+                memcpy(b->hi_x, x + (size_t)b->j1 * fw->lat->cols, row);
+                memcpy(b->hi_y, y + (size_t)b->j1 * fw->lat->cols, row);
+            }
+        }
+        anet_team_run(fw->team, eval_block, &e);
+        return;
+    }
+    /* portable: every block's forces, then (once all have read the
+     * positions) the stage's outputs */
+    anet_team_run(fw->team, eval_block, &e);
     if (out->ox != NULL) {
-        affine(n, out->ox, out->bx, out->a, out->gx, out->c, fx);
-        affine(n, out->oy, out->by, out->a, out->gy, out->c, fy);
+        e.phase = 1;
+        anet_team_run(fw->team, eval_block, &e);
     }
 }
 

@@ -40,6 +40,18 @@ anet_forces *anet_forces_alloc(const anet_lattice *lat, double cutoff);
 /* Frees; NULL is a no-op. */
 void anet_forces_free(anet_forces *fw);
 
+/* Splits every evaluation over `threads` threads (clipped to 1 .. rows),
+ * each taking a block of whole rows; 1 (the default) runs in the caller's
+ * thread alone. The forces and stage outputs have the same bits for any
+ * thread count: each node's force is summed in the same order whatever
+ * the split (forces.c). 0, or -1 when the threads or their memory cannot
+ * be had (then fw runs on one thread; should even that fail, fw may only
+ * be freed). */
+int anet_forces_set_threads(anet_forces *fw, int threads);
+
+/* The threads evaluations run on. */
+int anet_forces_threads(const anet_forces *fw);
+
 /* Total force: (fx, fy) = F_spring + F_active at (x, y). fa is the per-slot
  * active force w f (NULL: springs only). Overwrites fx, fy (n_nodes each). */
 void anet_forces_apply(anet_forces *fw, const double *x, const double *y, const double *fa,

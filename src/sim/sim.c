@@ -1,5 +1,7 @@
 #include "sim/sim.h"
 
+#include "core/team.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -85,6 +87,23 @@ static int build_segments(anet_sim *sim, anet_error *err)
 #define FOLD_A     10.0
 #define FOLD_ALPHA 1.08
 #define FOLD_BETA  0.74
+
+static int core_share; /* anet_sim_set_core_share; 0: every core */
+
+void anet_sim_set_core_share(int cores)
+{
+    core_share = cores > 0 ? cores : 0;
+}
+
+int anet_sim_auto_threads(int rows, int cols)
+{
+    if ((long)rows * cols < ANET_THREADS_MIN_NODES)
+        return 1;
+    int cores = core_share > 0 ? core_share : anet_cpus_available();
+    int most = rows / ANET_THREADS_MIN_ROWS;
+    int t = cores < most ? cores : most;
+    return t > 1 ? t : 1;
+}
 
 double anet_sim_fold_lambda(double f, double ls)
 {
@@ -330,7 +349,10 @@ anet_sim *anet_sim_alloc(const anet_scene *scene, anet_error *err)
         goto fail;
     if (is_auto && sim->auto_reason[0] == '\0' && (stype = auto_pick(sim, err)) == NULL)
         goto fail;
-    anet_stepper_desc stdesc = {.tolerance = scene->dynamics.tolerance};
+    anet_stepper_desc stdesc = {.tolerance = scene->dynamics.tolerance,
+                                .threads = scene->dynamics.threads > 0
+                                               ? scene->dynamics.threads
+                                               : anet_sim_auto_threads(lat->rows, lat->cols)};
     sim->stepper = anet_stepper_alloc(stype, lat, ac->cutoff, &stdesc);
     if (stype->stops_on_switches && ac->switching == ANET_SWITCH_EVENTS) {
         sim->ev_cap = 4 * sim->n_links + 64;

@@ -245,6 +245,21 @@ int anet_sim_chatter_count(const anet_sim *sim);
  * within -31 % and +35 % of every measured value. */
 double anet_sim_fold_lambda(double f, double ls);
 
+/* Threads for one run (dynamics.threads = "auto"). A sheet smaller than
+ * ANET_THREADS_MIN_NODES nodes runs on one: below it a step is too short
+ * for the threads' hand-over to pay (docs/benchmarks.md, "Threads"). A
+ * larger one takes the cores its run may use (anet_sim_set_core_share),
+ * at most one per ANET_THREADS_MIN_ROWS rows. */
+#define ANET_THREADS_MIN_NODES 10000
+#define ANET_THREADS_MIN_ROWS  16
+int anet_sim_auto_threads(int rows, int cols);
+
+/* The cores a run of this process may use for its threads: cores > 0 sets
+ * it (a sweep running J runs at once gives each run's process its cores
+ * over J, at least 1); 0, the start, means every core the process may run
+ * on (core/team.h, anet_cpus_available). */
+void anet_sim_set_core_share(int cores);
+
 /* The length at which an isolated bond with active force f (ON) and soft
  * length ls is at rest: K (L - 1) + f s(L) = 0 (bond.h); 0 for the bare
  * law at f >= K b (the bond collapses), 1 - f for f <= 0. */

@@ -786,6 +786,9 @@ anet_stepper *anet_stepper_alloc(const anet_stepper_type *t, const anet_lattice 
     st->s = calloc((size_t)t->n_scratch, sizeof *st->s);
     if (st->forces == NULL || st->s == NULL)
         goto fail;
+    if (desc != NULL && desc->threads > 1 &&
+        anet_forces_set_threads(st->forces, desc->threads) != 0)
+        goto fail;
     for (int i = 0; i < t->n_scratch; i++) {
         st->s[i] = calloc((size_t)st->n, sizeof(double));
         if (st->s[i] == NULL)

@@ -51,6 +51,7 @@ typedef struct anet_stepper anet_stepper;
  * defaults). */
 typedef struct {
     double tolerance; /* adaptive: absolute local error tolerance (b), > 0; 0: 1e-6 */
+    int threads;      /* threads of a force evaluation (anet_forces_set_threads); 0, 1: one */
 } anet_stepper_desc;
 
 /* The method-specific counters (anet_stepper_get_counters); 0 for the

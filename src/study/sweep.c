@@ -18,6 +18,7 @@
 
 #include <gsl/gsl_cdf.h>
 
+#include "core/team.h"
 #include "io/csv.h"
 #include "io/png.h"
 #include "io/table.h"
@@ -27,6 +28,8 @@
 #include "sim/sim.h"
 #include "study/charts.h"
 #include "study/sweep.h"
+
+#include "core/team.h"
 
 #define PATH 1400
 
@@ -420,6 +423,21 @@ static int run_progress(void *ctx, const anet_sim *sim, int64_t step, int64_t to
 
 /* The child: runs r into dir (its outputs, its log), then _exits with the
  * run's exit code. Never returns. */
+/* A run's share of this machine's cores (dynamics.threads = "auto"): the
+ * cores over the runs going at once here, the sweep's jobs and, under
+ * mpirun, the other ranks on this machine (OpenMPI's
+ * OMPI_COMM_WORLD_LOCAL_SIZE), each running one. At least 1. */
+static int core_share(const sweep *sw)
+{
+    long at_once = sw->d->jobs > 0 ? sw->d->jobs : 1;
+    const char *local = getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+    long ranks = local != NULL ? strtol(local, NULL, 10) : 1;
+    if (ranks > 1)
+        at_once += ranks - 1;
+    long share = anet_cpus_available() / at_once;
+    return share > 1 ? (int)share : 1;
+}
+
 static void child(sweep *sw, int r, const char *dir, pid_t parent)
 {
     prctl(PR_SET_PDEATHSIG, SIGKILL); /* dies with the sweep */
@@ -447,6 +465,7 @@ static void child(sweep *sw, int r, const char *dir, pid_t parent)
     dprintf(2, "# %s\n", cmd);
     if (sw->d->run_setup != NULL)
         sw->d->run_setup();
+    anet_sim_set_core_share(core_share(sw));
     anet_error err;
     anet_error_reset(&err);
     anet_sim *sim = NULL;

@@ -330,3 +330,6 @@ anet_cli_test(figure_bad_option 2 "figure: unknown option '--fast'" figure 1 --f
 anet_cli_test(figure_list 0 "  1     the four patterns.*  3a    steady Rg.*  6     hysteresis.*  mov2 "
   figure --list)
 anet_cli_test(help_figure 0 "usage: anet figure ID[|]all .*--quick.*--scenes DIR.*--plan" help figure)
+# a run's files, byte for byte, on 1, 2 and 3 threads and resumed on another
+# count; bench's own bit check; info's threads and memory; bad values
+anet_script_test(threads threads_check.sh)
