@@ -72,6 +72,48 @@ static void every_method_same_bits(void)
         same_bits(methods[m], 60);
 }
 
+/* The study's Heun step fused into one pass over the rows (forces.c,
+ * anet_forces_heun) against its two evaluations (ANET_HEUN=unfused), on
+ * 1, 2, 3 and 7 threads and sheets of 2 and 3 rows: the same bits. */
+static void fused_heun_same_bits(void **state)
+{
+    (void)state;
+    unsetenv("ANET_KERNEL");
+    const char *sizes[][2] = {{"network.rows=37", "network.cols=29"},
+                              {"network.rows=2", "network.cols=13"},
+                              {"network.rows=3", "network.cols=50"},
+                              {"network.rows=8", "network.cols=9"}};
+    for (size_t z = 0; z < sizeof sizes / sizeof *sizes; z++)
+        for (int threads = 1; threads <= 7; threads += threads < 3 ? 1 : 4) {
+            char t[64];
+            snprintf(t, sizeof t, "dynamics.threads=%d", threads);
+            const char *sets[] = {sizes[z][0],
+                                  sizes[z][1],
+                                  "network.jitter=0.15",
+                                  "network.keep=0.97",
+                                  "activity.pattern=\"uniform\"",
+                                  "activity.phi=0.35",
+                                  "activity.switching=\"telegraph\"",
+                                  "activity.force=0.6",
+                                  "activity.cutoff=0.4",
+                                  "dynamics.method=\"heun\"",
+                                  t};
+            setenv("ANET_HEUN", "unfused", 1);
+            anet_sim *two = make_sim(sets, 11);
+            unsetenv("ANET_HEUN");
+            anet_sim *one = make_sim(sets, 11);
+            assert_int_equal(anet_sim_advance(two, 300), ANET_OK);
+            assert_int_equal(anet_sim_advance(one, 300), ANET_OK);
+            const size_t bytes = (size_t)one->lat->n_nodes * sizeof(double);
+            if (memcmp(one->x, two->x, bytes) != 0 || memcmp(one->y, two->y, bytes) != 0)
+                fail_msg("%s x %s on %d threads: the fused step differs from the two "
+                         "evaluations",
+                         sizes[z][0], sizes[z][1], threads);
+            free_sim(one);
+            free_sim(two);
+        }
+}
+
 /* More threads than rows: one a row, the same bits. */
 static void one_thread_a_row_at_most(void **state)
 {
@@ -238,9 +280,13 @@ static void convergence_order_at_200(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(same_bits_row_kernel),       cmocka_unit_test(same_bits_portable_kernel),
-        cmocka_unit_test(one_thread_a_row_at_most),   cmocka_unit_test(rg0_at_200),
-        cmocka_unit_test(uniform_contraction_at_200), cmocka_unit_test(convergence_order_at_200),
+        cmocka_unit_test(same_bits_row_kernel),
+        cmocka_unit_test(same_bits_portable_kernel),
+        cmocka_unit_test(one_thread_a_row_at_most),
+        cmocka_unit_test(fused_heun_same_bits),
+        cmocka_unit_test(rg0_at_200),
+        cmocka_unit_test(uniform_contraction_at_200),
+        cmocka_unit_test(convergence_order_at_200),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -29,12 +29,17 @@ typedef struct {
     double *pending;           /* AVX-512 row kernel: 2 pending rows, 32 doubles per chunk */
     double *lo_x, *lo_y;       /* threads: a copy of row j0-1 (j0 > 0) */
     double *hi_x, *hi_y;       /* threads: a copy of row j1 (j1 < rows) */
+    double *lo2_x, *lo2_y;     /* threads, fused Heun: a copy of row j0-2 (j0 > 1) */
+    double *hi2_x, *hi2_y;     /* threads, fused Heun: a copy of row j1+1 (j1 < rows-1) */
+    double *ring;              /* fused Heun: r* and h of 3 rows (x, y each), 12 rows */
+    double *pending2;          /* fused Heun: the corrector's 2 pending rows */
     double *tx, *ty, *ux, *uy; /* portable: per-run scratch rows */
 } rows_block;
 
 struct anet_forces {
     const anet_lattice *lat;
     int simd;             /* 1: the AVX-512 kernel */
+    int fused;            /* 1: anet_forces_heun fuses the two stages of Heun (AVX-512) */
     double ls, ils;       /* soft length (bond.h) and its inverse (0 for ls = 0) */
     double ls2;           /* the row kernel's test: max(ls^2, ANET_BOND_TINY2) */
     double *node[2];      /* portable eval: F when the caller does not keep it */
@@ -118,7 +123,9 @@ static void free_blocks(anet_forces *fw)
     for (int t = 0; fw->blocks != NULL && t < fw->threads; t++) {
         rows_block *b = &fw->blocks[t];
         free(b->pending);
-        double *arrays[] = {b->lo_x, b->lo_y, b->hi_x, b->hi_y, b->tx, b->ty, b->ux, b->uy};
+        free(b->pending2);
+        double *arrays[] = {b->lo_x,  b->lo_y, b->hi_x, b->hi_y, b->lo2_x, b->lo2_y, b->hi2_x,
+                            b->hi2_y, b->ring, b->tx,   b->ty,   b->ux,    b->uy};
         for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++)
             free(arrays[i]);
     }
@@ -159,10 +166,17 @@ static int make_blocks(anet_forces *fw, int threads)
             return -1;
         memset(b->pending, 0, (size_t)2 * fw->chunks * 32 * sizeof(double));
         if (threads > 1) {
-            double **halo[] = {&b->lo_x, &b->lo_y, &b->hi_x, &b->hi_y};
-            for (int i = 0; i < 4; i++)
+            double **halo[] = {&b->lo_x,  &b->lo_y,  &b->hi_x,  &b->hi_y,
+                               &b->lo2_x, &b->lo2_y, &b->hi2_x, &b->hi2_y};
+            for (int i = 0; i < 8; i++)
                 if ((*halo[i] = malloc((size_t)cols * sizeof(double))) == NULL)
                     return -1;
+        }
+        if (fw->simd) {
+            b->pending2 = aligned_alloc(64, (size_t)2 * fw->chunks * 32 * sizeof(double));
+            b->ring = malloc((size_t)12 * cols * sizeof(double));
+            if (b->pending2 == NULL || b->ring == NULL)
+                return -1;
         }
         if (!fw->simd) {
             size_t m = (size_t)slots_needed(lat, b->j0 * cols, b->j1 * cols);
@@ -194,6 +208,8 @@ anet_forces *anet_forces_alloc(const anet_lattice *lat, double cutoff)
 #endif
     if (fw->simd && !(rows_layout(lat) && unit_stiffness(lat)))
         fw->simd = 0;
+    const char *heun = getenv("ANET_HEUN");
+    fw->fused = fw->simd && !(heun && strcmp(heun, "unfused") == 0);
     for (int i = 0; i < 2; i++)
         fw->node[i] = malloc((size_t)lat->n_nodes * sizeof(double));
     fw->chunks = (lat->cols + 7) / 8;
@@ -496,6 +512,21 @@ __attribute__((target("avx512f"))) static inline __m256d upper(__m512d v)
     return _mm512_extractf64x4_pd(v, 1);
 }
 
+/* The outputs of o for the row that starts at node base. */
+static inline anet_forces_out row_out(const anet_forces_out *o, size_t base)
+{
+    anet_forces_out r = *o;
+    double **w[] = {&r.fx, &r.fy, &r.hx, &r.hy, &r.ox, &r.oy};
+    for (int i = 0; i < 6; i++)
+        if (*w[i] != NULL)
+            *w[i] += base;
+    const double **c[] = {&r.bx, &r.by, &r.gx, &r.gy};
+    for (int i = 0; i < 4; i++)
+        if (*c[i] != NULL)
+            *c[i] += base;
+    return r;
+}
+
 /* One row of the row kernel (even, up: constants at every call). The
  * diagonal slot sd0 + i of row pair j joins (i+1, j) to (i, j+1) for even j
  * and (i, j) to (i+1, j+1) for odd j (lattice.h), so in both cases lane i of
@@ -503,7 +534,8 @@ __attribute__((target("avx512f"))) static inline __m256d upper(__m512d v)
  *   even j: F_j(i) += t_d(i-1), P_{j+1}(i) = t_v(i) + t_d(i)
  *   odd j:  F_j(i) += t_d(i),   P_{j+1}(i) = t_v(i) + t_d(i-1).
  * xr, yr: row j's positions; xu, yu: row j+1's (either may be a copy, see
- * rows_block); pending: the block's two pending rows. */
+ * rows_block); out: the outputs of row j (row_out); pending: the block's
+ * two pending rows. */
 __attribute__((target("avx512f,avx512vl,fma,bmi2"), always_inline)) static inline void
 row_pass(anet_forces *fw, const double *xr, const double *yr, const double *xu, const double *yu,
          const double *fa, const anet_forces_out *out, int j, double *pending, const int split,
@@ -523,15 +555,15 @@ row_pass(anet_forces *fw, const double *xr, const double *yr, const double *xu, 
     carry512 k = {zero, zero, zero, zero, zero, zero, zero, zero};
     int i = 0;
     for (; cols - i > 4; i += 8, mk += 3, pin += 32, pout += 32)
-        chunk512(out, base + i, lanes_bzhi(cols - i), lanes_bzhi(cols - 1 - i), mk, pin, pout,
-                 xr + i, yr + i, xu + i, yu + i, fah ? fah + i : NULL, fav ? fav + i : NULL,
+        chunk512(out, i, lanes_bzhi(cols - i), lanes_bzhi(cols - 1 - i), mk, pin, pout, xr + i,
+                 yr + i, xu + i, yu + i, fah ? fah + i : NULL, fav ? fav + i : NULL,
                  fad ? fad + i : NULL, &k, _mm512_set1_pd(fw->ls2), _mm512_set1_pd(fw->ils), split,
                  want_f, want_h, want_o, want_g, even, up);
     if (i < cols) {
         carry256 q = {upper(k.hx), upper(k.hy), upper(k.hux), upper(k.huy),
                       upper(k.dx), upper(k.dy), upper(k.dux), upper(k.duy)};
-        chunk256(out, base + i, lanes_bzhi(cols - i), lanes_bzhi(cols - 1 - i), mk, pin, pout,
-                 xr + i, yr + i, xu + i, yu + i, fah ? fah + i : NULL, fav ? fav + i : NULL,
+        chunk256(out, i, lanes_bzhi(cols - i), lanes_bzhi(cols - 1 - i), mk, pin, pout, xr + i,
+                 yr + i, xu + i, yu + i, fah ? fah + i : NULL, fav ? fav + i : NULL,
                  fad ? fad + i : NULL, &q, _mm256_set1_pd(fw->ls2), _mm256_set1_pd(fw->ils), split,
                  want_f, want_h, want_o, want_g, even, up);
     }
@@ -569,8 +601,9 @@ rows_body(anet_forces *fw, const double *x, const double *y, const double *fa,
         const double *xr = x + (size_t)j * cols, *yr = y + (size_t)j * cols;
         const int own = j + 1 < b->j1 || b->hi_x == NULL;
         const double *xu = own ? xr + cols : b->hi_x, *yu = own ? yr + cols : b->hi_y;
+        const anet_forces_out ro = row_out(out, (size_t)j * cols);
 #define ROW(e, u)                                                                                  \
-    row_pass(fw, xr, yr, xu, yu, fa, out, j, b->pending, split, want_f, want_h, want_o, want_g, e, \
+    row_pass(fw, xr, yr, xu, yu, fa, &ro, j, b->pending, split, want_f, want_h, want_o, want_g, e, \
              u)
         if (up && j % 2 == 0)
             ROW(1, 1);
@@ -614,6 +647,170 @@ static void eval_rows_avx512(anet_forces *fw, const double *x, const double *y, 
 {
     int o = out->ox == NULL ? 0 : out->gx == NULL ? 1 : 2;
     rows_variants[fa != NULL][out->fx != NULL][out->hx != NULL][o](fw, x, y, fa, out, b);
+}
+
+/* ---- The study's Heun step in one pass over the rows ----
+ *
+ * heun_step's two evaluations, the predictor r* = r + dt F(r) with
+ * h = Fe(r)/2 + Fa(r), then the corrector r1 = r + dt h + (dt/2) Fe(r*),
+ * fused: the corrector of row j-1 runs right after the predictor of row j,
+ * the last row it needs. r* and h then live in a ring of three rows
+ * instead of full arrays, and a node-step moves about 56 bytes instead of
+ * 136. Each row's arithmetic is row_pass's, so the positions have the same
+ * bits as the two evaluations give. */
+
+typedef struct {
+    anet_forces *fw;
+    double *x, *y;
+    const double *fa;
+    double dt;
+} heun_job;
+
+/* Ring slot of row j: r*_x, r*_y, h_x, h_y (what 0 .. 3). */
+static inline double *ring_row(const rows_block *b, int cols, int j, int what)
+{
+    return b->ring + ((size_t)((j % 3) * 4 + what)) * cols;
+}
+
+/* Row j's positions as block b may read them: its own rows, or the copies
+ * of the rows beyond (made before any block writes). */
+static inline const double *pos_row(const rows_block *b, const double *v, int cols, int j, int y)
+{
+    if (j >= b->j0 && j < b->j1)
+        return v + (size_t)j * cols;
+    if (j == b->j0 - 1 && b->lo_x != NULL)
+        return y ? b->lo_y : b->lo_x;
+    if (j == b->j0 - 2 && b->lo2_x != NULL)
+        return y ? b->lo2_y : b->lo2_x;
+    if (j == b->j1 && b->hi_x != NULL)
+        return y ? b->hi_y : b->hi_x;
+    if (j == b->j1 + 1 && b->hi2_x != NULL)
+        return y ? b->hi2_y : b->hi2_x;
+    return v + (size_t)j * cols; /* one block: the sheet itself */
+}
+
+/* The predictor of row j: r* and h into the ring (store), or only its
+ * share of row j+1's forces (the pending row) when the row is not the
+ * block's to store. */
+__attribute__((target("avx512f,avx512vl,fma,bmi2"), always_inline)) static inline void
+heun_predict(const heun_job *h, const rows_block *b, int j, int store, const int has_fa)
+{
+    anet_forces *fw = h->fw;
+    const int rows = fw->lat->rows, cols = fw->lat->cols;
+    const double *xr = pos_row(b, h->x, cols, j, 0), *yr = pos_row(b, h->y, cols, j, 1);
+    const int up = j < rows - 1;
+    const double *xu = up ? pos_row(b, h->x, cols, j + 1, 0) : xr;
+    const double *yu = up ? pos_row(b, h->y, cols, j + 1, 1) : yr;
+    const double *fa = has_fa ? h->fa : NULL;
+    anet_forces_out o = {.hx = ring_row(b, cols, j, 2),
+                         .hy = ring_row(b, cols, j, 3),
+                         .ox = ring_row(b, cols, j, 0),
+                         .oy = ring_row(b, cols, j, 1),
+                         .bx = xr,
+                         .by = yr,
+                         .c = h->dt};
+#define PRED(s, e, u) row_pass(fw, xr, yr, xu, yu, fa, &o, j, b->pending, has_fa, 0, s, s, 0, e, u)
+    if (store) {
+        if (up && j % 2 == 0)
+            PRED(1, 1, 1);
+        else if (up)
+            PRED(1, 0, 1);
+        else if (j % 2 == 0)
+            PRED(1, 1, 0);
+        else
+            PRED(1, 0, 0);
+    } else if (j % 2 == 0) { /* a pending row only: never the sheet's last */
+        PRED(0, 1, 1);
+    } else {
+        PRED(0, 0, 1);
+    }
+#undef PRED
+}
+
+/* The corrector of row j, springs only at r*: x_j = x_j + dt h_j +
+ * (dt/2) Fe(r*) (store), or only its pending share for row j+1. */
+__attribute__((target("avx512f,avx512vl,fma,bmi2"), always_inline)) static inline void
+heun_correct(const heun_job *h, const rows_block *b, int j, int store)
+{
+    anet_forces *fw = h->fw;
+    const int rows = fw->lat->rows, cols = fw->lat->cols;
+    const int up = j < rows - 1;
+    const double *pxr = ring_row(b, cols, j, 0), *pyr = ring_row(b, cols, j, 1);
+    const double *pxu = up ? ring_row(b, cols, j + 1, 0) : pxr;
+    const double *pyu = up ? ring_row(b, cols, j + 1, 1) : pyr;
+    double *xr = h->x + (size_t)j * cols, *yr = h->y + (size_t)j * cols;
+    anet_forces_out o = {.ox = xr,
+                         .oy = yr,
+                         .bx = xr,
+                         .by = yr,
+                         .gx = ring_row(b, cols, j, 2),
+                         .gy = ring_row(b, cols, j, 3),
+                         .a = h->dt,
+                         .c = 0.5 * h->dt};
+#define CORR(s, e, u)                                                                              \
+    row_pass(fw, pxr, pyr, pxu, pyu, NULL, &o, j, b->pending2, 0, 0, 0, s, s, e, u)
+    if (store) {
+        if (up && j % 2 == 0)
+            CORR(1, 1, 1);
+        else if (up)
+            CORR(1, 0, 1);
+        else if (j % 2 == 0)
+            CORR(1, 1, 0);
+        else
+            CORR(1, 0, 0);
+    } else if (j % 2 == 0) {
+        CORR(0, 1, 1);
+    } else {
+        CORR(0, 0, 1);
+    }
+#undef CORR
+}
+
+/* Block b's rows. Above row 0 it first builds the pending rows of its
+ * first row from the two rows below (their predictor, and the corrector's
+ * share of the row below), as the block below computes them. */
+__attribute__((target("avx512f,avx512vl,fma,bmi2"), always_inline)) static inline void
+heun_body(const heun_job *h, const rows_block *b, const int has_fa)
+{
+    const int rows = h->fw->lat->rows, j0 = b->j0, j1 = b->j1;
+    const size_t pend = (size_t)2 * h->fw->chunks * 32 * sizeof(double);
+    memset(b->pending, 0, pend);
+    memset(b->pending2, 0, pend);
+    if (j0 > 1)
+        heun_predict(h, b, j0 - 2, 0, has_fa);
+    if (j0 > 0)
+        heun_predict(h, b, j0 - 1, 1, has_fa); /* r* of row j0-1, to the ring */
+    for (int j = j0; j < j1; j++) {
+        heun_predict(h, b, j, 1, has_fa);
+        if (j > 0)
+            heun_correct(h, b, j - 1, j - 1 >= j0); /* row j0-1: its pending share only */
+    }
+    if (j1 < rows)
+        heun_predict(h, b, j1, 1, has_fa);
+    heun_correct(h, b, j1 - 1, 1);
+}
+
+__attribute__((target("avx512f,avx512vl,fma,bmi2"))) static void heun_rows_fa(const heun_job *h,
+                                                                              const rows_block *b)
+{
+    heun_body(h, b, 1);
+}
+
+__attribute__((target("avx512f,avx512vl,fma,bmi2"))) static void
+heun_rows_springs(const heun_job *h, const rows_block *b)
+{
+    heun_body(h, b, 0);
+}
+
+static void heun_block(void *ctx, int index, int n)
+{
+    (void)n;
+    const heun_job *h = ctx;
+    const rows_block *b = &h->fw->blocks[index];
+    if (h->fa != NULL)
+        heun_rows_fa(h, b);
+    else
+        heun_rows_springs(h, b);
 }
 #endif
 
@@ -734,6 +931,17 @@ static void affine(int n0, int n1, double *o, const double *b, double a, const d
             o[i] = b[i] + c * f[i];
 }
 
+/* Copies row j of (x, y) into (cx, cy) when 0 <= j < rows. */
+static void copy_row(const anet_lattice *lat, const double *x, const double *y, int j, double *cx,
+                     double *cy)
+{
+    if (j < 0 || j >= lat->rows)
+        return;
+    const size_t row = (size_t)lat->cols * sizeof(double);
+    memcpy(cx, x + (size_t)j * lat->cols, row);
+    memcpy(cy, y + (size_t)j * lat->cols, row);
+}
+
 /* One evaluation, shared by the team's members. */
 typedef struct {
     anet_forces *fw;
@@ -778,17 +986,10 @@ void anet_forces_eval(anet_forces *fw, const double *x, const double *y, const d
     if (fw->simd) {
         /* the rows each block reads beyond its own, as they are before any
          * block writes */
-        const size_t row = (size_t)fw->lat->cols * sizeof(double);
         for (int t = 0; t < fw->threads; t++) {
             rows_block *b = &fw->blocks[t];
-            if (b->j0 > 0) {
-                memcpy(b->lo_x, x + (size_t)(b->j0 - 1) * fw->lat->cols, row);
-                memcpy(b->lo_y, y + (size_t)(b->j0 - 1) * fw->lat->cols, row);
-            }
-            if (b->j1 < fw->lat->rows) {
-                memcpy(b->hi_x, x + (size_t)b->j1 * fw->lat->cols, row);
-                memcpy(b->hi_y, y + (size_t)b->j1 * fw->lat->cols, row);
-            }
+            copy_row(fw->lat, x, y, b->j0 - 1, b->lo_x, b->lo_y);
+            copy_row(fw->lat, x, y, b->j1, b->hi_x, b->hi_y);
         }
         anet_team_run(fw->team, eval_block, &e);
         return;
@@ -800,6 +1001,31 @@ void anet_forces_eval(anet_forces *fw, const double *x, const double *y, const d
         e.phase = 1;
         anet_team_run(fw->team, eval_block, &e);
     }
+}
+
+int anet_forces_heun(anet_forces *fw, double *x, double *y, const double *fa, double dt)
+{
+#ifdef ANET_HAVE_AVX512
+    if (!fw->fused)
+        return 0;
+    heun_job h = {fw, x, y, fa, dt};
+    if (fw->threads == 1) {
+        heun_block(&h, 0, 1);
+        return 1;
+    }
+    for (int t = 0; t < fw->threads; t++) {
+        rows_block *b = &fw->blocks[t];
+        copy_row(fw->lat, x, y, b->j0 - 2, b->lo2_x, b->lo2_y);
+        copy_row(fw->lat, x, y, b->j0 - 1, b->lo_x, b->lo_y);
+        copy_row(fw->lat, x, y, b->j1, b->hi_x, b->hi_y);
+        copy_row(fw->lat, x, y, b->j1 + 1, b->hi2_x, b->hi2_y);
+    }
+    anet_team_run(fw->team, heun_block, &h);
+    return 1;
+#else
+    (void)fw, (void)x, (void)y, (void)fa, (void)dt;
+    return 0;
+#endif
 }
 
 void anet_forces_apply_reference(const anet_lattice *lat, const double *x, const double *y,

@@ -79,6 +79,15 @@ typedef struct {
     double a, c;
 } anet_forces_out;
 
+/* The study's Heun step (stepper.h) in place, fused into one pass over the
+ * rows where the AVX-512 kernel runs: the same bits as its two
+ * evaluations (the predictor with outputs h and r*, then the corrector),
+ * with r* and h in three rolling rows instead of full arrays. 1 if done;
+ * 0 if this work space cannot (the portable kernel, or ANET_HEUN=unfused
+ * in the environment when it was made): the caller then runs the two
+ * evaluations. */
+int anet_forces_heun(anet_forces *fw, double *x, double *y, const double *fa, double dt);
+
 /* The straightforward bond loop (tension along the unit vector, gathers and
  * scatters through slot_a/slot_b): the yardstick of benchmarks and an
  * independent check in tests. Overwrites fx, fy. */

@@ -47,13 +47,15 @@ static int heun_step(anet_stepper *st, void *state, const double *fa, double dt,
                      double *y)
 {
     (void)state;
+    st->force_evals += 2;
+    if (anet_forces_heun(st->forces, x, y, fa, dt))
+        return ANET_OK;
     double *hx = st->s[0], *hy = st->s[1], *px = st->s[2], *py = st->s[3];
     anet_forces_out o1 = {.hx = hx, .hy = hy, .ox = px, .oy = py, .bx = x, .by = y, .c = dt};
     anet_forces_eval(st->forces, x, y, fa, &o1);
     anet_forces_out o2 = {
         .ox = x, .oy = y, .bx = x, .by = y, .gx = hx, .gy = hy, .a = dt, .c = 0.5 * dt};
     anet_forces_eval(st->forces, px, py, NULL, &o2); /* springs only at r* */
-    st->force_evals += 2;
     return ANET_OK;
 }
 
