@@ -553,12 +553,7 @@ static void uniform_contraction(void **state)
         double scale = 1.0 - pf[c][0] * pf[c][1];
         assert_close(anet_sim_rg(sim), rg0 * scale, 1e-9 * rg0);
         /* every bond at length 1 - P f / K */
-        const anet_lattice *lat = sim->lat;
-        for (int s = 0; s < lat->n_slots; s++)
-            if (lat->km[s] > 0)
-                assert_close(hypot(sim->x[lat->slot_b[s]] - sim->x[lat->slot_a[s]],
-                                   sim->y[lat->slot_b[s]] - sim->y[lat->slot_a[s]]),
-                             scale, 1e-9);
+        assert_bonds_at(sim, scale, 1e-9);
         free_sim(sim);
     }
 }

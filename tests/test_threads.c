@@ -13,16 +13,18 @@
 /* A 37 x 29 sheet (rows not a multiple of the blocks, columns not of 8),
  * jittered, diluted, a third of its bonds active and switching, with a soft
  * length of 0.4 so that the kernel's soft path runs too. */
-static anet_sim *odd_sheet(const char *method, int threads)
+static anet_sim *sized_sheet(int rows, int cols, const char *method, int threads)
 {
-    char m[64], t[64];
+    char r[64], c[64], m[64], t[64];
+    snprintf(r, sizeof r, "network.rows=%d", rows);
+    snprintf(c, sizeof c, "network.cols=%d", cols);
     /* relax descends a fixed energy: the mean-field forces */
     const char *sw = strcmp(method, "relax") == 0 ? "activity.switching=\"mean-field\""
                                                   : "activity.switching=\"telegraph\"";
     snprintf(m, sizeof m, "dynamics.method=\"%s\"", method);
     snprintf(t, sizeof t, "dynamics.threads=%d", threads);
-    const char *sets[] = {"network.rows=37",
-                          "network.cols=29",
+    const char *sets[] = {r,
+                          c,
                           "network.jitter=0.15",
                           "network.keep=0.97",
                           "activity.pattern=\"uniform\"",
@@ -35,6 +37,11 @@ static anet_sim *odd_sheet(const char *method, int threads)
                           m,
                           t};
     return make_sim(sets, 13);
+}
+
+static anet_sim *odd_sheet(const char *method, int threads)
+{
+    return sized_sheet(37, 29, method, threads);
 }
 
 /* The positions after `steps` steps, compared bit for bit with one thread. */
@@ -79,34 +86,18 @@ static void fused_heun_same_bits(void **state)
 {
     (void)state;
     unsetenv("ANET_KERNEL");
-    const char *sizes[][2] = {{"network.rows=37", "network.cols=29"},
-                              {"network.rows=2", "network.cols=13"},
-                              {"network.rows=3", "network.cols=50"},
-                              {"network.rows=8", "network.cols=9"}};
+    const int sizes[][2] = {{37, 29}, {2, 13}, {3, 50}, {8, 9}};
     for (size_t z = 0; z < sizeof sizes / sizeof *sizes; z++)
         for (int threads = 1; threads <= 7; threads += threads < 3 ? 1 : 4) {
-            char t[64];
-            snprintf(t, sizeof t, "dynamics.threads=%d", threads);
-            const char *sets[] = {sizes[z][0],
-                                  sizes[z][1],
-                                  "network.jitter=0.15",
-                                  "network.keep=0.97",
-                                  "activity.pattern=\"uniform\"",
-                                  "activity.phi=0.35",
-                                  "activity.switching=\"telegraph\"",
-                                  "activity.force=0.6",
-                                  "activity.cutoff=0.4",
-                                  "dynamics.method=\"heun\"",
-                                  t};
             setenv("ANET_HEUN", "unfused", 1);
-            anet_sim *two = make_sim(sets, 11);
+            anet_sim *two = sized_sheet(sizes[z][0], sizes[z][1], "heun", threads);
             unsetenv("ANET_HEUN");
-            anet_sim *one = make_sim(sets, 11);
+            anet_sim *one = sized_sheet(sizes[z][0], sizes[z][1], "heun", threads);
             assert_int_equal(anet_sim_advance(two, 300), ANET_OK);
             assert_int_equal(anet_sim_advance(one, 300), ANET_OK);
             const size_t bytes = (size_t)one->lat->n_nodes * sizeof(double);
             if (memcmp(one->x, two->x, bytes) != 0 || memcmp(one->y, two->y, bytes) != 0)
-                fail_msg("%s x %s on %d threads: the fused step differs from the two "
+                fail_msg("%d x %d on %d threads: the fused step differs from the two "
                          "evaluations",
                          sizes[z][0], sizes[z][1], threads);
             free_sim(one);
@@ -213,18 +204,13 @@ static void uniform_contraction_at_200(void **state)
         print_message("%d threads: Rg / Rg0 = %.12f after %lld iterations (expected %.12f)\n",
                       threads, anet_sim_rg(sim) / rg_flat(200, 200), (long long)steps, scale);
         assert_close(anet_sim_rg(sim) / rg_flat(200, 200), scale, 1e-10);
-        const anet_lattice *lat = sim->lat;
-        for (int s = 0; s < lat->n_slots; s++)
-            if (lat->km[s] > 0)
-                assert_close(hypot(sim->x[lat->slot_b[s]] - sim->x[lat->slot_a[s]],
-                                   sim->y[lat->slot_b[s]] - sim->y[lat->slot_a[s]]),
-                             scale, 1e-8);
+        assert_bonds_at(sim, scale, 1e-8);
         free_sim(sim);
     }
 }
 
-/* RMS distance after time t at step dt from a reference state. */
-static double rms_error(const char *method, double dt, double t, const anet_sim *ref, int threads)
+/* The jittered passive 200 x 200 sheet relaxing, with method at dt. */
+static anet_sim *relaxing_sheet(const char *method, double dt, int threads)
 {
     char m[64], d[64];
     snprintf(m, sizeof m, "dynamics.method=\"%s\"", method);
@@ -237,7 +223,13 @@ static double rms_error(const char *method, double dt, double t, const anet_sim 
                           "activity.cutoff=0.0",
                           m,
                           d};
-    anet_sim *sim = big_sheet(threads, more, 8);
+    return big_sheet(threads, more, 8);
+}
+
+/* RMS distance after time t at step dt from a reference state. */
+static double rms_error(const char *method, double dt, double t, const anet_sim *ref, int threads)
+{
+    anet_sim *sim = relaxing_sheet(method, dt, threads);
     assert_int_equal(anet_sim_advance(sim, (int64_t)llround(t / dt)), ANET_OK);
     double s = 0.0;
     int n = sim->lat->n_nodes;
@@ -258,11 +250,7 @@ static void convergence_order_at_200(void **state)
         double dt, order;
         int threads;
     } cases[] = {{"euler", 0.02, 1.0, 2}, {"heun", 0.02, 2.0, 3}, {"rk4", 0.1, 4.0, 2}};
-    const char *more[] = {"network.jitter=0.15",     "activity.pattern=\"uniform\"",
-                          "activity.phi=0.35",       "activity.switching=\"frozen\"",
-                          "activity.force=0.0",      "activity.cutoff=0.0",
-                          "dynamics.method=\"rk4\"", "dynamics.dt=0.001"};
-    anet_sim *ref = big_sheet(2, more, 8);
+    anet_sim *ref = relaxing_sheet("rk4", 0.001, 2);
     assert_int_equal(anet_sim_advance(ref, (int64_t)llround(t / 0.001)), ANET_OK);
     for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
         double h = cases[c].dt;

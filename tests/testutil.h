@@ -42,6 +42,17 @@ static inline anet_sim *make_sim(const char **sets, int n)
     return sim;
 }
 
+/* Every kept bond of sim at length len, to tol. */
+static inline void assert_bonds_at(const anet_sim *sim, double len, double tol)
+{
+    const anet_lattice *lat = sim->lat;
+    for (int s = 0; s < lat->n_slots; s++)
+        if (lat->km[s] > 0)
+            assert_close(hypot(sim->x[lat->slot_b[s]] - sim->x[lat->slot_a[s]],
+                               sim->y[lat->slot_b[s]] - sim->y[lat->slot_a[s]]),
+                         len, tol);
+}
+
 /* Frees a simulation made by make_sim and its scene. */
 static inline void free_sim(anet_sim *sim)
 {
