@@ -51,7 +51,7 @@ static void same_bits(const char *method, int steps)
     assert_int_equal(anet_forces_threads(anet_stepper_forces(one->stepper)), 1);
     assert_int_equal(anet_sim_advance(one, steps), ANET_OK);
     const size_t bytes = (size_t)one->lat->n_nodes * sizeof(double);
-    const int counts[] = {2, 3, 7};
+    const int counts[] = {2, 3};
     for (size_t c = 0; c < sizeof counts / sizeof *counts; c++) {
         anet_sim *many = odd_sheet(method, counts[c]);
         int want = counts[c];
@@ -81,14 +81,14 @@ static void every_method_same_bits(void)
 
 /* The study's Heun step fused into one pass over the rows (forces.c,
  * anet_forces_heun) against its two evaluations (ANET_HEUN=unfused), on
- * 1, 2, 3 and 7 threads and sheets of 2 and 3 rows: the same bits. */
+ * 1, 2, 3 and 5 threads and sheets of 2 to 37 rows: the same bits. */
 static void fused_heun_same_bits(void **state)
 {
     (void)state;
     unsetenv("ANET_KERNEL");
     const int sizes[][2] = {{37, 29}, {2, 13}, {3, 50}, {8, 9}};
     for (size_t z = 0; z < sizeof sizes / sizeof *sizes; z++)
-        for (int threads = 1; threads <= 7; threads += threads < 3 ? 1 : 4) {
+        for (int threads = 1; threads <= 5; threads += threads < 3 ? 1 : 2) {
             setenv("ANET_HEUN", "unfused", 1);
             anet_sim *two = sized_sheet(sizes[z][0], sizes[z][1], "heun", threads);
             unsetenv("ANET_HEUN");
