@@ -132,8 +132,10 @@ static void forces_are_minus_the_gradient(void **state)
 static void fused_evaluation_matches(void **state)
 {
     (void)state;
-    const int sizes[][2] = {{1, 2},  {2, 1},   {3, 3},  {3, 7},  {5, 8},  {6, 9},
-                            {7, 17}, {12, 12}, {4, 16}, {5, 13}, {3, 50}, {4, 20}};
+    /* ... and wider than 256 columns: the chunk masks count up to 263 */
+    const int sizes[][2] = {{1, 2},   {2, 1},   {3, 3},   {3, 7},  {5, 8},  {6, 9},
+                            {7, 17},  {12, 12}, {4, 16},  {5, 13}, {3, 50}, {4, 20},
+                            {3, 256}, {2, 263}, {3, 300}, {2, 520}};
     for (size_t c = 0; c < sizeof sizes / sizeof *sizes; c++) {
         char r[32], co[32];
         snprintf(r, sizeof r, "network.rows=%d", sizes[c][0]);
@@ -173,8 +175,12 @@ static void fused_evaluation_matches(void **state)
             for (int i = 0; i < n; i++) {
                 for (int k = 0; k < 4; k++)
                     assert_close(got[k][i], ref[k][i], 1e-13);
-                assert_close(got[4][i], sim->x[i] + 0.3 * g[0][i] - 0.7 * ref[0][i], 1e-13);
-                assert_close(got[5][i], sim->y[i] + 0.3 * g[1][i] - 0.7 * ref[1][i], 1e-13);
+                /* the updated positions: the forces' 1e-13 and a few ulps of
+                 * the position (up to 520 b on the widest sheet) */
+                assert_close(got[4][i], sim->x[i] + 0.3 * g[0][i] - 0.7 * ref[0][i],
+                             1e-13 + 4 * DBL_EPSILON * fabs(sim->x[i]));
+                assert_close(got[5][i], sim->y[i] + 0.3 * g[1][i] - 0.7 * ref[1][i],
+                             1e-13 + 4 * DBL_EPSILON * fabs(sim->y[i]));
             }
             /* in place: the output may be the positions themselves (equal to
              * rounding: a few ulps of the position, the fused update being

@@ -306,10 +306,12 @@ static void bonds_portable(int len, const double *restrict xa, const double *res
 }
 
 #ifdef ANET_HAVE_AVX512
-/* lanes 0 .. left-1 of 8 (0 <= left), without branches */
+/* lanes 0 .. left-1 of 8 (0 <= left). bzhi reads only the low 8 bits of
+ * its index, so left is clipped to 8 first: unclipped, the chunks 256 to
+ * 263 nodes before a row's end got the mask of 0 to 7 nodes. */
 __attribute__((target("bmi2"))) static inline __mmask8 lanes_bzhi(int left)
 {
-    return (__mmask8)_bzhi_u32(0xffu, (unsigned)left);
+    return (__mmask8)_bzhi_u32(0xffu, (unsigned)(left < 8 ? left : 8));
 }
 
 /* Row kernel. Row j owns its horizontal bonds and the bonds to row j+1; the
