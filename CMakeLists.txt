@@ -84,7 +84,8 @@ find_package(MPI COMPONENTS C)
 
 # GLSL shaders and the study's scene files embedded into the binary
 # (cmake/embed_text.cmake), so anet never reads them at run time.
-set(ANET_SHADERS links.vert links.frag nodes.vert nodes.frag faces.vert faces.frag)
+set(ANET_SHADERS links.vert links.frag nodes.vert nodes.frag faces.vert faces.frag tris.vert
+                  tris.frag shade.vert shade.frag)
 list(TRANSFORM ANET_SHADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/shaders/
      OUTPUT_VARIABLE ANET_SHADER_FILES)
 list(JOIN ANET_SHADERS "," ANET_SHADERS_CSV)
@@ -158,6 +159,7 @@ add_library(anet_core STATIC
   src/render/colormap.c
   src/render/text.c
   src/render/raster.c
+  src/render/lod.c
   src/compare/compare.c
   src/compare/golden.c
   ${CMAKE_CURRENT_BINARY_DIR}/anet_shaders.c

@@ -44,7 +44,7 @@ static const unsigned char SCAT[] = {ANET_LINK_PASSIVE, ANET_LINK_ACTIVE_ON, ANE
 
 static anet_draw_list scene(void)
 {
-    anet_draw_list dl = {6, SX, SY, 3, SA, SB, SCAT, 0, NULL, NULL, 0.0, NULL};
+    anet_draw_list dl = {6, SX, SY, 3, SA, SB, SCAT, 0, NULL, NULL, 0.0, NULL, NULL, 0.0};
     return dl;
 }
 
@@ -288,7 +288,7 @@ static void test_aspect_ratio_kept(void **state)
     static const double y[] = {0.9, 0.9, 0.25, 0.75};
     static const int a[] = {0, 2}, b[] = {1, 3};
     static const unsigned char cat[] = {ANET_LINK_PASSIVE, ANET_LINK_PASSIVE};
-    anet_draw_list dl = {4, x, y, 2, a, b, cat, 0, NULL, NULL, 0.0, NULL};
+    anet_draw_list dl = {4, x, y, 2, a, b, cat, 0, NULL, NULL, 0.0, NULL, NULL, 0.0};
     unsigned char *img = draw(r, &dl, W, H);
 
     int best_row = 0, best_col = 0;
@@ -400,7 +400,7 @@ static void test_faces_show_the_colour_map(void **state)
     anet_render_desc d = scene_desc();
     anet_renderer *r = make(&d);
     double v[4];
-    anet_draw_list dl = {4, RX, RY, 0, NULL, NULL, NULL, 2, RF, v, 1.0, NULL};
+    anet_draw_list dl = {4, RX, RY, 0, NULL, NULL, NULL, 2, RF, v, 1.0, NULL, NULL, 0.0};
     unsigned char e[3];
 
     double uniform[] = {0.5, -0.25, 0.0, 5.0, -5.0};
@@ -434,7 +434,7 @@ static void test_faces_show_the_colour_map(void **state)
     static const int la[] = {4}, lb[] = {5};
     static const unsigned char lc[] = {ANET_LINK_PASSIVE};
     double lv[] = {0.8, 0.8, 0.8, 0.8, 0.0, 0.0};
-    anet_draw_list both = {6, lx, ly, 1, la, lb, lc, 2, RF, lv, 1.0, NULL};
+    anet_draw_list both = {6, lx, ly, 1, la, lb, lc, 2, RF, lv, 1.0, NULL, NULL, 0.0};
     img = draw(r, &both, W, H);
     float passive[3] = {0.12f, 0.35f, 0.85f};
     expect_px(img, 32, H - 1 - 24, passive, 1.0, TOL, "link over the triangles");
@@ -515,7 +515,7 @@ static void test_single_sample_matches_msaa(void **state)
         b[l] = 2 * l + 1;
         cat[l] = (unsigned char)(l % 3);
     }
-    anet_draw_list dl = {N, x, y, L, a, b, cat, 0, NULL, NULL, 0.0, NULL};
+    anet_draw_list dl = {N, x, y, L, a, b, cat, 0, NULL, NULL, 0.0, NULL, NULL, 0.0};
     static const float widths[] = {0.5f, 1.0f, 2.0f, 3.3f, 4.0f};
     for (size_t k = 0; k < sizeof widths / sizeof *widths; k++) {
         unsigned char *img[2];
@@ -589,7 +589,7 @@ static void test_bad_input(void **state)
      * range that is not > 0, an unknown colour map */
     double vals[4] = {0.0, 0.0, 0.0, 0.0};
     static const int bad_f[] = {0, 1, 4};
-    anet_draw_list fl = {4, RX, RY, 0, NULL, NULL, NULL, 1, bad_f, vals, 1.0, NULL};
+    anet_draw_list fl = {4, RX, RY, 0, NULL, NULL, NULL, 1, bad_f, vals, 1.0, NULL, NULL, 0.0};
     anet_error_reset(&err);
     assert_int_equal(anet_renderer_draw(r, &fl, img, &err), ANET_EINPUT);
     assert_non_null(strstr(err.text, "triangle 0 has corner 4"));
@@ -821,7 +821,7 @@ static void test_egl_matches_osmesa(void **state)
     static const double fv[] = {-1.0, 1.0, 1.0, -1.0};
     static const int fa[] = {0}, fb[] = {2};
     static const unsigned char fc[] = {ANET_LINK_PASSIVE};
-    anet_draw_list fl = {4, RX, RY, 1, fa, fb, fc, 2, RF, fv, 1.0, NULL};
+    anet_draw_list fl = {4, RX, RY, 1, fa, fb, fc, 2, RF, fv, 1.0, NULL, NULL, 0.0};
     d = scene_desc();
     expect_backends_agree("triangles", d, &fl);
 
@@ -845,7 +845,7 @@ static void test_egl_matches_osmesa(void **state)
         b[l] = (int)((s >> 33) % N);
         cat[l] = (unsigned char)(l % 3);
     }
-    anet_draw_list big = {N, x, y, L, a, b, cat, 0, NULL, NULL, 0.0, NULL};
+    anet_draw_list big = {N, x, y, L, a, b, cat, 0, NULL, NULL, 0.0, NULL, NULL, 0.0};
     d = scene_desc();
     d.width = BW;
     d.height = BH;

@@ -1713,6 +1713,7 @@ static void test_write_round_trip(void **state)
                                      "        view = \"sheet\";\n"
                                      "        margin = 0.05;\n"
                                      "        samples = 0;\n"
+                                     "        lod = \"auto\";\n"
                                      "        range = \"auto\";\n"
                                      "        colorbar = true;\n"
                                      "        colormap = \"coolwarm\";\n"

@@ -69,7 +69,12 @@
     X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                                                 \
     X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                                                 \
     X(PFNGLRENDERBUFFERSTORAGEMULTISAMPLEPROC, RenderbufferStorageMultisample)                     \
-    X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)
+    X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)                                           \
+    X(PFNGLDRAWARRAYSPROC, DrawArrays)                                                             \
+    X(PFNGLTEXBUFFERPROC, TexBuffer)                                                               \
+    X(PFNGLSTENCILFUNCPROC, StencilFunc)                                                           \
+    X(PFNGLSTENCILOPPROC, StencilOp)                                                               \
+    X(PFNGLCLEARSTENCILPROC, ClearStencil)
 
 typedef struct {
 #define ANET_GL_X_FIELD(type, name) type name;

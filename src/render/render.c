@@ -10,8 +10,12 @@
  *
  * Pipeline: clear a multisampled RGBA8 renderbuffer to the background; draw
  * the shaded triangles (opaque, colour map from a texture, see
- * shaders/faces.frag) if any; blend in the link quads and then the node
- * quads (coverage from the fragment shaders, see shaders/links.frag);
+ * shaders/faces.frag) if any; blend in the triangles of colours of their
+ * own (shaders/tris.frag, a colour per triangle from a buffer texture),
+ * counting them in the stencil buffer, and darken where they overlap
+ * (shaders/shade.frag, one full-image pass per layer); blend in the link
+ * quads and then the node quads (coverage from the fragment shaders, see
+ * shaders/links.frag);
  * resolve into a single-sample FBO with glBlitFramebuffer (with one sample
  * the drawing buffer is read directly); read back with glReadPixels and flip
  * the rows so row 0 is the top of the image.
@@ -35,6 +39,7 @@
 #define LINK_FLOATS     7     /* per link instance: x0, y0, x1, y1, r, g, b */
 #define NODE_FLOATS     5     /* per node instance: x, y, r, g, b */
 #define FACE_FLOATS     3     /* per node vertex of the triangles: x, y, value */
+#define TRI_FLOATS      2     /* per node vertex of the coloured triangles: x, y */
 
 typedef struct {
     GLuint prog;
@@ -52,9 +57,14 @@ struct anet_renderer {
     float link_width, node_radius;
     float passive[3], active_on[3], active_off[3], node[3], background[3];
     double view[4];
-    pass links, nodes, faces;
+    pass links, nodes, faces, tris;
     GLuint faces_ebo, cmap_tex;
     GLint u_range, u_cmap, u_entries;
+    /* the coloured triangles: their colours as a buffer texture, the
+     * overlap pass, the stencil buffer that counts layers (made at the
+     * first draw that needs it) */
+    GLuint face_buf, face_tex, shade_prog, shade_vao, rb_stencil;
+    GLint u_colors, u_shade_alpha, max_tex_buffer;
     const anet_colormap *cmap;
     float margin; /* pixels the quads reach beyond the soft edge (docs/rendering.md) */
     GLuint fbo_ms, rb_ms, fbo_res, rb_res;
@@ -315,6 +325,60 @@ static int make_colormap(anet_renderer *r, anet_error *err)
     return check_gl(r, "setting up the colour map", err);
 }
 
+/* The coloured triangles' colour buffer and its buffer texture (RGBA8 per
+ * triangle, shaders/tris.frag), the triangles' vertex array sharing the
+ * shaded triangles' index buffer, and the overlap pass: its program and an
+ * empty vertex array (its vertices come from gl_VertexID). */
+static int make_tris(anet_renderer *r, anet_error *err)
+{
+    const anet_gl *gl = &r->gl;
+    gl->BindVertexArray(r->tris.vao);
+    gl->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->faces_ebo);
+    gl->BindVertexArray(0);
+    gl->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+    r->u_colors = gl->GetUniformLocation(r->tris.prog, "u_colors");
+    gl->GenBuffers(1, &r->face_buf);
+    gl->BindBuffer(GL_TEXTURE_BUFFER, r->face_buf);
+    gl->BufferData(GL_TEXTURE_BUFFER, 4, NULL, GL_STREAM_DRAW);
+    gl->GenTextures(1, &r->face_tex);
+    gl->BindTexture(GL_TEXTURE_BUFFER, r->face_tex);
+    gl->TexBuffer(GL_TEXTURE_BUFFER, GL_RGBA8, r->face_buf);
+    gl->BindTexture(GL_TEXTURE_BUFFER, 0);
+    gl->BindBuffer(GL_TEXTURE_BUFFER, 0);
+    gl->GetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &r->max_tex_buffer);
+    r->shade_prog = program(r, anet_shader_shade_vert, anet_shader_shade_frag, "shade", err);
+    if (r->shade_prog == 0)
+        return ANET_EIO; /* err says why */
+    r->u_shade_alpha = gl->GetUniformLocation(r->shade_prog, "u_alpha");
+    gl->GenVertexArrays(1, &r->shade_vao);
+    return check_gl(r, "setting up the coloured triangles", err);
+}
+
+/* The stencil buffer of the drawing framebuffer (its samples), made once:
+ * it counts the coloured triangles over each sample. */
+static int make_stencil(anet_renderer *r, anet_error *err)
+{
+    if (r->rb_stencil != 0)
+        return ANET_OK;
+    const anet_gl *gl = &r->gl;
+    gl->GenRenderbuffers(1, &r->rb_stencil);
+    gl->BindRenderbuffer(GL_RENDERBUFFER, r->rb_stencil);
+    gl->RenderbufferStorageMultisample(GL_RENDERBUFFER, r->samples, GL_DEPTH24_STENCIL8, r->width,
+                                       r->height);
+    gl->BindFramebuffer(GL_FRAMEBUFFER, r->fbo_ms);
+    gl->FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                                r->rb_stencil);
+    GLenum status = gl->CheckFramebufferStatus(GL_FRAMEBUFFER);
+    gl->BindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl->BindRenderbuffer(GL_RENDERBUFFER, 0);
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+        return anet_error_set(err, ANET_EIO,
+                              "GL: framebuffer %d x %d with %d samples and a stencil buffer "
+                              "incomplete (0x%04x)",
+                              r->width, r->height, r->samples, (unsigned)status);
+    return check_gl(r, "creating the stencil buffer", err);
+}
+
 /* ---- alloc / free -------------------------------------------------------- */
 
 void anet_renderer_free(anet_renderer *r)
@@ -337,9 +401,17 @@ void anet_renderer_free(anet_renderer *r)
             gl->DeleteBuffers(1, &r->faces.vbo);
             gl->DeleteBuffers(1, &r->faces_ebo);
             gl->DeleteTextures(1, &r->cmap_tex);
+            gl->DeleteVertexArrays(1, &r->tris.vao);
+            gl->DeleteBuffers(1, &r->tris.vbo);
+            gl->DeleteVertexArrays(1, &r->shade_vao);
+            gl->DeleteBuffers(1, &r->face_buf);
+            gl->DeleteTextures(1, &r->face_tex);
+            gl->DeleteRenderbuffers(1, &r->rb_stencil);
             gl->DeleteProgram(r->links.prog);
             gl->DeleteProgram(r->nodes.prog);
             gl->DeleteProgram(r->faces.prog);
+            gl->DeleteProgram(r->tris.prog);
+            gl->DeleteProgram(r->shade_prog);
         }
         r->backend->destroy(r->ctx);
     }
@@ -438,6 +510,7 @@ anet_renderer *anet_renderer_alloc(const anet_render_desc *desc, anet_error *err
     static const int link_attrs[] = {2, 2, 3}; /* a_p0, a_p1, a_color */
     static const int node_attrs[] = {2, 3};    /* a_center, a_color */
     static const int face_attrs[] = {2, 1};    /* a_pos, a_value */
+    static const int tri_attrs[] = {2};        /* a_pos */
     if (make_pass(r, &r->links, anet_shader_links_vert, anet_shader_links_frag, "links",
                   "u_half_width", link_attrs, 3, 1, err) != ANET_OK)
         goto fail;
@@ -448,6 +521,10 @@ anet_renderer *anet_renderer_alloc(const anet_render_desc *desc, anet_error *err
                   face_attrs, 2, 0, err) != ANET_OK)
         goto fail;
     if (make_colormap(r, err) != ANET_OK)
+        goto fail;
+    if (make_pass(r, &r->tris, anet_shader_tris_vert, anet_shader_tris_frag, "tris", "u_size",
+                  tri_attrs, 1, 0, err) != ANET_OK ||
+        make_tris(r, err) != ANET_OK)
         goto fail;
     if (make_target(r, &r->fbo_ms, &r->rb_ms, r->samples, err) != ANET_OK)
         goto fail;
@@ -502,18 +579,23 @@ static int check_draw_list(const anet_draw_list *dl, anet_error *err)
         return anet_error_set(err, ANET_EINPUT, "render: draw list with %d triangles", dl->n_faces);
     if (dl->n_faces == 0)
         return ANET_OK;
-    if (dl->faces == NULL || dl->node_value == NULL)
+    if (dl->faces == NULL || (dl->node_value == NULL && dl->face_rgba == NULL))
         return anet_error_set(err, ANET_EINPUT,
-                              "render: draw list with triangles but no corners or node values");
-    if (!(dl->value_range > 0.0 && isfinite(dl->value_range)))
+                              "render: draw list with triangles but no corners, node values or "
+                              "triangle colours");
+    if (dl->node_value != NULL && !(dl->value_range > 0.0 && isfinite(dl->value_range)))
         return anet_error_set(err, ANET_EINPUT, "render: value range %g: must be > 0 and finite",
                               dl->value_range);
+    if (dl->face_rgba != NULL && !(dl->face_overlap_shade >= 0.0 && dl->face_overlap_shade < 1.0))
+        return anet_error_set(err, ANET_EINPUT,
+                              "render: face_overlap_shade = %g: must be in [0, 1)",
+                              dl->face_overlap_shade);
     for (int t = 0; t < 3 * dl->n_faces; t++)
         if (dl->faces[t] < 0 || dl->faces[t] >= dl->n_nodes)
             return anet_error_set(err, ANET_EINPUT,
                                   "render: triangle %d has corner %d, outside [0, %d)", t / 3,
                                   dl->faces[t], dl->n_nodes);
-    for (int i = 0; i < dl->n_nodes; i++)
+    for (int i = 0; dl->node_value != NULL && i < dl->n_nodes; i++)
         if (!isfinite(dl->node_value[i]))
             return anet_error_set(err, ANET_EINPUT, "render: node %d has value %g", i,
                                   dl->node_value[i]);
@@ -552,11 +634,12 @@ static void view_of(const anet_renderer *r, const anet_draw_list *dl, double v[4
 }
 
 /* Room in the staging buffers for dl: instance floats for the largest pass
- * and the triangles' indices. ANET_OK or ANET_ENOMEM with err set. */
+ * and the shaded triangles' indices (the coloured ones are uploaded from
+ * the draw list). ANET_OK or ANET_ENOMEM with err set. */
 static int reserve(anet_renderer *r, const anet_draw_list *dl, anet_error *err)
 {
     size_t n = (size_t)dl->n_links * LINK_FLOATS;
-    if ((size_t)dl->n_nodes * NODE_FLOATS > n) /* NODE_FLOATS >= FACE_FLOATS */
+    if ((size_t)dl->n_nodes * NODE_FLOATS > n) /* NODE_FLOATS >= FACE_FLOATS, TRI_FLOATS */
         n = (size_t)dl->n_nodes * NODE_FLOATS;
     if (n > r->inst_cap) {
         float *p = realloc(r->inst, n * sizeof *p);
@@ -565,7 +648,7 @@ static int reserve(anet_renderer *r, const anet_draw_list *dl, anet_error *err)
         r->inst = p;
         r->inst_cap = n;
     }
-    if ((size_t)dl->n_faces * 3 > r->idx_cap) {
+    if (dl->node_value != NULL && (size_t)dl->n_faces * 3 > r->idx_cap) {
         GLuint *p = realloc(r->idx, (size_t)dl->n_faces * 3 * sizeof *p);
         if (p == NULL)
             return anet_error_set(err, ANET_ENOMEM, "render: no memory for %d triangles",
@@ -633,6 +716,55 @@ static void draw_faces(anet_renderer *r, const anet_draw_list *dl, const placeme
     gl->BindTexture(GL_TEXTURE_2D, r->cmap_tex);
     upload_and_draw(r, &r->faces, dl->n_nodes, FACE_FLOATS, 3 * dl->n_faces);
     gl->BindTexture(GL_TEXTURE_2D, 0);
+}
+
+/* The triangles flat in their own colours (dl->face_rgba), blended, each
+ * counted in the stencil buffer (cleared to 0); then, with an overlap
+ * shade, one full-image pass for each k = 2 .. ANET_RENDER_MAX_LAYERS
+ * darkening by that shade the samples k or more triangles covered. The
+ * indices are uploaded unless draw_faces did (uploaded = 1). */
+static void draw_tris(anet_renderer *r, const anet_draw_list *dl, const placement *pl, int uploaded)
+{
+    const anet_gl *gl = &r->gl;
+    for (int i = 0; i < dl->n_nodes; i++) {
+        float *f = r->inst + (size_t)i * TRI_FLOATS;
+        f[0] = (float)(dl->x[i] - pl->cx);
+        f[1] = (float)(dl->y[i] - pl->cy);
+    }
+    gl->UseProgram(r->tris.prog);
+    set_view_uniforms(r, &r->tris, pl->scale);
+    gl->Uniform1i(r->u_colors, 0);
+    gl->BindBuffer(GL_TEXTURE_BUFFER, r->face_buf);
+    gl->BufferData(GL_TEXTURE_BUFFER, (GLsizeiptr)((size_t)dl->n_faces * 4), dl->face_rgba,
+                   GL_STREAM_DRAW);
+    gl->BindBuffer(GL_TEXTURE_BUFFER, 0);
+    gl->ActiveTexture(GL_TEXTURE0);
+    gl->BindTexture(GL_TEXTURE_BUFFER, r->face_tex);
+    gl->BindVertexArray(r->tris.vao);
+    gl->BindBuffer(GL_ARRAY_BUFFER, r->tris.vbo);
+    gl->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)((size_t)dl->n_nodes * TRI_FLOATS * sizeof(float)),
+                   r->inst, GL_STREAM_DRAW);
+    /* the corners are checked to be nodes, so >= 0: as GLuint, the same bits */
+    if (!uploaded)
+        gl->BufferData(GL_ELEMENT_ARRAY_BUFFER,
+                       (GLsizeiptr)((size_t)dl->n_faces * 3 * sizeof(GLuint)), dl->faces,
+                       GL_STREAM_DRAW);
+    gl->Enable(GL_STENCIL_TEST);
+    gl->StencilFunc(GL_ALWAYS, 0, 0xff);
+    gl->StencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+    gl->DrawElements(GL_TRIANGLES, 3 * dl->n_faces, GL_UNSIGNED_INT, NULL);
+    gl->BindTexture(GL_TEXTURE_BUFFER, 0);
+    if (dl->face_overlap_shade > 0.0) {
+        gl->UseProgram(r->shade_prog);
+        gl->Uniform1f(r->u_shade_alpha, (float)dl->face_overlap_shade);
+        gl->BindVertexArray(r->shade_vao);
+        gl->StencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+        for (int k = 2; k <= ANET_RENDER_MAX_LAYERS; k++) {
+            gl->StencilFunc(GL_LEQUAL, k, 0xff); /* k <= the count */
+            gl->DrawArrays(GL_TRIANGLES, 0, 3);
+        }
+    }
+    gl->Disable(GL_STENCIL_TEST);
 }
 
 /* The links, blended: each in its category's colour, or the colour map's
@@ -733,6 +865,14 @@ int anet_renderer_draw(anet_renderer *r, const anet_draw_list *dl, unsigned char
         return rc;
     const anet_gl *gl = &r->gl;
 
+    int tris = dl->n_faces > 0 && dl->face_rgba != NULL;
+    if (tris && dl->n_faces > r->max_tex_buffer)
+        return anet_error_set(err, ANET_EINPUT,
+                              "render: %d coloured triangles exceed GL_MAX_TEXTURE_BUFFER_SIZE = "
+                              "%d (%s)",
+                              dl->n_faces, (int)r->max_tex_buffer, r->info);
+    if (tris && (rc = make_stencil(r, err)) != ANET_OK)
+        return rc;
     double v[4];
     view_of(r, dl, v);
     placement pl = {0.5 * (v[0] + v[1]), 0.5 * (v[2] + v[3]),
@@ -741,12 +881,16 @@ int anet_renderer_draw(anet_renderer *r, const anet_draw_list *dl, unsigned char
     gl->BindFramebuffer(GL_FRAMEBUFFER, r->fbo_ms);
     gl->Viewport(0, 0, r->width, r->height);
     gl->ClearColor(r->background[0], r->background[1], r->background[2], 1.0f);
-    gl->Clear(GL_COLOR_BUFFER_BIT);
-    if (dl->n_faces > 0)
+    gl->ClearStencil(0);
+    gl->Clear(GL_COLOR_BUFFER_BIT | (tris ? GL_STENCIL_BUFFER_BIT : 0));
+    int shaded = dl->n_faces > 0 && dl->node_value != NULL;
+    if (shaded)
         draw_faces(r, dl, &pl);
     gl->Enable(GL_BLEND);
     /* Colour: coverage-weighted over; alpha stays 1 on the opaque background. */
     gl->BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    if (tris)
+        draw_tris(r, dl, &pl, shaded);
     if (dl->n_links > 0)
         draw_links(r, dl, &pl);
     if (r->node_radius > 0.0f && dl->n_nodes > 0)

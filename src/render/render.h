@@ -5,7 +5,9 @@
  * the fragment shader), coloured by category: passive blue, active ON red,
  * active OFF pale red; nodes optionally as discs. Under the links, the
  * sheet's triangles may be shaded by per-node values through a colour map
- * (a heat map on the deformed network). The view maps a world
+ * (a heat map on the deformed network), or drawn flat in colours of their
+ * own, overlaps darkened (the links' level of detail, render/lod.h). The
+ * view maps a world
  * rectangle onto the image keeping the aspect ratio (the rectangle is
  * centred, the shorter side padded). Multisample anti-aliasing, white
  * background by default. GL context creation sits behind a backend table
@@ -38,7 +40,22 @@ typedef struct {
      * colour map's colour of its value over [-value_range, value_range]
      * instead of its category's colour */
     const double *link_value;
+    /* optional: a colour per triangle of faces, RGBA8 (4 bytes a triangle,
+     * the alpha its coverage; render/lod.h makes them from the links): the
+     * triangles drawn flat in these colours, blended over, after the
+     * value-shaded ones (when node_value is given) and before the links;
+     * node_value may then be NULL */
+    const unsigned char *face_rgba;
+    /* with face_rgba, in [0, 1): where k of those triangles overlap a pixel
+     * (the sheet folded over itself k times), its colour is multiplied by
+     * (1 - face_overlap_shade)^(k - 1), k counted up to
+     * ANET_RENDER_MAX_LAYERS; 0: overlaps are not darkened */
+    double face_overlap_shade;
 } anet_draw_list;
+
+/* The most overlapping layers of coloured triangles told apart (the
+ * darkest pixels have (1 - face_overlap_shade)^(ANET_RENDER_MAX_LAYERS - 1)). */
+#define ANET_RENDER_MAX_LAYERS 4
 
 typedef struct {
     int width, height; /* pixels, >= 1 */

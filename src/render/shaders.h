@@ -12,5 +12,9 @@ extern const char anet_shader_nodes_vert[];
 extern const char anet_shader_nodes_frag[];
 extern const char anet_shader_faces_vert[];
 extern const char anet_shader_faces_frag[];
+extern const char anet_shader_tris_vert[];
+extern const char anet_shader_tris_frag[];
+extern const char anet_shader_shade_vert[];
+extern const char anet_shader_shade_frag[];
 
 #endif

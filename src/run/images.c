@@ -9,6 +9,7 @@
 
 #include "io/movie.h"
 #include "io/png.h"
+#include "render/lod.h"
 #include "render/raster.h"
 #include "render/render.h"
 #include "scene/overlay.h"
@@ -42,9 +43,16 @@ struct anet_images {
     int *a, *b, *link_of; /* link ends, and the active-link index of each (-1: passive) */
     unsigned char *category;
     int n_faces;
-    int *faces;          /* the sheet's triangles (sim/lattice.h), when a picture shades them */
-    unsigned char *rgba; /* the largest image */
-    char *scene_text;    /* the resolved scene, for the PNG text chunks */
+    int *faces;               /* the sheet's triangles (sim/lattice.h), when a picture shades them
+                                 or draws the links as them */
+    int *face_links;          /* the links on each triangle's edges (render/lod.h), made at the
+                                 first picture that draws the links as the triangles */
+    unsigned char *face_rgba; /* their colours, per picture */
+    int faces_made;           /* faces (and n_faces) are made */
+    const char *lod;          /* how the last picture drew its links: "links", "faces", or
+                                 NULL (none drawn) */
+    unsigned char *rgba;      /* the largest image */
+    char *scene_text;         /* the resolved scene, for the PNG text chunks */
     /* snapshots */
     int n_snap;
     int64_t snap_step[ANET_MAX_SNAPSHOTS];
@@ -141,6 +149,8 @@ void anet_images_free(anet_images *im)
     free(im->link_of);
     free(im->category);
     free(im->faces);
+    free(im->face_links);
+    free(im->face_rgba);
     free(im->rgba);
     free(im->scene_text);
     free(im);
@@ -218,6 +228,45 @@ static int picture_setup(const anet_images *im, picture *p, const anet_scene_pic
     return ANET_OK;
 }
 
+/* The sheet's triangles, once. */
+static int make_faces(anet_images *im, anet_error *err)
+{
+    if (im->faces_made)
+        return ANET_OK;
+    im->n_faces = anet_lattice_faces(im->sim->lat, &im->faces, err);
+    if (im->n_faces < 0) {
+        im->n_faces = 0;
+        return err->status;
+    }
+    im->faces_made = 1;
+    return ANET_OK;
+}
+
+/* The links on the triangles' edges and room for their colours, once:
+ * the level of detail's (render/lod.h). */
+static int make_lod(anet_images *im, anet_error *err)
+{
+    int rc = make_faces(im, err);
+    if (rc != ANET_OK || im->face_rgba != NULL)
+        return rc;
+    rc = anet_lod_face_links(im->sim->lat->n_nodes, im->n_links, im->a, im->b, im->n_faces,
+                             im->faces, &im->face_links, err);
+    if (rc != ANET_OK)
+        return rc;
+    im->face_rgba = malloc(4 * (size_t)(im->n_faces > 0 ? im->n_faces : 1));
+    if (im->face_rgba == NULL)
+        return anet_error_set(err, ANET_ENOMEM, "images: out of memory for %d triangles' colours",
+                              im->n_faces);
+    return ANET_OK;
+}
+
+int anet_images_lod_faces(const anet_scene_picture *pic, double px_per_b)
+{
+    if (pic->lod == ANET_LOD_LINKS)
+        return 0;
+    return pic->lod == ANET_LOD_FACES || px_per_b <= anet_lod_threshold(pic->link_width);
+}
+
 /* The pictures' settings, and what the images observer needs computed. */
 static int pictures_setup(anet_images *im, anet_error *err)
 {
@@ -263,11 +312,8 @@ static int pictures_setup(anet_images *im, anet_error *err)
             im->needs |= ANET_NEED_STRESS;
     if (uses_rg)
         im->needs |= ANET_NEED_RG;
-    if (rc == ANET_OK && shades) {
-        im->n_faces = anet_lattice_faces(im->sim->lat, &im->faces, err);
-        if (im->n_faces < 0)
-            rc = err->status;
-    }
+    if (rc == ANET_OK && shades)
+        rc = make_faces(im, err);
     return rc;
 }
 
@@ -621,25 +667,41 @@ static int draw(anet_images *im, anet_renderer *r, const picture *p, double rang
         rc = anet_renderer_set_view(r, view, err);
     if (rc != ANET_OK)
         return rc;
+    int w = pic->width, h = pic->height, stride = 4 * w;
+    /* the links one by one, or as the sheet's triangles (render/lod.h) */
+    double px_per_b = view_scale(view, w, h);
+    int lod_faces = p->links && anet_images_lod_faces(pic, px_per_b);
+    if (lod_faces && (rc = make_lod(im, err)) != ANET_OK)
+        return rc;
+    im->lod = !p->links ? NULL : lod_faces ? "faces" : "links";
     anet_draw_list dl = {0};
     dl.n_nodes = im->sim->lat->n_nodes;
     dl.x = fr->x;
     dl.y = fr->y;
-    if (p->links) {
+    dl.category = im->category;
+    if (p->links && !lod_faces) {
         dl.n_links = im->n_links;
         dl.a = im->a;
         dl.b = im->b;
-        dl.category = im->category;
     }
-    if (p->faces) {
+    if (p->faces || lod_faces) {
         dl.n_faces = im->n_faces;
         dl.faces = im->faces;
+    }
+    if (p->faces) {
         dl.node_value = fr->sigma_mean;
         dl.value_range = range;
     }
+    if (lod_faces) {
+        anet_render_desc colors = {0};
+        anet_images_colors(pic, &colors);
+        colors.link_width = (float)pic->link_width;
+        anet_lod_face_colors(&dl, im->face_links, &colors, px_per_b, im->face_rgba);
+        dl.face_rgba = im->face_rgba;
+        dl.face_overlap_shade = ANET_LOD_OVERLAP_SHADE;
+    }
     if ((rc = anet_renderer_draw(r, &dl, im->rgba, err)) != ANET_OK)
         return rc;
-    int w = pic->width, h = pic->height, stride = 4 * w;
     if (p->colorbar) {
         anet_colorbar_desc cb;
         unsigned char ink[3];
@@ -786,19 +848,25 @@ static double still_range(const anet_images *im, const anet_scene_picture *pic,
 }
 
 static int write_png(anet_images *im, const char *file, const unsigned char *rgba, int w, int h,
-                     const anet_frame *fr, char *renderer, double range, anet_error *err)
+                     const anet_frame *fr, char *renderer, double range, const char *lod,
+                     anet_error *err)
 {
     char path[1100], t[64], r[64];
     out_path(path, sizeof path, im->outdir, file);
     snprintf(t, sizeof t, "%.10g", fr->t);
     snprintf(r, sizeof r, "%.10g", range);
-    anet_png_text text[5] = {
+    anet_png_text text[6] = {
         {"Software", "anet " ANET_VERSION}, {"anet:time", t}, {"anet:scene", im->scene_text}};
     int n = 3;
     if (renderer != NULL)
         text[n++] = (anet_png_text){"anet:renderer", renderer};
     if (range > 0.0)
         text[n++] = (anet_png_text){"anet:range", r};
+    char how[8];
+    if (lod != NULL) { /* how the links were drawn (docs/rendering.md "Level of detail") */
+        snprintf(how, sizeof how, "%s", lod);
+        text[n++] = (anet_png_text){"anet:lod", how};
+    }
     return anet_png_write(path, rgba, w, h, 4 * w, 4, text, n, err);
 }
 
@@ -815,7 +883,8 @@ static int write_snapshot(anet_images *im, int i, const anet_frame *fr, anet_err
     if (rc == ANET_OK) {
         char gl[512];
         snprintf(gl, sizeof gl, "%s", anet_renderer_info(r));
-        rc = write_png(im, sn->file, im->rgba, sn->pic.width, sn->pic.height, fr, gl, range, err);
+        rc = write_png(im, sn->file, im->rgba, sn->pic.width, sn->pic.height, fr, gl, range,
+                       im->lod, err);
     }
     anet_renderer_free(r);
     return rc;
@@ -1050,7 +1119,7 @@ static int write_heatmap(anet_images *im, int i, const anet_frame *fr, anet_erro
     unsigned char *rgba = rc == ANET_OK ? anet_raster_heatmap_image(&d, &w, &h, &lay, err) : NULL;
     if (rgba == NULL)
         return err->status;
-    rc = write_png(im, hm->file, rgba, w, h, fr, gl[0] ? gl : NULL, lay.range, err);
+    rc = write_png(im, hm->file, rgba, w, h, fr, gl[0] ? gl : NULL, lay.range, NULL, err);
     free(rgba);
     return rc;
 }

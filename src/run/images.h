@@ -107,6 +107,13 @@ anet_observer anet_images_observer(anet_images *im);
  * stress, at its own times only). */
 anet_observer anet_images_heat_observer(anet_images *im);
 
+/* Whether a picture of keys pic that draws the links (color = links or
+ * both) draws them as the sheet's triangles (render/lod.h) at px_per_b
+ * pixels per b, its view's scale: lod = "faces", or "auto" at or below
+ * anet_lod_threshold of its link_width (docs/rendering.md "Level of
+ * detail"). */
+int anet_images_lod_faces(const anet_scene_picture *pic, double px_per_b);
+
 /* The picture's colours ("#rrggbb") into desc as RGB in [0, 1]; where the
  * picture has none (a network heat map's picture has no colour keys) the
  * scene's defaults (ANET_SCENE_*_COLOR). */

@@ -142,6 +142,7 @@ typedef struct {
     int view;           /* anet_view_kind: "sheet" | "fit" */
     double margin;      /* fraction of the box's larger side added on every side, [0, 1] */
     int samples;        /* MSAA samples, 1..16; 0: "auto" (docs/scenes.md) */
+    int lod;            /* anet_lod_kind: how the links are drawn (snapshot, movie) */
     double range;       /* stress colours span sigma_mean in [-range, range] (K b^2), > 0;
                            0: "auto" */
     int colorbar;       /* boolean: a colour bar when the colours show stress */
@@ -157,6 +158,14 @@ typedef struct {
     char passive_color[8], on_color[8], off_color[8], node_color[8], background[8];
     int font_size; /* pixels per em, in [4, 200] */
 } anet_scene_picture;
+
+/* A picture's `lod`: the links one by one, or the sheet's triangles in
+ * their links' colours (docs/rendering.md "Level of detail"). */
+typedef enum {
+    ANET_LOD_AUTO,  /* triangles where the view's scale is at most the threshold */
+    ANET_LOD_LINKS, /* every link */
+    ANET_LOD_FACES  /* the triangles */
+} anet_lod_kind;
 
 typedef enum {
     ANET_VIEW_SHEET, /* the undeformed sheet's bounding box plus the margin, fixed */

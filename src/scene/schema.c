@@ -66,6 +66,7 @@ static const char *const pattern_names[] = {"uniform", "core", "periphery", "pat
 static const char *const switching_names[] = {"telegraph", "mean-field", "frozen", "events", NULL};
 static const char *const color_names[] = {"links", "stress", "both", NULL};
 static const char *const view_names[] = {"sheet", "fit", NULL};
+static const char *const lod_names[] = {"auto", "links", "faces", NULL};
 static const char *const layout_names[] = {"lattice", "network", NULL};
 /* The colour maps: the render layer's (render/colormap.h, in its table's
  * order: tests/test_scene.c checks), then the aliases, each with the map it
@@ -121,6 +122,15 @@ static const char *const method_choices[] = {METHOD_NAMES, "auto", NULL};
                "llvmpipe); 0 = auto: 1 for a movie with color = \"links\" (the lines' own "        \
                "coverage anti-aliasing gives the same pixels within 1/255 at a third of the "      \
                "cost), else 4"
+#define IMAGE_LOD                                                                                  \
+    .kind = K_ENUM, .sdef = "auto", .choices = lod_names,                                          \
+    .meaning = "how the links are drawn (color = links or both; docs/rendering.md \"Level of "     \
+               "detail\"): links = every link; faces = the sheet's triangles, each in the mean "   \
+               "colour of its three links and the coverage they would give it, darker where the "  \
+               "sheet overlaps itself (folds); auto = faces where the view has at most "           \
+               "sqrt(3) (link_width - 1) pixels per b, within [1, 2] (1.73 at the default width: " \
+               "the links then cover the flat sheet solidly), else links: links for the 50 x 50 "  \
+               "sheet at 1280 x 720 (15 pixels per b), faces for 1000 x 1000 (0.75)"
 #define IMAGE_RANGE(what)                                                                          \
     .kind = K_AUTO, .def = 0.0, .shown = "`\"auto\"`", .range = R_LO | R_LO_OPEN, .lo = 0,         \
     .unit = "K b^2", .allowed = "a number > 0 or `\"auto\"`",                                      \
@@ -170,6 +180,7 @@ static const char *const method_choices[] = {METHOD_NAMES, "auto", NULL};
         {.path = P ".view", F(pic.view), IMAGE_VIEW},                                              \
         {.path = P ".margin", F(pic.margin), IMAGE_MARGIN},                                        \
         {.path = P ".samples", F(pic.samples), IMAGE_SAMPLES},                                     \
+        {.path = P ".lod", F(pic.lod), IMAGE_LOD},                                                 \
         {.path = P ".range", F(pic.range), IMAGE_RANGE(RANGE_WHAT)},                               \
         {.path = P ".colorbar", F(pic.colorbar), IMAGE_COLORBAR},                                  \
         {.path = P ".colormap", F(pic.colormap), IMAGE_COLORMAP},                                  \
@@ -215,11 +226,14 @@ _Static_assert(ANET_SWITCH_TELEGRAPH == 0 && ANET_SWITCH_MEAN_FIELD == 1 &&
                    ANET_SWITCH_FROZEN == 2 && ANET_SWITCH_EVENTS == 3,
                "switching_names follows anet_switching_kind");
 _Static_assert(ANET_VIEW_SHEET == 0 && ANET_VIEW_FIT == 1, "view_names follows anet_view_kind");
+_Static_assert(ANET_LOD_AUTO == 0 && ANET_LOD_LINKS == 1 && ANET_LOD_FACES == 2,
+               "lod_names follows anet_lod_kind");
 _Static_assert(ANET_LAYOUT_LATTICE == 0 && ANET_LAYOUT_NETWORK == 1,
                "layout_names, then layout_later, follow anet_layout_kind");
 _Static_assert(sizeof(anet_pattern_kind) == sizeof(int) &&
                    sizeof(anet_switching_kind) == sizeof(int) &&
-                   sizeof(anet_view_kind) == sizeof(int) && sizeof(anet_layout_kind) == sizeof(int),
+                   sizeof(anet_view_kind) == sizeof(int) &&
+                   sizeof(anet_layout_kind) == sizeof(int) && sizeof(anet_lod_kind) == sizeof(int),
                "enum fields are stored through int");
 
 const key sc_schema[] = {

@@ -1,0 +1,63 @@
+/* The links' level of detail (docs/rendering.md "Level of detail"): where a
+ * sheet's links are about a pixel long on screen, the link quads cover the
+ * flat sheet solidly and drawing millions of them shows nothing that its
+ * triangles, drawn flat, do not. This module gives each triangle of a draw
+ * list the colour its links would leave on it, for anet_draw_list's
+ * face_rgba:
+ *
+ *   colour  the mean of its three links' category colours (8-bit values,
+ *           as the renderer blends);
+ *   alpha   the mean coverage its links' lines of width w would give it,
+ *           from its inradius on screen (anet_lod_coverage): 1 on a flat
+ *           sheet below the threshold, less where the sheet is stretched;
+ *
+ * and the renderer darkens the pixels where such triangles overlap, the
+ * sheet folded over itself (face_overlap_shade = ANET_LOD_OVERLAP_SHADE a
+ * layer). It knows nothing of the simulation: the links and triangles are
+ * the draw list's.
+ */
+#ifndef ANET_LOD_H
+#define ANET_LOD_H
+
+#include "core/error.h"
+#include "render/render.h"
+
+/* The darkening of each layer beyond the first where coloured triangles
+ * overlap (anet_draw_list.face_overlap_shade): two layers 0.75 of the
+ * colour, three 0.56, four or more 0.42. */
+#define ANET_LOD_OVERLAP_SHADE 0.25
+
+/* The view scale (pixels per world unit, the lattice's b) at or below which
+ * the links of width w pixels (0: the renderer's 2) cover a flat triangular
+ * sheet solidly: the triangle's inradius s / (2 sqrt 3) is at most w/2 -
+ * 1/2, where a line's coverage is still 1, so s <= sqrt(3) (w - 1); kept
+ * within [1, 2] (at most a pixel or two a link). 1.732 for w = 2. */
+double anet_lod_threshold(double link_width);
+
+/* The mean coverage of a triangle of inradius r pixels by lines of width w
+ * pixels (0: 2) drawn on its edges, as the renderer draws them (a linear
+ * edge ramp a pixel wide; under 1 pixel, 1 pixel wide with opacity w): the
+ * larger of the nearest edge's mean coverage over the triangle (exact for
+ * one line at a time: the points at least t from every edge are a similar
+ * triangle of inradius r - t) and 1 - exp(-ink), ink = 2 h o / r the
+ * lines' ink per area (h the drawn half width, o the opacity), which holds
+ * where many lines overlap. In [0, 1]; 1 for r <= 0. */
+double anet_lod_coverage(double inradius, double link_width);
+
+/* For each of the n_faces triangles (3 node indices each), the link of the
+ * draw list's (a[l], b[l]) on each of its edges (corner 0-1, 1-2, 2-0), or
+ * -1 where there is none: into a malloc'd array of 3 n_faces ints at *out
+ * (the caller frees it; NULL when n_faces is 0). ANET_OK, ANET_EINPUT for a
+ * node outside [0, n_nodes), or ANET_ENOMEM, with err set. */
+int anet_lod_face_links(int n_nodes, int n_links, const int *a, const int *b, int n_faces,
+                        const int *faces, int **out, anet_error *err);
+
+/* The colours of dl's n_faces triangles into rgba (4 bytes a triangle), for
+ * the links' categories (dl->category) in desc's colours and link width, at
+ * px_per_b pixels per world unit (the view's scale, render.c's s):
+ * face_links as anet_lod_face_links made them. A triangle with k < 3 links
+ * has the mean of their colours and k/3 of the coverage; none, alpha 0. */
+void anet_lod_face_colors(const anet_draw_list *dl, const int *face_links,
+                          const anet_render_desc *desc, double px_per_b, unsigned char *rgba);
+
+#endif
