@@ -205,6 +205,7 @@ add_executable(anet
   src/cli/cmd_run.c
   src/cli/cmd_info.c
   src/cli/cmd_bench.c
+  src/cli/bench_render.c
   src/cli/cmd_compare.c
   src/cli/cmd_accuracy.c
   src/cli/cmd_limits.c

@@ -133,6 +133,8 @@ int anet_cli_sweep_exit(int rc, const anet_error *err);
 int anet_cmd_run(int argc, char **argv);
 int anet_cmd_info(int argc, char **argv);
 int anet_cmd_bench(int argc, char **argv);
+/* anet bench --render (src/cli/bench_render.c): argv as anet_cmd_bench's. */
+int anet_cli_bench_render(int argc, char **argv);
 int anet_cmd_compare(int argc, char **argv);
 int anet_cmd_accuracy(int argc, char **argv);
 int anet_cmd_limits(int argc, char **argv);

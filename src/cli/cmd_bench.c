@@ -12,6 +12,10 @@
  * anet_movie_frame, per frame) and pipeline_over_encoder (time of the pipeline over time of the
  * encoder alone). Holds the 300 frames in memory (1.1 GB); writes its movies under /tmp and removes
  *       them. Takes no other option.
+ *   anet bench --render [--rows R] [--cols C] [--frames N] [--steps S] [--out DIR]
+ *       a 1280 x 720 frame of the R x C sheet (default 1000 x 1000) drawn link
+ *       by link and as its triangles (the links' level of detail): frames per
+ *       second each way, and the two frames compared (src/cli/bench_render.c).
  */
 #include <math.h>
 #include <stdio.h>
@@ -681,6 +685,9 @@ static int bench_threads(const options *o, anet_sim *sim, anet_error *err)
 
 int anet_cmd_bench(int argc, char **argv)
 {
+    for (int i = 2; i < argc; i++)
+        if (strcmp(argv[i], "--render") == 0)
+            return anet_cli_bench_render(argc, argv); /* src/cli/bench_render.c */
     anet_error err;
     anet_error_reset(&err);
     options o;

@@ -418,3 +418,40 @@ int anet_compare_images(const unsigned char *expected, const unsigned char *actu
     res->psnr = res->rmse == 0.0 ? INFINITY : 20.0 * log10(255.0 / res->rmse);
     return ANET_OK;
 }
+
+int anet_compare_blocks(const unsigned char *a, const unsigned char *b, int width, int height,
+                        int nx, int ny, anet_compare_blocks_result *res, anet_error *err)
+{
+    if (a == NULL || b == NULL || res == NULL)
+        return anet_error_set(err, ANET_EINPUT, "compare: blocks of a NULL image or result");
+    if (width < 1 || height < 1 || nx < 1 || ny < 1 || nx > width || ny > height)
+        return anet_error_set(err, ANET_EINPUT,
+                              "compare: %d x %d blocks of a %d x %d image: need 1 .. width by "
+                              "1 .. height",
+                              nx, ny, width, height);
+    *res = (anet_compare_blocks_result){0.0, 0.0, 0, 0};
+    for (int j = 0; j < ny; j++)
+        for (int i = 0; i < nx; i++) {
+            int x0 = (int)((long)i * width / nx), x1 = (int)((long)(i + 1) * width / nx);
+            int y0 = (int)((long)j * height / ny), y1 = (int)((long)(j + 1) * height / ny);
+            double sa[3] = {0.0, 0.0, 0.0}, sb[3] = {0.0, 0.0, 0.0};
+            for (int y = y0; y < y1; y++)
+                for (int x = x0; x < x1; x++) {
+                    size_t k = 4 * ((size_t)y * (size_t)width + (size_t)x);
+                    for (int c = 0; c < 3; c++) {
+                        sa[c] += a[k + c];
+                        sb[c] += b[k + c];
+                    }
+                }
+            double n = (double)(x1 - x0) * (y1 - y0), d = 0.0;
+            for (int c = 0; c < 3; c++)
+                d = fmax(d, fabs(sa[c] - sb[c]) / n);
+            res->mean += d / ((double)nx * ny);
+            if (d > res->max) {
+                res->max = d;
+                res->worst_i = i;
+                res->worst_j = j;
+            }
+        }
+    return ANET_OK;
+}

@@ -93,4 +93,21 @@ int anet_compare_images(const unsigned char *expected, const unsigned char *actu
                         int height, const anet_compare_opts *opts, anet_compare_result *res,
                         unsigned char *diff, anet_error *err);
 
+/* The two images' mean colours over a grid of nx x ny blocks (block (i, j)
+   the pixels [i W / nx, (i + 1) W / nx) x [j H / ny, (j + 1) H / ny)),
+   compared: per block the largest |difference| of the R, G or B mean (0..255
+   scale), its largest and its mean over the blocks, and where the largest
+   is: a downsampled comparison, for drawings meant to look alike from a
+   distance though not pixel by pixel (the links' level of detail,
+   docs/rendering.md). */
+typedef struct {
+    double max, mean; /* of the blocks' largest channel difference of means */
+    int worst_i, worst_j;
+} anet_compare_blocks_result;
+
+/* ANET_OK, or ANET_EINPUT for NULL images or result, sizes < 1, or a grid
+   not within 1 .. width by 1 .. height, with err set. */
+int anet_compare_blocks(const unsigned char *a, const unsigned char *b, int width, int height,
+                        int nx, int ny, anet_compare_blocks_result *res, anet_error *err);
+
 #endif
