@@ -28,6 +28,7 @@
 
 #include "render/glctx.h"
 #include "render/colormap.h"
+#include "render/lod.h"
 #include "render/render.h"
 #include "run/images.h"
 #include "scene/scene.h"
@@ -614,6 +615,221 @@ static void test_bad_input(void **state)
     anet_renderer_free(NULL);
 }
 
+/* ---- the links' level of detail (render/lod.h) ------------------------- */
+
+/* The threshold: sqrt(3) (w - 1) within [1, 2]; 0 is the default width 2. */
+static void test_lod_threshold(void **state)
+{
+    (void)state;
+    assert_true(fabs(anet_lod_threshold(2.0) - sqrt(3.0)) < 1e-12);
+    assert_true(anet_lod_threshold(0.0) == anet_lod_threshold(2.0));
+    assert_true(anet_lod_threshold(1.0) == 1.0);              /* sqrt(3) * 0, raised to 1 */
+    assert_true(anet_lod_threshold(0.5) == 1.0);              /* thin lines: a pixel a link */
+    assert_true(anet_lod_threshold(4.0) == 2.0);              /* 5.2, kept to 2 */
+    assert_true(fabs(anet_lod_threshold(1.5) - 1.0) < 1e-12); /* 0.866 -> 1 */
+    /* at the threshold the flat sheet's triangle (inradius s / (2 sqrt 3))
+     * is exactly covered by the default lines */
+    double r = anet_lod_threshold(2.0) / (2.0 * sqrt(3.0));
+    assert_true(anet_lod_coverage(r, 2.0) == 1.0);
+    assert_true(anet_lod_coverage(1.01 * r, 2.0) < 1.0);
+}
+
+/* The coverage of an equilateral triangle of inradius r by lines of width
+ * w on its edges, counted as anet_lod_coverage defines its first term
+ * (each point covered by its nearest edge's line, links.frag's ramp), by
+ * sampling a fine grid of points: the formula's integral must agree to
+ * 0.3%, and the result is the larger of it and 1 - exp(-2 h o / r). */
+static void test_lod_coverage(void **state)
+{
+    (void)state;
+    static const double rs[] = {0.3, 0.6, 1.0, 2.0, 4.0, 10.0};
+    static const double ws[] = {0.5, 1.0, 2.0, 3.0};
+    for (size_t iw = 0; iw < sizeof ws / sizeof *ws; iw++)
+        for (size_t ir = 0; ir < sizeof rs / sizeof *rs; ir++) {
+            double w = ws[iw], r = rs[ir];
+            double h = 0.5 * (w > 1.0 ? w : 1.0), o = w < 1.0 ? w : 1.0;
+            double side = 2.0 * sqrt(3.0) * r, top = side * sqrt(3.0) / 2.0;
+            const int n = 600;
+            double sum = 0.0;
+            long inside = 0;
+            for (int j = 0; j < n; j++)
+                for (int i = 0; i < n; i++) {
+                    double x = (i + 0.5) * side / n, y = (j + 0.5) * top / n;
+                    /* distances to the three edges (bottom, right, left) */
+                    double d0 = y;
+                    double d1 = (sqrt(3.0) * (side - x) - y) / 2.0;
+                    double d2 = (sqrt(3.0) * x - y) / 2.0;
+                    if (d1 < 0.0 || d2 < 0.0)
+                        continue;
+                    double t = fmin(d0, fmin(d1, d2));
+                    double c = h + 0.5 - t;
+                    sum += o * (c < 0.0 ? 0.0 : c > 1.0 ? 1.0 : c);
+                    inside++;
+                }
+            double nearest = sum / inside, poisson = 1.0 - exp(-2.0 * h * o / r);
+            double want = fmax(nearest, poisson), got = anet_lod_coverage(r, w);
+            if (fabs(got - want) > 0.003)
+                fail_msg("w = %g, r = %g: coverage %.5f, sampled %.5f (nearest edge %.5f, "
+                         "1 - exp(-ink) %.5f)",
+                         w, r, got, want, nearest, poisson);
+        }
+    /* decreasing in r; 1 for a degenerate triangle */
+    for (double r = 0.1; r < 50.0; r *= 1.3)
+        assert_true(anet_lod_coverage(r * 1.3, 2.0) <= anet_lod_coverage(r, 2.0));
+    assert_true(anet_lod_coverage(0.0, 2.0) == 1.0);
+}
+
+/* A unit square of two triangles (0, 1, 3) and (0, 3, 2) and its five
+ * links: each triangle finds its three, coloured by their mean; a link
+ * missing leaves -1, the mean of the others and 2/3 of the coverage. */
+static void test_lod_face_colours(void **state)
+{
+    (void)state;
+    static const double x[] = {0.0, 1.0, 0.0, 1.0}, y[] = {0.0, 0.0, 1.0, 1.0};
+    static const int a[] = {0, 1, 3, 2, 0}, b[] = {1, 3, 2, 0, 3};
+    static const unsigned char cat[] = {ANET_LINK_PASSIVE, ANET_LINK_ACTIVE_ON,
+                                        ANET_LINK_ACTIVE_OFF, ANET_LINK_PASSIVE,
+                                        ANET_LINK_ACTIVE_ON};
+    static const int faces[] = {0, 1, 3, 0, 3, 2};
+    anet_error err;
+    anet_error_reset(&err);
+    int *fl = NULL;
+    assert_int_equal(anet_lod_face_links(4, 5, a, b, 2, faces, &fl, &err), ANET_OK);
+    static const int want_fl[] = {0, 1, 4, 4, 2, 3};
+    for (int k = 0; k < 6; k++)
+        assert_int_equal(fl[k], want_fl[k]);
+    anet_render_desc d = scene_desc();
+    anet_draw_list dl = {4, x, y, 5, a, b, cat, 2, faces, NULL, 0.0, NULL, NULL, 0.0};
+    unsigned char rgba[8];
+    /* at 1 pixel per unit the inradius is 0.29 px: covered */
+    anet_lod_face_colors(&dl, fl, &d, 1.0, rgba);
+    const float *p = d.passive, *on = d.active_on, *off = d.active_off;
+    for (int k = 0; k < 3; k++) {
+        assert_int_equal(rgba[k], (int)lround(255.0 * (p[k] + 2.0 * on[k]) / 3.0));
+        assert_int_equal(rgba[4 + k], (int)lround(255.0 * (on[k] + off[k] + p[k]) / 3.0));
+    }
+    assert_int_equal(rgba[3], 255);
+    assert_int_equal(rgba[7], 255);
+    /* at 100 pixels per unit: inradius 100 / (2 + sqrt 2) px, its coverage */
+    anet_lod_face_colors(&dl, fl, &d, 100.0, rgba);
+    double r = 100.0 / (2.0 + sqrt(2.0));
+    assert_int_equal(rgba[3], (int)lround(255.0 * anet_lod_coverage(r, 0.0)));
+    assert_true(rgba[3] < 40);
+    free(fl);
+    /* without the diagonal: each triangle has two links */
+    assert_int_equal(anet_lod_face_links(4, 4, a, b, 2, faces, &fl, &err), ANET_OK);
+    assert_int_equal(fl[2], -1);
+    assert_int_equal(fl[3], -1);
+    anet_lod_face_colors(&dl, fl, &d, 1.0, rgba);
+    for (int k = 0; k < 3; k++)
+        assert_int_equal(rgba[k], (int)lround(255.0 * (p[k] + on[k]) / 2.0));
+    assert_int_equal(rgba[3], 170); /* 2/3 */
+    free(fl);
+    /* a corner or a link end that is not a node */
+    static const int bad[] = {0, 1, 4};
+    anet_error_reset(&err);
+    assert_int_equal(anet_lod_face_links(4, 5, a, b, 1, bad, &fl, &err), ANET_EINPUT);
+    assert_non_null(strstr(err.text, "triangle 0 has corner 4"));
+    assert_null(fl);
+    anet_error_reset(&err);
+    assert_int_equal(anet_lod_face_links(3, 5, a, b, 1, faces, &fl, &err), ANET_EINPUT);
+    assert_non_null(strstr(err.text, "link 1 joins nodes 1 and 3"));
+}
+
+/* Rectangles of two triangles each in colours of their own on the 64 x 48
+ * image (1 pixel a unit): A over x in [4, 36], B over [28, 60], C over
+ * [30, 34], all y in [4, 44]. Where one is, its colour; where B lies over
+ * A, B's colour times 0.75 (one layer more, shade 0.25); where C too,
+ * times 0.75^2; half coverage blends half way to white; a triangle of
+ * alpha 0 neither draws nor counts. */
+static void test_coloured_triangles(void **state)
+{
+    (void)state;
+    double x[16], y[16];
+    int faces[24];
+    static const double x0[] = {4.0, 28.0, 30.0, 8.0}, x1[] = {36.0, 60.0, 34.0, 12.0};
+    for (int q = 0; q < 4; q++) {
+        double xs[4] = {x0[q], x1[q], x0[q], x1[q]}, ys[4] = {4.0, 4.0, 44.0, 44.0};
+        for (int k = 0; k < 4; k++) {
+            x[4 * q + k] = xs[k];
+            y[4 * q + k] = ys[k];
+        }
+        int f[6] = {4 * q, 4 * q + 1, 4 * q + 3, 4 * q, 4 * q + 3, 4 * q + 2};
+        memcpy(faces + 6 * q, f, sizeof f);
+    }
+    unsigned char rgba[32];
+    static const unsigned char cols[4][4] = {
+        {217, 26, 26, 255}, {31, 89, 217, 255}, {40, 160, 40, 255}, {0, 0, 0, 0}};
+    for (int t = 0; t < 8; t++)
+        memcpy(rgba + 4 * t, cols[t / 2], 4);
+    anet_render_desc d = scene_desc();
+    anet_renderer *r = make(&d);
+    anet_draw_list dl = {16, x, y, 0, NULL, NULL, NULL, 8, faces, NULL, 0.0, NULL, rgba, 0.25};
+    unsigned char *img = draw(r, &dl, W, H);
+    float fa[3], fb[3], fc[3];
+    for (int k = 0; k < 3; k++) {
+        fa[k] = cols[0][k] / 255.0f;
+        fb[k] = cols[1][k] / 255.0f;
+        fc[k] = cols[2][k] / 255.0f;
+    }
+    float fb1[3], fc2[3], fa_half[3];
+    for (int k = 0; k < 3; k++) {
+        fb1[k] = 0.75f * fb[k];
+        fc2[k] = 0.5625f * fc[k];
+    }
+    /* rows 10 and 30: y = 37.5, 17.5 */
+    for (int row = 10; row <= 30; row += 20) {
+        expect_px(img, 10, row, fa, 1.0, 2, "A alone (the alpha-0 rectangle over it)");
+        expect_px(img, 26, row, fa, 1.0, 2, "A alone");
+        expect_px(img, 29, row, fb1, 1.0, 2, "B over A: two layers");
+        expect_px(img, 32, row, fc2, 1.0, 2, "C over B over A: three layers");
+        expect_px(img, 35, row, fb1, 1.0, 2, "B over A");
+        expect_px(img, 50, row, fb, 1.0, 2, "B alone");
+        expect_white(img, 62, row);
+        expect_white(img, 2, row);
+    }
+    expect_white(img, 20, 2); /* above the rectangles */
+    free(img);
+    /* no shade: B simply over A; half coverage: half way to white */
+    dl.face_overlap_shade = 0.0;
+    for (int t = 0; t < 2; t++)
+        rgba[4 * t + 3] = 128;
+    img = draw(r, &dl, W, H);
+    for (int k = 0; k < 3; k++)
+        fa_half[k] = fa[k];
+    expect_px(img, 10, 20, fa_half, 128.0 / 255.0, 2, "A at half coverage");
+    expect_px(img, 29, 20, fb, 1.0, 2, "B over A, not darkened");
+    expect_px(img, 32, 20, fc, 1.0, 2, "C over B over A, not darkened");
+    free(img);
+    /* shaded triangles of values under coloured ones */
+    double vals[16] = {0};
+    dl.node_value = vals;
+    dl.value_range = 1.0;
+    dl.face_overlap_shade = 0.25;
+    for (int t = 0; t < 2; t++)
+        rgba[4 * t + 3] = 255;
+    img = draw(r, &dl, W, H);
+    expect_px(img, 10, 20, fa, 1.0, 2, "A over the value-shaded triangles");
+    expect_px(img, 29, 20, fb1, 1.0, 2, "B over A over the value-shaded triangles");
+    free(img);
+    /* bad: a shade outside [0, 1); triangles with neither values nor colours */
+    anet_error err;
+    img = malloc((size_t)W * H * 4);
+    assert_non_null(img);
+    dl.face_overlap_shade = 1.0;
+    anet_error_reset(&err);
+    assert_int_equal(anet_renderer_draw(r, &dl, img, &err), ANET_EINPUT);
+    assert_non_null(strstr(err.text, "face_overlap_shade = 1"));
+    dl.face_overlap_shade = 0.0;
+    dl.node_value = NULL;
+    dl.face_rgba = NULL;
+    anet_error_reset(&err);
+    assert_int_equal(anet_renderer_draw(r, &dl, img, &err), ANET_EINPUT);
+    assert_non_null(strstr(err.text, "triangle colours"));
+    free(img);
+    anet_renderer_free(r);
+}
+
 /* Run by itself (test_render --no-context): Mesa then offers no 3.3 core
  * context, and both the backend and the renderer must say so. */
 /* Backend `name` makes no context, its error names it (`what`, e.g.
@@ -1033,6 +1249,10 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_links_by_value),
         cmocka_unit_test(test_single_sample_matches_msaa),
         cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_lod_threshold),
+        cmocka_unit_test(test_lod_coverage),
+        cmocka_unit_test(test_lod_face_colours),
+        cmocka_unit_test(test_coloured_triangles),
         cmocka_unit_test(test_backends_of_this_build),
         cmocka_unit_test(test_info_and_default_view),
         cmocka_unit_test(test_egl_info_names_llvmpipe),

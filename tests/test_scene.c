@@ -766,6 +766,18 @@ static void test_error_movie(void **state)
                  "outputs.movie.view: unknown view \"shet\": must be one of \"sheet\", \"fit\" "
                  "(did you mean 'sheet'?)",
                  NULL);
+    /* the links' level of detail: a clear error naming file, line and key */
+    expect_error("outputs = { movie = {\n  lod = \"face\"; }; };\n",
+                 "t.scene:2: outputs.movie.lod: unknown lod \"face\": must be one of \"auto\", "
+                 "\"links\", \"faces\" (did you mean 'faces'?)",
+                 NULL);
+    expect_error("outputs = { snapshot = ( { file = \"a.png\";\n lod = \"triangles\"; } ); };\n",
+                 "t.scene:2: outputs.snapshot.[0].lod: unknown lod \"triangles\": must be one of "
+                 "\"auto\", \"links\", \"faces\"",
+                 NULL);
+    expect_error("outputs = { movie = { lod = 2; }; };\n", "outputs.movie.lod:", NULL);
+    expect_set_error("", "outputs.movie.lod=\"fast\"", "outputs.movie.lod: unknown lod \"fast\"",
+                     NULL);
     /* file */
     expect_error("outputs = { movie = { file = \"\"; }; };\n", "outputs.movie.file:", "empty",
                  NULL);
