@@ -13,6 +13,7 @@
 #include <libavformat/avformat.h>
 #include <libswscale/swscale.h>
 
+#include "compare/compare.h"
 #include "compare/golden.h"
 #include "io/png.h"
 #include "render/colormap.h"
@@ -1165,6 +1166,148 @@ static void scene_colormaps(void **state)
     anet_png_image_free(&h);
 }
 
+/* The PNG at dir/file, read (freed by the caller), with its size checked. */
+static anet_png_image read_sized(const char *dir, const char *file, int w, int h)
+{
+    char path[600];
+    snprintf(path, sizeof path, "%s/%s", dir, file);
+    anet_error err;
+    anet_error_reset(&err);
+    anet_png_image img = {0};
+    if (anet_png_read(path, &img, &err) != ANET_OK)
+        fail_msg("%s: %s", path, err.text);
+    assert_int_equal(img.width, w);
+    assert_int_equal(img.height, h);
+    return img;
+}
+
+/* The fractions of an image's pixels that are blue (b > r + 60: passive
+ * links) and red (r > b + 60: active ones), as snapshots_written counts. */
+static void blue_red(const anet_png_image *img, double *blue, double *red)
+{
+    long nb = 0, nr = 0, n = (long)img->width * img->height;
+    for (long i = 0; i < n; i++) {
+        const unsigned char *q = img->rgba + 4 * i;
+        nb += q[2] > q[0] + 60;
+        nr += q[0] > q[2] + 60;
+    }
+    *blue = (double)nb / n;
+    *red = (double)nr / n;
+}
+
+/* The links' level of detail (docs/rendering.md): "auto" draws the links
+ * of the study's 50 x 50 sheet at 1280 x 720 (15.2 pixels per b) and the
+ * triangles where the view has at most anet_lod_threshold (1.73 at the
+ * default width) pixels per b; and the triangles look like the links from
+ * a distance. A 120 x 120 sheet of Mov1's physics, its core pulling for
+ * 20 time units, at 320 x 172 (1.50 pixels per b: the links cover the flat
+ * sheet solidly) drawn both ways: the mean colours of a 16 x 16 grid of
+ * blocks (20 x 10.75 pixels each) must agree within TOL_BLOCK and on
+ * average within TOL_BLOCK_MEAN, the blue and red pixels' shares within
+ * TOL_SHARE of each other. Where those come from:
+ *   - the outline: the links reach w/2 + 1/2 = 1.5 pixels beyond the
+ *     sheet's outer nodes, the triangles end at them: a block crossed by
+ *     the outline along its 20-pixel side has up to 1.5 x 20 = 30 of its
+ *     215 pixels (14%) blue in one and white in the other, 0.14 x (255 -
+ *     31) = 31 of red's difference: TOL_BLOCK = 36;
+ *   - ON and OFF: each pixel of the links shows the last link drawn over
+ *     it, the triangles their links' mean; ON and OFF differ by 140 in green
+ *     and blue, so a block's links' mean wanders from the triangles' by
+ *     about 140 / 2 / sqrt(N), N ~ 215 / 3 independent pixels (a link
+ *     covers about 3): 8 in the ~20 blocks of the core; with the ~40
+ *     blocks the outline crosses (~15 each) that is (20 x 8 + 40 x 15) /
+ *     256 = 3 on average over the 256 blocks: TOL_BLOCK_MEAN = 6 (measured:
+ *     25.5 at most, on the outline, and 4.2 on average; shares 3.2% and 3.4%
+ *     apart);
+ *   - the shares: the outline's band of about 1.5 pixels around a sheet of
+ *     about 190 x 160 pixels is 2 x 1.5 x 350 / 30400 = 3.5% of the blue:
+ *     TOL_SHARE = 0.05 (relative).
+ * At 1.5 pixels per b the active core has not folded yet, so no block
+ * differs by the darkening of overlaps (the folded sheet's numbers are in
+ * docs/rendering.md). */
+#define TOL_BLOCK      36.0
+#define TOL_BLOCK_MEAN 6.0
+#define TOL_SHARE      0.05
+static void lod_faces_look_like_links(void **state)
+{
+    (void)state;
+    /* the study's sheet at the default 1280 x 720: auto draws the links */
+    const char *small[] = {"protocol=({time=0.1;})",
+                           "outputs={snapshot=({file=\"study.png\"; " NO_MARKS "});}"};
+    anet_sim *sim = make_sim(small, 2);
+    anet_error err;
+    anet_error_reset(&err);
+    char dir[512];
+    snprintf(dir, sizeof dir, "%s/lod50", root);
+    anet_run_desc desc = {dir, "test", NULL, NULL, NULL, 0, 0, NULL, NULL};
+    assert_int_equal(anet_run_scene(sim->scene, sim, &desc, &err), ANET_OK);
+    anet_png_image study = read_sized(dir, "study.png", 1280, 720);
+    assert_non_null(text_of(&study, "anet:lod"));
+    assert_string_equal(text_of(&study, "anet:lod"), "links");
+    anet_png_image_free(&study);
+    free_sim(sim);
+
+    const char *sets[] = {
+        "network.rows=120", "network.cols=120", "protocol=({time=20.0;})",
+        "outputs={snapshot=("
+        "{file=\"links.png\"; width=320; height=172; lod=\"links\"; " NO_MARKS "},"
+        "{file=\"faces.png\"; width=320; height=172; lod=\"faces\"; " NO_MARKS "},"
+        "{file=\"auto.png\"; width=320; height=172; " NO_MARKS "},"
+        "{file=\"near.png\"; width=640; height=360; " NO_MARKS "});}"};
+    sim = make_sim(sets, 4);
+    anet_error_reset(&err);
+    snprintf(dir, sizeof dir, "%s/lod120", root);
+    desc.outdir = dir;
+    assert_int_equal(anet_run_scene(sim->scene, sim, &desc, &err), ANET_OK);
+    anet_png_image links = read_sized(dir, "links.png", 320, 172);
+    anet_png_image faces = read_sized(dir, "faces.png", 320, 172);
+    anet_png_image aut = read_sized(dir, "auto.png", 320, 172);
+    anet_png_image near = read_sized(dir, "near.png", 640, 360);
+    /* auto: faces at 1.50 pixels per b, links at 3.13 */
+    assert_string_equal(text_of(&links, "anet:lod"), "links");
+    assert_string_equal(text_of(&faces, "anet:lod"), "faces");
+    assert_string_equal(text_of(&aut, "anet:lod"), "faces");
+    assert_string_equal(text_of(&near, "anet:lod"), "links");
+    assert_memory_equal(aut.rgba, faces.rgba, (size_t)320 * 172 * 4);
+
+    anet_compare_blocks_result br;
+    assert_int_equal(anet_compare_blocks(links.rgba, faces.rgba, 320, 172, 16, 16, &br, &err),
+                     ANET_OK);
+    double lb, lr, fb, fr;
+    blue_red(&links, &lb, &lr);
+    blue_red(&faces, &fb, &fr);
+    print_message("lod 120 x 120 at 320 x 172: blocks differ by at most %.1f (block %d, %d), "
+                  "%.2f on average; blue %.4f / %.4f, red %.4f / %.4f (links / faces)\n",
+                  br.max, br.worst_i, br.worst_j, br.mean, lb, fb, lr, fr);
+    assert_true(br.max <= TOL_BLOCK);
+    assert_true(br.mean <= TOL_BLOCK_MEAN);
+    assert_true(fabs(fb - lb) <= TOL_SHARE * lb);
+    assert_true(fabs(fr - lr) <= TOL_SHARE * lr);
+    assert_true(lr > 0.02 && lb > 0.3); /* the core red, the rest blue */
+    anet_png_image_free(&links);
+    anet_png_image_free(&faces);
+    anet_png_image_free(&aut);
+    anet_png_image_free(&near);
+    free_sim(sim);
+
+    /* the rule itself, at the scales of the 50 x 50 and the 1000 x 1000
+     * sheets at 1280 x 720 (0.746 pixels per b) */
+    anet_scene_picture pic = {0};
+    pic.link_width = 2.0;
+    pic.lod = ANET_LOD_AUTO;
+    assert_false(anet_images_lod_faces(&pic, 15.2));
+    assert_true(anet_images_lod_faces(&pic, 0.746));
+    assert_true(anet_images_lod_faces(&pic, 1.73));
+    assert_false(anet_images_lod_faces(&pic, 1.74));
+    pic.link_width = 4.0; /* threshold 2 */
+    assert_true(anet_images_lod_faces(&pic, 2.0));
+    assert_false(anet_images_lod_faces(&pic, 2.01));
+    pic.lod = ANET_LOD_LINKS;
+    assert_false(anet_images_lod_faces(&pic, 0.1));
+    pic.lod = ANET_LOD_FACES;
+    assert_true(anet_images_lod_faces(&pic, 100.0));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1184,6 +1327,7 @@ int main(void)
         cmocka_unit_test(marks_never_cover_the_sheet),
         cmocka_unit_test(heatmap_scale_and_axes),
         cmocka_unit_test(scene_colormaps),
+        cmocka_unit_test(lod_faces_look_like_links),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
