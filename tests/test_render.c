@@ -736,6 +736,79 @@ static void test_lod_face_colours(void **state)
     assert_non_null(strstr(err.text, "link 1 joins nodes 1 and 3"));
 }
 
+/* The coarse mesh: the step floor(threshold / s); a 5 x 7 grid (rows x
+ * cols) at step 2 has cells of columns [0, 2], [2, 4], [4, 6] and rows
+ * [0, 2], [2, 4], each two triangles on grid nodes; the fine triangles of
+ * a uniform colour give their cells that colour, covered, and a cell
+ * missing half its fine triangles half the coverage. */
+static void test_lod_coarse(void **state)
+{
+    (void)state;
+    assert_int_equal(anet_lod_step(15.2, 2.0), 1);
+    assert_int_equal(anet_lod_step(1.0, 2.0), 1);
+    assert_int_equal(anet_lod_step(0.87, 2.0), 1);
+    assert_int_equal(anet_lod_step(0.866, 2.0), 2);
+    assert_int_equal(anet_lod_step(0.746, 0.0), 2); /* 1000 x 1000 at 1280 x 720 */
+    assert_int_equal(anet_lod_step(0.373, 2.0), 4); /* 2000 x 2000 */
+    const int rows = 5, cols = 7, n = rows * cols;
+    double x[35], y[35];
+    for (int j = 0; j < rows; j++)
+        for (int i = 0; i < cols; i++) {
+            x[j * cols + i] = i;
+            y[j * cols + i] = j;
+        }
+    /* the fine triangles: two a grid square (i, j) */
+    int fine[2 * 4 * 6 * 3], nf = 0;
+    for (int j = 0; j + 1 < rows; j++)
+        for (int i = 0; i + 1 < cols; i++) {
+            int p = j * cols + i, q = p + 1, u = p + cols, v = u + 1;
+            int f[6] = {p, q, v, p, v, u};
+            memcpy(fine + 3 * nf, f, sizeof f);
+            nf += 2;
+        }
+    anet_error err;
+    anet_error_reset(&err);
+    anet_lod_coarse *c = anet_lod_coarse_alloc(rows, cols, 2, nf, fine, &err);
+    assert_non_null(c);
+    assert_int_equal(c->n_cells, 6);
+    assert_int_equal(c->n_faces, 12);
+    /* the last cell: columns [4, 6], rows [2, 4] */
+    static const int last[6] = {2 * 7 + 4, 2 * 7 + 6, 4 * 7 + 6, 2 * 7 + 4, 4 * 7 + 6, 4 * 7 + 4};
+    assert_memory_equal(c->faces + 6 * 5, last, sizeof last);
+    for (int t = 0; t < nf; t++) {
+        int sq = t / 2, i = sq % (cols - 1), j = sq / (cols - 1);
+        assert_int_equal(c->cell_of[t], (j / 2) * 3 + i / 2);
+    }
+    unsigned char rgba[48 * 4], out[12 * 4];
+    for (int t = 0; t < nf; t++) {
+        unsigned char col[4] = {217, 26, 26, 255};
+        if (t / 2 % (cols - 1) >= 4 && t / 2 / (cols - 1) >= 2) /* the last cell's: blue */
+            col[0] = 31, col[1] = 89, col[2] = 217;
+        memcpy(rgba + 4 * t, col, 4);
+    }
+    /* the last cell's squares (4, 2) and (4, 3) without their triangles */
+    rgba[4 * (2 * (2 * 6 + 4)) + 3] = rgba[4 * (2 * (2 * 6 + 4) + 1) + 3] = 0;
+    rgba[4 * (2 * (3 * 6 + 4)) + 3] = rgba[4 * (2 * (3 * 6 + 4) + 1) + 3] = 0;
+    anet_draw_list dl = {n, x, y, 0, NULL, NULL, NULL, nf, fine, NULL, 0.0, NULL, rgba, 0.25};
+    anet_lod_coarse_colors(c, &dl, rgba, out);
+    for (int cell = 0; cell < 5; cell++) {
+        static const unsigned char red[4] = {217, 26, 26, 255};
+        assert_memory_equal(out + 8 * cell, red, 4);
+        assert_memory_equal(out + 8 * cell + 4, red, 4);
+    }
+    static const unsigned char half_blue[4] = {31, 89, 217, 128};
+    assert_memory_equal(out + 8 * 5, half_blue, 4);
+    assert_memory_equal(out + 8 * 5 + 4, half_blue, 4);
+    anet_lod_coarse_free(c);
+    anet_lod_coarse_free(NULL);
+    /* a corner outside the grid; a grid of one row */
+    fine[0] = n;
+    anet_error_reset(&err);
+    assert_null(anet_lod_coarse_alloc(rows, cols, 2, nf, fine, &err));
+    assert_int_equal(err.status, ANET_EINPUT);
+    assert_null(anet_lod_coarse_alloc(1, cols, 2, 0, fine, &err));
+}
+
 /* Rectangles of two triangles each in colours of their own on the 64 x 48
  * image (1 pixel a unit): A over x in [4, 36], B over [28, 60], C over
  * [30, 34], all y in [4, 44]. Where one is, its colour; where B lies over
@@ -1252,6 +1325,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_lod_threshold),
         cmocka_unit_test(test_lod_coverage),
         cmocka_unit_test(test_lod_face_colours),
+        cmocka_unit_test(test_lod_coarse),
         cmocka_unit_test(test_coloured_triangles),
         cmocka_unit_test(test_backends_of_this_build),
         cmocka_unit_test(test_info_and_default_view),

@@ -1206,10 +1206,11 @@ static void blue_red(const anet_png_image *img, double *blue, double *red)
  * average within TOL_BLOCK_MEAN, the blue and red pixels' shares within
  * TOL_SHARE of each other. Where those come from:
  *   - the outline: the links reach w/2 + 1/2 = 1.5 pixels beyond the
- *     sheet's outer nodes, the triangles end at them: a block crossed by
- *     the outline along its 20-pixel side has up to 1.5 x 20 = 30 of its
- *     215 pixels (14%) blue in one and white in the other, 0.14 x (255 -
- *     31) = 31 of red's difference: TOL_BLOCK = 36;
+ *     sheet's outer nodes, the triangles end at them and their edge pixel
+ *     is half covered (4 samples): a band of up to 2 pixels. A block
+ *     crossed by the outline along its 20-pixel side has up to 2 x 20 = 40
+ *     of its 215 pixels (19%) blue in one and white in the other, 0.19 x
+ *     (255 - 31) = 42 of red's difference: TOL_BLOCK = 42;
  *   - ON and OFF: each pixel of the links shows the last link drawn over
  *     it, the triangles their links' mean; ON and OFF differ by 140 in green
  *     and blue, so a block's links' mean wanders from the triangles' by
@@ -1219,15 +1220,20 @@ static void blue_red(const anet_png_image *img, double *blue, double *red)
  *     256 = 3 on average over the 256 blocks: TOL_BLOCK_MEAN = 6 (measured:
  *     25.5 at most, on the outline, and 4.2 on average; shares 3.2% and 3.4%
  *     apart);
- *   - the shares: the outline's band of about 1.5 pixels around a sheet of
- *     about 190 x 160 pixels is 2 x 1.5 x 350 / 30400 = 3.5% of the blue:
+ *   - the shares: the outline's band of up to 2 pixels around a sheet of
+ *     about 190 x 160 pixels is 2 x 2 x 350 / 30400 = 4.6% of the blue:
  *     TOL_SHARE = 0.05 (relative).
- * At 1.5 pixels per b the active core has not folded yet, so no block
- * differs by the darkening of overlaps (the folded sheet's numbers are in
- * docs/rendering.md). */
-#define TOL_BLOCK      36.0
-#define TOL_BLOCK_MEAN 6.0
-#define TOL_SHARE      0.05
+ * At 160 x 86 (0.75 pixels per b, as the 1000 x 1000 sheet at 1280 x
+ * 720) the level of detail draws the coarse mesh of every second node
+ * (render/lod.h, anet_lod_step): compared in blocks of the same size, 8 x
+ * 8, with the tolerances below. The core has not folded at t = 20, so no
+ * block differs by the darkening of overlaps (the folded sheet's numbers
+ * are in docs/rendering.md). */
+#define TOL_BLOCK          36.0
+#define TOL_BLOCK_MEAN     6.0
+#define TOL_SHARE          0.05
+#define TOL_BLOCK_MEAN_FAR 12.0
+#define TOL_SHARE_FAR      0.10
 static void lod_faces_look_like_links(void **state)
 {
     (void)state;
@@ -1253,7 +1259,9 @@ static void lod_faces_look_like_links(void **state)
         "{file=\"links.png\"; width=320; height=172; lod=\"links\"; " NO_MARKS "},"
         "{file=\"faces.png\"; width=320; height=172; lod=\"faces\"; " NO_MARKS "},"
         "{file=\"auto.png\"; width=320; height=172; " NO_MARKS "},"
-        "{file=\"near.png\"; width=640; height=360; " NO_MARKS "});}"};
+        "{file=\"near.png\"; width=640; height=360; " NO_MARKS "},"
+        "{file=\"far_links.png\"; width=160; height=86; lod=\"links\"; " NO_MARKS "},"
+        "{file=\"far_faces.png\"; width=160; height=86; lod=\"faces\"; " NO_MARKS "});}"};
     sim = make_sim(sets, 4);
     anet_error_reset(&err);
     snprintf(dir, sizeof dir, "%s/lod120", root);
@@ -1284,6 +1292,28 @@ static void lod_faces_look_like_links(void **state)
     assert_true(fabs(fb - lb) <= TOL_SHARE * lb);
     assert_true(fabs(fr - lr) <= TOL_SHARE * lr);
     assert_true(lr > 0.02 && lb > 0.3); /* the core red, the rest blue */
+    /* at 160 x 86 (0.75 pixels per b) the triangles of every second node */
+    anet_png_image far_l = read_sized(dir, "far_links.png", 160, 86);
+    anet_png_image far_f = read_sized(dir, "far_faces.png", 160, 86);
+    assert_int_equal(anet_compare_blocks(far_l.rgba, far_f.rgba, 160, 86, 8, 8, &br, &err),
+                     ANET_OK);
+    blue_red(&far_l, &lb, &lr);
+    blue_red(&far_f, &fb, &fr);
+    print_message("lod 120 x 120 at 160 x 86: blocks differ by at most %.1f (block %d, %d), "
+                  "%.2f on average; blue %.4f / %.4f, red %.4f / %.4f (links / faces)\n",
+                  br.max, br.worst_i, br.worst_j, br.mean, lb, fb, lr, fr);
+    /* the same blocks of 20 x 10.75 pixels (8 x 8 of them): the same
+     * TOL_BLOCK; but about 24 of the 64 cross the outline, (24 x 20 + a
+     * few in the core) / 64 = 8 on average: TOL_BLOCK_MEAN_FAR = 12; and the
+     * band of 2 pixels around a sheet of about 95 x 80 pixels is 2 x 2 x
+     * 175 / 7600 = 9.2% of the blue: TOL_SHARE_FAR = 0.10 (measured: 33.4,
+     * 9.8, 6.5% and 5.1%) */
+    assert_true(br.max <= TOL_BLOCK);
+    assert_true(br.mean <= TOL_BLOCK_MEAN_FAR);
+    assert_true(fabs(fb - lb) <= TOL_SHARE_FAR * lb);
+    assert_true(fabs(fr - lr) <= TOL_SHARE_FAR * lr);
+    anet_png_image_free(&far_l);
+    anet_png_image_free(&far_f);
     anet_png_image_free(&links);
     anet_png_image_free(&faces);
     anet_png_image_free(&aut);

@@ -9,14 +9,17 @@
  * pulling), then MOVIE_REPS repetitions, interleaved, of N frames (default
  * 5) each way, of the movie's 1280 x 720 frame of the undeformed sheet's
  * view with its margin, at the movie's "auto" samples for links (1) and
- * the default link width: links (every link, as lod = "links"), faces (the
- * triangles' colours from the links, anet_lod_face_colors, then the draw,
- * as lod = "faces"). Prints the frames per second (wall clock, best
- * repetition and median), the CPU time per frame of the process, their
- * ratio, the scale and what lod = "auto" picks there, and the two frames
- * compared (anet_compare_images at its defaults and the mean colours of a
- * 16 x 16 grid of blocks); --out DIR writes them as links.png and
- * faces.png. The drawing only: no text, legend or encoder.
+ * the default link width: links (every link, as lod = "links"), fine (the
+ * sheet's triangles, their colours from the links, anet_lod_face_colors,
+ * then the draw) and, where the view's scale gives the level of detail a
+ * step k > 1 (anet_lod_step), faces: the coarse mesh of step k, its colours
+ * from the fine ones (as lod = "faces" draws). Prints the frames per second
+ * (wall clock, best repetition and median), the CPU time per frame of the
+ * process, the ratios, the scale and what lod = "auto" picks there, and the
+ * frames compared with the links' (anet_compare_images at its defaults and
+ * the mean colours of a 16 x 16 grid of blocks); --out DIR writes them as
+ * links.png, fine.png and faces.png. The drawing only: no text, legend or
+ * encoder.
  */
 #include <math.h>
 #include <stdio.h>
@@ -96,8 +99,11 @@ typedef struct {
     anet_render_desc rd;
     int n_links, n_faces;
     int *a, *b, *faces, *face_links;
-    unsigned char *cat, *face_rgba, *links_img, *faces_img;
+    unsigned char *cat, *face_rgba, *img[3]; /* links, fine, faces */
+    anet_lod_coarse *coarse;                 /* step k > 1, or NULL */
+    unsigned char *coarse_rgba;
     double px_per_b;
+    int k;
 } bench;
 
 static void bench_free(bench *bn)
@@ -109,8 +115,10 @@ static void bench_free(bench *bn)
     free(bn->face_links);
     free(bn->cat);
     free(bn->face_rgba);
-    free(bn->links_img);
-    free(bn->faces_img);
+    for (int w = 0; w < 3; w++)
+        free(bn->img[w]);
+    anet_lod_coarse_free(bn->coarse);
+    free(bn->coarse_rgba);
     anet_cli_release(bn->scene, bn->sim);
 }
 
@@ -134,9 +142,9 @@ static int setup(bench *bn, const render_opts *o, anet_error *err)
     bn->a = malloc(m * sizeof *bn->a);
     bn->b = malloc(m * sizeof *bn->b);
     bn->cat = malloc(m);
-    bn->links_img = malloc(4 * pix);
-    bn->faces_img = malloc(4 * pix);
-    if (!bn->a || !bn->b || !bn->cat || !bn->links_img || !bn->faces_img)
+    for (int w = 0; w < 3; w++)
+        bn->img[w] = malloc(4 * pix);
+    if (!bn->a || !bn->b || !bn->cat || !bn->img[0] || !bn->img[1] || !bn->img[2])
         return anet_error_set(err, ANET_ENOMEM, "bench --render: out of memory");
     const unsigned char *on = anet_switching_states(sim->sw);
     for (int sl = 0, link = 0; sl < lat->n_slots; sl++) {
@@ -182,12 +190,22 @@ static int setup(bench *bn, const render_opts *o, anet_error *err)
         fmin(RENDER_W / (rd->view[1] - rd->view[0]), RENDER_H / (rd->view[3] - rd->view[2]));
     if ((bn->r = anet_renderer_alloc(rd, err)) == NULL)
         return err->status;
+    bn->k = anet_lod_step(bn->px_per_b, rd->link_width);
+    if (bn->k > 1) {
+        bn->coarse =
+            anet_lod_coarse_alloc(lat->rows, lat->cols, bn->k, bn->n_faces, bn->faces, err);
+        if (bn->coarse == NULL)
+            return err->status;
+        if ((bn->coarse_rgba = malloc(4 * (size_t)bn->coarse->n_faces)) == NULL)
+            return anet_error_set(err, ANET_ENOMEM, "bench --render: out of memory");
+    }
     return ANET_OK;
 }
 
-/* One frame drawn one way into img: every link, or the triangles'
- * colours made from the links and drawn. */
-static int frame(bench *bn, int faces, unsigned char *img, anet_error *err)
+/* One frame drawn one way into img: every link (way 0), or the
+ * triangles' colours made from the links and drawn (1), or those of the
+ * coarse mesh from them (2). */
+static int frame(bench *bn, int way, unsigned char *img, anet_error *err)
 {
     const anet_sim *sim = bn->sim;
     anet_draw_list dl = {0};
@@ -195,7 +213,7 @@ static int frame(bench *bn, int faces, unsigned char *img, anet_error *err)
     dl.x = sim->x;
     dl.y = sim->y;
     dl.category = bn->cat;
-    if (!faces) {
+    if (way == 0) {
         dl.n_links = bn->n_links;
         dl.a = bn->a;
         dl.b = bn->b;
@@ -205,6 +223,12 @@ static int frame(bench *bn, int faces, unsigned char *img, anet_error *err)
         anet_lod_face_colors(&dl, bn->face_links, &bn->rd, bn->px_per_b, bn->face_rgba);
         dl.face_rgba = bn->face_rgba;
         dl.face_overlap_shade = ANET_LOD_OVERLAP_SHADE;
+    }
+    if (way == 2) {
+        anet_lod_coarse_colors(bn->coarse, &dl, bn->face_rgba, bn->coarse_rgba);
+        dl.n_faces = bn->coarse->n_faces;
+        dl.faces = bn->coarse->faces;
+        dl.face_rgba = bn->coarse_rgba;
     }
     return anet_renderer_draw(bn->r, &dl, img, err);
 }
@@ -238,23 +262,23 @@ int anet_cli_bench_render(int argc, char **argv)
     double t_setup = anet_cli_now();
     int rc = setup(&bn, &o, &err);
     t_setup = anet_cli_now() - t_setup;
+    int ways = bn.k > 1 ? 3 : 2;
+    static const char *const names[3] = {"links", "fine", "faces"};
     /* a first frame each way outside the clocks (buffers sized, shaders
      * compiled) */
-    if (rc == ANET_OK)
-        rc = frame(&bn, 0, bn.links_img, &err);
-    if (rc == ANET_OK)
-        rc = frame(&bn, 1, bn.faces_img, &err);
-    double t[2][RENDER_REPS], cpu[2][RENDER_REPS];
+    for (int way = 0; way < ways && rc == ANET_OK; way++)
+        rc = frame(&bn, way, bn.img[way], &err);
+    double t[3][RENDER_REPS], cpu[3][RENDER_REPS];
     for (int rep = 0; rep < RENDER_REPS && rc == ANET_OK; rep++)
-        for (int way = 0; way < 2 && rc == ANET_OK; way++) {
+        for (int way = 0; way < ways && rc == ANET_OK; way++) {
             double c0 = process_cpu(), t0 = anet_cli_now();
             for (long k = 0; k < o.frames && rc == ANET_OK; k++)
-                rc = frame(&bn, way, way ? bn.faces_img : bn.links_img, &err);
+                rc = frame(&bn, way, bn.img[way], &err);
             t[way][rep] = anet_cli_now() - t0;
             cpu[way][rep] = process_cpu() - c0;
         }
-    /* the colours alone, the CPU part of a faces frame */
-    double t_colors = anet_cli_now();
+    /* the colours alone, the CPU part of a frame of triangles */
+    double t_colors = anet_cli_now(), t_coarse = 0.0;
     if (rc == ANET_OK) {
         anet_draw_list dl = {0};
         dl.n_nodes = bn.sim->lat->n_nodes;
@@ -265,24 +289,32 @@ int anet_cli_bench_render(int argc, char **argv)
         dl.faces = bn.faces;
         for (long k = 0; k < o.frames; k++)
             anet_lod_face_colors(&dl, bn.face_links, &bn.rd, bn.px_per_b, bn.face_rgba);
+        t_colors = (anet_cli_now() - t_colors) / o.frames;
+        t_coarse = anet_cli_now();
+        for (long k = 0; bn.coarse != NULL && k < o.frames; k++)
+            anet_lod_coarse_colors(bn.coarse, &dl, bn.face_rgba, bn.coarse_rgba);
+        t_coarse = (anet_cli_now() - t_coarse) / o.frames;
     }
-    t_colors = (anet_cli_now() - t_colors) / o.frames;
-    anet_compare_result cr;
-    anet_compare_blocks_result br;
-    if (rc == ANET_OK)
-        rc = anet_compare_images(bn.links_img, bn.faces_img, RENDER_W, RENDER_H, NULL, &cr, NULL,
+    anet_compare_result cr[3];
+    anet_compare_blocks_result br[3];
+    for (int way = 1; way < ways && rc == ANET_OK; way++) {
+        rc = anet_compare_images(bn.img[0], bn.img[way], RENDER_W, RENDER_H, NULL, &cr[way], NULL,
                                  &err);
-    if (rc == ANET_OK)
-        rc = anet_compare_blocks(bn.links_img, bn.faces_img, RENDER_W, RENDER_H, 16, 16, &br, &err);
-    if (rc == ANET_OK && o.out != NULL &&
-        (rc = write_frame(o.out, "links.png", bn.links_img, &err)) == ANET_OK)
-        rc = write_frame(o.out, "faces.png", bn.faces_img, &err);
+        if (rc == ANET_OK)
+            rc = anet_compare_blocks(bn.img[0], bn.img[way], RENDER_W, RENDER_H, 16, 16, &br[way],
+                                     &err);
+    }
+    for (int way = 0; way < ways && rc == ANET_OK && o.out != NULL; way++) {
+        char name[32];
+        snprintf(name, sizeof name, "%s.png", names[way]);
+        rc = write_frame(o.out, name, bn.img[way], &err);
+    }
     if (rc != ANET_OK) {
         bench_free(&bn);
         return anet_cli_fail(&err);
     }
-    double best[2], median[2], cpu_best[2];
-    for (int way = 0; way < 2; way++) {
+    double best[3], median[3], cpu_best[3];
+    for (int way = 0; way < ways; way++) {
         int b = 0;
         for (int rep = 1; rep < RENDER_REPS; rep++)
             b = t[way][rep] < t[way][b] ? rep : b;
@@ -296,34 +328,43 @@ int anet_cli_bench_render(int argc, char **argv)
     printf("render: %d x %d, samples %d, link width %g px, the movie's view of the undeformed "
            "sheet\n",
            RENDER_W, RENDER_H, bn.rd.samples, bn.rd.link_width);
-    printf(
-        "sheet: %ld x %ld, the default scene's (%s): %d nodes, %d links, %d triangles, after %ld "
-        "steps (t = %g)\n",
-        o.rows, o.cols, bn.scene->description, lat->n_nodes, bn.n_links, bn.n_faces, o.steps,
-        bn.sim->step * bn.sim->dt);
+    printf("sheet: %ld x %ld, the default scene's (%s): %d nodes, %d links, %d triangles, after "
+           "%ld steps (t = %g)\n",
+           o.rows, o.cols, bn.scene->description, lat->n_nodes, bn.n_links, bn.n_faces, o.steps,
+           bn.sim->step * bn.sim->dt);
     printf("renderer: %s\n", anet_renderer_info(bn.r));
     printf("cpus: %ld\n", sysconf(_SC_NPROCESSORS_ONLN));
     printf("setup_s: %.1f (the sheet built and simulated)\n", t_setup);
-    printf("scale_px_per_b: %.3f; lod threshold %.3f: auto draws %s\n", bn.px_per_b, thr,
-           bn.px_per_b <= thr ? "faces" : "links");
+    printf("scale_px_per_b: %.3f; lod threshold %.3f: auto draws %s; step %d", bn.px_per_b, thr,
+           bn.px_per_b <= thr ? "faces" : "links", bn.k);
+    if (bn.coarse != NULL)
+        printf(" (%d coarse triangles)", bn.coarse->n_faces);
+    printf("\n");
     printf("timing: wall clock, best of %d repetitions of %ld frames each way, interleaved "
            "(median in brackets)\n",
            RENDER_REPS, o.frames);
-    printf("links_fps: %.2f (%.2f)\n", best[0], median[0]);
-    printf("faces_fps: %.2f (%.2f)\n", best[1], median[1]);
-    printf("faces_over_links: %.1f\n", best[1] / best[0]);
-    printf("cpu_ms_per_frame: %.1f links, %.1f faces (all threads)\n", 1e3 * cpu_best[0] / o.frames,
-           1e3 * cpu_best[1] / o.frames);
-    printf("faces_colors_ms: %.1f (anet_lod_face_colors, a part of each faces frame)\n",
-           1e3 * t_colors);
-    printf("compare: %ld of %ld pixels differ (anet compare's defaults: %.2f%%), %ld "
-           "anti-aliasing; RMSE %.2f, PSNR %.1f dB\n",
-           cr.n_diff, cr.n_pixels, 100.0 * cr.diff_fraction, cr.n_aa, cr.rmse, cr.psnr);
-    printf("compare_blocks: 16 x 16 blocks' mean colours differ by at most %.1f (block %d, %d), "
-           "%.2f on average (of 255)\n",
-           br.max, br.worst_i, br.worst_j, br.mean);
+    for (int way = 0; way < ways; way++)
+        printf("%s_fps: %.2f (%.2f)\n", names[way], best[way], median[way]);
+    for (int way = 1; way < ways; way++)
+        printf("%s_over_links: %.1f\n", names[way], best[way] / best[0]);
+    printf("cpu_ms_per_frame:");
+    for (int way = 0; way < ways; way++)
+        printf(" %.1f %s%s", 1e3 * cpu_best[way] / o.frames, names[way],
+               way + 1 < ways ? "," : " (all threads)\n");
+    printf("colors_ms: %.1f triangles' colours from the links, %.1f the coarse mesh's from "
+           "them (parts of those frames)\n",
+           1e3 * t_colors, 1e3 * t_coarse);
+    for (int way = 1; way < ways; way++) {
+        printf("compare_%s: %ld of %ld pixels differ from links' (anet compare's defaults: "
+               "%.2f%%), %ld anti-aliasing; RMSE %.2f, PSNR %.1f dB\n",
+               names[way], cr[way].n_diff, cr[way].n_pixels, 100.0 * cr[way].diff_fraction,
+               cr[way].n_aa, cr[way].rmse, cr[way].psnr);
+        printf("blocks_%s: 16 x 16 blocks' mean colours differ from links' by at most %.1f "
+               "(block %d, %d), %.2f on average (of 255)\n",
+               names[way], br[way].max, br[way].worst_i, br[way].worst_j, br[way].mean);
+    }
     if (o.out != NULL)
-        printf("frames: %s/links.png, %s/faces.png\n", o.out, o.out);
+        printf("frames: %s/{links,fine%s}.png\n", o.out, ways > 2 ? ",faces" : "");
     bench_free(&bn);
     return 0;
 }

@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #define DEFAULT_WIDTH 2.0 /* the renderer's link width when desc->link_width is 0 */
 
@@ -110,12 +111,14 @@ void anet_lod_face_colors(const anet_draw_list *dl, const int *face_links,
     const double *x = dl->x, *y = dl->y;
     for (int f = 0; f < dl->n_faces; f++) {
         const int *c = dl->faces + 3 * f;
+        /* the links' mean colour: at these scales a link's ink is mostly
+         * its round caps, w wide whatever its length */
         double sum[3] = {0.0, 0.0, 0.0}, perimeter = 0.0;
         int n = 0;
         for (int e = 0; e < 3; e++) {
             int p = c[e], q = c[(e + 1) % 3], l = face_links[3 * f + e];
-            double dx = x[q] - x[p], dy = y[q] - y[p];
-            perimeter += sqrt(dx * dx + dy * dy);
+            double dx = x[q] - x[p], dy = y[q] - y[p], len = sqrt(dx * dx + dy * dy);
+            perimeter += len;
             if (l < 0)
                 continue;
             const float *rgb =
@@ -137,5 +140,129 @@ void anet_lod_face_colors(const anet_draw_list *dl, const int *face_links,
         for (int k = 0; k < 3; k++)
             out[k] = byte_of(sum[k] / n);
         out[3] = byte_of(alpha);
+    }
+}
+
+int anet_lod_step(double px_per_b, double link_width)
+{
+    double t = anet_lod_threshold(link_width);
+    if (!(px_per_b > 0.0) || px_per_b * 2.0 > t)
+        return 1;
+    double k = floor(t / px_per_b);
+    return k > 1e6 ? 1000000 : (int)k;
+}
+
+void anet_lod_coarse_free(anet_lod_coarse *c)
+{
+    if (c == NULL)
+        return;
+    free(c->faces);
+    free(c->cell_of);
+    free(c->sums);
+    free(c);
+}
+
+anet_lod_coarse *anet_lod_coarse_alloc(int rows, int cols, int k, int n_fine, const int *fine_faces,
+                                       anet_error *err)
+{
+    if (rows < 2 || cols < 2 || k < 1 || n_fine < 0) {
+        anet_error_set(err, ANET_EINPUT, "lod: a coarse mesh of step %d of a %d x %d grid", k, rows,
+                       cols);
+        return NULL;
+    }
+    anet_lod_coarse *c = calloc(1, sizeof *c);
+    if (c == NULL) {
+        anet_error_set(err, ANET_ENOMEM, "lod: no memory for a coarse mesh");
+        return NULL;
+    }
+    /* cells: nci x ncj, cell (ci, cj) of columns [ci k, min((ci + 1) k, cols - 1)] */
+    int nci = (cols - 2) / k + 1, ncj = (rows - 2) / k + 1;
+    c->k = k;
+    c->rows = rows;
+    c->cols = cols;
+    c->n_cells = nci * ncj;
+    c->n_faces = 2 * c->n_cells;
+    c->n_fine = n_fine;
+    c->faces = malloc(6 * (size_t)c->n_cells * sizeof *c->faces);
+    c->cell_of = malloc((size_t)(n_fine > 0 ? n_fine : 1) * sizeof *c->cell_of);
+    c->sums = malloc(5 * (size_t)c->n_cells * sizeof *c->sums);
+    if (c->faces == NULL || c->cell_of == NULL || c->sums == NULL) {
+        anet_lod_coarse_free(c);
+        anet_error_set(err, ANET_ENOMEM, "lod: no memory for a coarse mesh of %d cells", nci * ncj);
+        return NULL;
+    }
+    for (int cj = 0; cj < ncj; cj++)
+        for (int ci = 0; ci < nci; ci++) {
+            int c0 = ci * k, c1 = c0 + k < cols - 1 ? c0 + k : cols - 1;
+            int r0 = cj * k, r1 = r0 + k < rows - 1 ? r0 + k : rows - 1;
+            int cell = cj * nci + ci;
+            int A = r0 * cols + c0, B = r0 * cols + c1, C = r1 * cols + c0, D = r1 * cols + c1;
+            int f[6] = {A, B, D, A, D, C};
+            memcpy(c->faces + 6 * (size_t)cell, f, sizeof f);
+        }
+    for (int t = 0; t < n_fine; t++) {
+        int imin = cols, jmin = rows;
+        for (int e = 0; e < 3; e++) {
+            int n = fine_faces[3 * t + e];
+            if (n < 0 || n >= rows * cols) {
+                anet_lod_coarse_free(c);
+                anet_error_set(err, ANET_EINPUT,
+                               "lod: triangle %d has corner %d, outside the %d x %d grid", t, n,
+                               rows, cols);
+                return NULL;
+            }
+            imin = n % cols < imin ? n % cols : imin;
+            jmin = n / cols < jmin ? n / cols : jmin;
+        }
+        int ci = imin / k < nci ? imin / k : nci - 1, cj = jmin / k < ncj ? jmin / k : ncj - 1;
+        c->cell_of[t] = cj * nci + ci;
+    }
+    return c;
+}
+
+/* Twice the signed area of the triangle p, q, r of dl's nodes. */
+static double area2(const anet_draw_list *dl, int p, int q, int r)
+{
+    return (dl->x[q] - dl->x[p]) * (dl->y[r] - dl->y[p]) -
+           (dl->x[r] - dl->x[p]) * (dl->y[q] - dl->y[p]);
+}
+
+void anet_lod_coarse_colors(anet_lod_coarse *c, const anet_draw_list *dl,
+                            const unsigned char *fine_rgba, unsigned char *rgba)
+{
+    /* per cell: the sums of w R, w G, w B with w = alpha P (the ink of a
+     * fine triangle's links), of w, and of alpha |A| (the area it inks) */
+    double *sum = c->sums;
+    memset(sum, 0, 5 * (size_t)c->n_cells * sizeof *sum);
+    const double *x = dl->x, *y = dl->y;
+    for (int t = 0; t < c->n_fine; t++) {
+        const unsigned char *f = fine_rgba + 4 * (size_t)t;
+        const int *v = dl->faces + 3 * (size_t)t;
+        double perimeter = 0.0;
+        for (int e = 0; e < 3; e++) {
+            int p = v[e], q = v[(e + 1) % 3];
+            double dx = x[q] - x[p], dy = y[q] - y[p];
+            perimeter += sqrt(dx * dx + dy * dy);
+        }
+        double a = f[3] / 255.0, w = a * perimeter;
+        double *s = sum + 5 * (size_t)c->cell_of[t];
+        for (int k = 0; k < 3; k++)
+            s[k] += w * f[k];
+        s[3] += w;
+        s[4] += a * 0.5 * fabs(area2(dl, v[0], v[1], v[2]));
+    }
+    for (int cell = 0; cell < c->n_cells; cell++) {
+        const double *s = sum + 5 * (size_t)cell;
+        const int *v = c->faces + 6 * (size_t)cell;
+        double whole =
+            0.5 * (fabs(area2(dl, v[0], v[1], v[2])) + fabs(area2(dl, v[3], v[4], v[5])));
+        unsigned char out[4] = {0, 0, 0, 0};
+        if (s[3] > 0.0) {
+            for (int k = 0; k < 3; k++)
+                out[k] = (unsigned char)lround(s[k] / s[3]);
+            out[3] = s[4] >= whole ? 255 : (unsigned char)lround(255.0 * s[4] / whole);
+        }
+        memcpy(rgba + 8 * (size_t)cell, out, 4);
+        memcpy(rgba + 8 * (size_t)cell + 4, out, 4);
     }
 }

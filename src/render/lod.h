@@ -6,7 +6,8 @@
  * face_rgba:
  *
  *   colour  the mean of its three links' category colours (8-bit values,
- *           as the renderer blends);
+ *           as the renderer blends; unweighted: at these scales a link's
+ *           ink is mostly its round caps, w wide whatever its length);
  *   alpha   the mean coverage its links' lines of width w would give it,
  *           from its inradius on screen (anet_lod_coverage): 1 on a flat
  *           sheet below the threshold, less where the sheet is stretched;
@@ -59,5 +60,49 @@ int anet_lod_face_links(int n_nodes, int n_links, const int *a, const int *b, in
  * has the mean of their colours and k/3 of the coverage; none, alpha 0. */
 void anet_lod_face_colors(const anet_draw_list *dl, const int *face_links,
                           const anet_render_desc *desc, double px_per_b, unsigned char *rgba);
+
+/* Where a sheet's triangles are themselves far under a pixel, a coarser
+ * mesh draws the same picture with fewer of them (the renderer's cost is
+ * per triangle): the step k = floor(threshold / s) (anet_lod_threshold of
+ * link_width, s = px_per_b), at least 1, so that its triangles too are at
+ * most the threshold on screen: 1 down to 0.87 pixels per b at the
+ * default width, 2 for the 1000 x 1000 sheet at 1280 x 720 (0.746). */
+int anet_lod_step(double px_per_b, double link_width);
+
+/* The coarse mesh of step k of a sheet whose nodes form a rows x cols grid,
+ * node (i, j) (column i, row j) of index j cols + i (sim/lattice.h's
+ * numbering): nodes every k columns and rows and the last column and row;
+ * the grid's cell of columns [c0, c1] and rows [r0, r1] is two triangles,
+ * (c0, r0) (c1, r0) (c1, r1) and (c0, r0) (c1, r1) (c0, r1), their corners
+ * nodes of the fine grid, so the draw list keeps its nodes. Each of the
+ * fine triangles (3 node indices each, in fine_faces) belongs to the cell
+ * of its lowest column and row. */
+typedef struct {
+    int k, rows, cols;
+    int n_cells; /* cells; the coarse triangles are 2 a cell */
+    int n_faces;
+    int *faces;   /* 3 node indices a coarse triangle */
+    int *cell_of; /* per fine triangle: its cell */
+    int n_fine;
+    double *sums; /* scratch of anet_lod_coarse_colors: 4 a cell */
+} anet_lod_coarse;
+
+/* NULL with err set (ANET_EINPUT for a grid of fewer than 2 rows or
+ * columns, k < 1 or a fine corner outside the grid; ANET_ENOMEM). */
+anet_lod_coarse *anet_lod_coarse_alloc(int rows, int cols, int k, int n_fine, const int *fine_faces,
+                                       anet_error *err);
+void anet_lod_coarse_free(anet_lod_coarse *c);
+
+/* The coarse triangles' colours (4 bytes each, both of a cell alike) from
+ * the fine triangles' (fine_rgba, as anet_lod_face_colors made them for
+ * dl, whose nodes are the grid's): the mean of its fine triangles' colours
+ * weighted by their alpha times their perimeter (their links' length: a
+ * contracted triangle's links count for less, between the links' count and
+ * its area, which show its colour too much and too little against the
+ * links drawn one by one: docs/rendering.md),
+ * and as alpha the area they cover (alpha |A| summed) over the cell's, at
+ * most 1 (a cell with holes covers less, as its fine triangles did). */
+void anet_lod_coarse_colors(anet_lod_coarse *c, const anet_draw_list *dl,
+                            const unsigned char *fine_rgba, unsigned char *rgba);
 
 #endif
