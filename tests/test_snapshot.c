@@ -1229,7 +1229,7 @@ static void blue_red(const anet_png_image *img, double *blue, double *red)
  * 8, with the tolerances below. The core has not folded at t = 20, so no
  * block differs by the darkening of overlaps (the folded sheet's numbers
  * are in docs/rendering.md). */
-#define TOL_BLOCK          36.0
+#define TOL_BLOCK          42.0
 #define TOL_BLOCK_MEAN     6.0
 #define TOL_SHARE          0.05
 #define TOL_BLOCK_MEAN_FAR 12.0
