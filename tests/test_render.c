@@ -739,8 +739,10 @@ static void test_lod_face_colours(void **state)
 /* The coarse mesh: the step floor(threshold / s); a 5 x 7 grid (rows x
  * cols) at step 2 has cells of columns [0, 2], [2, 4], [4, 6] and rows
  * [0, 2], [2, 4], each two triangles on grid nodes; the fine triangles of
- * a uniform colour give their cells that colour, covered, and a cell
- * missing half its fine triangles half the coverage. */
+ * a uniform colour give their cells that colour, covered; a cell missing
+ * half its fine triangles has half the coverage; a cell whose sheet folds
+ * (a node moved over its neighbours) is drawn by its fine triangles, and
+ * its neighbours meet them along the fine nodes. */
 static void test_lod_coarse(void **state)
 {
     (void)state;
@@ -757,7 +759,7 @@ static void test_lod_coarse(void **state)
             x[j * cols + i] = i;
             y[j * cols + i] = j;
         }
-    /* the fine triangles: two a grid square (i, j) */
+    /* the fine triangles: two a grid square (i, j), counter-clockwise */
     int fine[2 * 4 * 6 * 3], nf = 0;
     for (int j = 0; j + 1 < rows; j++)
         for (int i = 0; i + 1 < cols; i++) {
@@ -771,15 +773,14 @@ static void test_lod_coarse(void **state)
     anet_lod_coarse *c = anet_lod_coarse_alloc(rows, cols, 2, nf, fine, &err);
     assert_non_null(c);
     assert_int_equal(c->n_cells, 6);
-    assert_int_equal(c->n_faces, 12);
     /* the last cell: columns [4, 6], rows [2, 4] */
     static const int last[6] = {2 * 7 + 4, 2 * 7 + 6, 4 * 7 + 6, 2 * 7 + 4, 4 * 7 + 6, 4 * 7 + 4};
-    assert_memory_equal(c->faces + 6 * 5, last, sizeof last);
+    assert_memory_equal(c->cell_faces + 6 * 5, last, sizeof last);
     for (int t = 0; t < nf; t++) {
         int sq = t / 2, i = sq % (cols - 1), j = sq / (cols - 1);
         assert_int_equal(c->cell_of[t], (j / 2) * 3 + i / 2);
     }
-    unsigned char rgba[48 * 4], out[12 * 4];
+    unsigned char rgba[48 * 4];
     for (int t = 0; t < nf; t++) {
         unsigned char col[4] = {217, 26, 26, 255};
         if (t / 2 % (cols - 1) >= 4 && t / 2 / (cols - 1) >= 2) /* the last cell's: blue */
@@ -790,15 +791,27 @@ static void test_lod_coarse(void **state)
     rgba[4 * (2 * (2 * 6 + 4)) + 3] = rgba[4 * (2 * (2 * 6 + 4) + 1) + 3] = 0;
     rgba[4 * (2 * (3 * 6 + 4)) + 3] = rgba[4 * (2 * (3 * 6 + 4) + 1) + 3] = 0;
     anet_draw_list dl = {n, x, y, 0, NULL, NULL, NULL, nf, fine, NULL, 0.0, NULL, rgba, 0.25};
-    anet_lod_coarse_colors(c, &dl, rgba, out);
+    assert_int_equal(anet_lod_coarse_mesh(c, &dl, rgba, &err), 12);
+    assert_int_equal(c->n_folded, 0);
     for (int cell = 0; cell < 5; cell++) {
         static const unsigned char red[4] = {217, 26, 26, 255};
-        assert_memory_equal(out + 8 * cell, red, 4);
-        assert_memory_equal(out + 8 * cell + 4, red, 4);
+        assert_memory_equal(c->rgba + 8 * cell, red, 4);
+        assert_memory_equal(c->rgba + 8 * cell + 4, red, 4);
+        assert_memory_equal(c->faces + 6 * cell, c->cell_faces + 6 * cell, 6 * sizeof(int));
     }
     static const unsigned char half_blue[4] = {31, 89, 217, 128};
-    assert_memory_equal(out + 8 * 5, half_blue, 4);
-    assert_memory_equal(out + 8 * 5 + 4, half_blue, 4);
+    assert_memory_equal(c->rgba + 8 * 5, half_blue, 4);
+    assert_memory_equal(c->rgba + 8 * 5 + 4, half_blue, 4);
+    /* node (1, 1), inside the first cell, moved over (2, 1): folded */
+    x[1 * cols + 1] = 2.5;
+    /* cell 0 by its 8 fine triangles; cells 1 and 3, beside it, by fans
+     * of 5 from their middle nodes through the node they share with it
+     * half way along the side; cells 2, 4, 5 by 2 */
+    assert_int_equal(anet_lod_coarse_mesh(c, &dl, rgba, &err), 8 + 5 + 2 + 5 + 2 + 2);
+    assert_int_equal(c->n_folded, 1);
+    assert_memory_equal(c->faces, fine, 3 * sizeof(int)); /* the cell's first fine triangle */
+    static const int fan1[15] = {10, 2, 4, 10, 4, 18, 10, 18, 16, 10, 16, 9, 10, 9, 2};
+    assert_memory_equal(c->faces + 3 * 8, fan1, sizeof fan1);
     anet_lod_coarse_free(c);
     anet_lod_coarse_free(NULL);
     /* a corner outside the grid; a grid of one row */

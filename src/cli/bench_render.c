@@ -101,7 +101,6 @@ typedef struct {
     int *a, *b, *faces, *face_links;
     unsigned char *cat, *face_rgba, *img[3]; /* links, fine, faces */
     anet_lod_coarse *coarse;                 /* step k > 1, or NULL */
-    unsigned char *coarse_rgba;
     double px_per_b;
     int k;
 } bench;
@@ -118,7 +117,6 @@ static void bench_free(bench *bn)
     for (int w = 0; w < 3; w++)
         free(bn->img[w]);
     anet_lod_coarse_free(bn->coarse);
-    free(bn->coarse_rgba);
     anet_cli_release(bn->scene, bn->sim);
 }
 
@@ -196,8 +194,6 @@ static int setup(bench *bn, const render_opts *o, anet_error *err)
             anet_lod_coarse_alloc(lat->rows, lat->cols, bn->k, bn->n_faces, bn->faces, err);
         if (bn->coarse == NULL)
             return err->status;
-        if ((bn->coarse_rgba = malloc(4 * (size_t)bn->coarse->n_faces)) == NULL)
-            return anet_error_set(err, ANET_ENOMEM, "bench --render: out of memory");
     }
     return ANET_OK;
 }
@@ -225,10 +221,10 @@ static int frame(bench *bn, int way, unsigned char *img, anet_error *err)
         dl.face_overlap_shade = ANET_LOD_OVERLAP_SHADE;
     }
     if (way == 2) {
-        anet_lod_coarse_colors(bn->coarse, &dl, bn->face_rgba, bn->coarse_rgba);
-        dl.n_faces = bn->coarse->n_faces;
+        if ((dl.n_faces = anet_lod_coarse_mesh(bn->coarse, &dl, bn->face_rgba, err)) < 0)
+            return err->status;
         dl.faces = bn->coarse->faces;
-        dl.face_rgba = bn->coarse_rgba;
+        dl.face_rgba = bn->coarse->rgba;
     }
     return anet_renderer_draw(bn->r, &dl, img, err);
 }
@@ -292,7 +288,8 @@ int anet_cli_bench_render(int argc, char **argv)
         t_colors = (anet_cli_now() - t_colors) / o.frames;
         t_coarse = anet_cli_now();
         for (long k = 0; bn.coarse != NULL && k < o.frames; k++)
-            anet_lod_coarse_colors(bn.coarse, &dl, bn.face_rgba, bn.coarse_rgba);
+            if (anet_lod_coarse_mesh(bn.coarse, &dl, bn.face_rgba, &err) < 0)
+                rc = err.status;
         t_coarse = (anet_cli_now() - t_coarse) / o.frames;
     }
     anet_compare_result cr[3];
@@ -338,7 +335,8 @@ int anet_cli_bench_render(int argc, char **argv)
     printf("scale_px_per_b: %.3f; lod threshold %.3f: auto draws %s; step %d", bn.px_per_b, thr,
            bn.px_per_b <= thr ? "faces" : "links", bn.k);
     if (bn.coarse != NULL)
-        printf(" (%d coarse triangles)", bn.coarse->n_faces);
+        printf(" (%d triangles drawn, %d of %d cells by their fine triangles)", bn.coarse->n_faces,
+               bn.coarse->n_folded, bn.coarse->n_cells);
     printf("\n");
     printf("timing: wall clock, best of %d repetitions of %ld frames each way, interleaved "
            "(median in brackets)\n",

@@ -149,16 +149,21 @@ int anet_lod_step(double px_per_b, double link_width)
     if (!(px_per_b > 0.0) || px_per_b * 2.0 > t)
         return 1;
     double k = floor(t / px_per_b);
-    return k > 1e6 ? 1000000 : (int)k;
+    return k > ANET_LOD_MAX_STEP ? ANET_LOD_MAX_STEP : (int)k;
 }
 
 void anet_lod_coarse_free(anet_lod_coarse *c)
 {
     if (c == NULL)
         return;
-    free(c->faces);
+    free(c->cell_faces);
     free(c->cell_of);
-    free(c->sums);
+    free(c->first);
+    free(c->members);
+    free(c->faces);
+    free(c->rgba);
+    free(c->folded);
+    free(c->cell_rgba);
     free(c);
 }
 
@@ -181,12 +186,19 @@ anet_lod_coarse *anet_lod_coarse_alloc(int rows, int cols, int k, int n_fine, co
     c->rows = rows;
     c->cols = cols;
     c->n_cells = nci * ncj;
-    c->n_faces = 2 * c->n_cells;
     c->n_fine = n_fine;
-    c->faces = malloc(6 * (size_t)c->n_cells * sizeof *c->faces);
+    size_t cap = (size_t)n_fine + 2 * (size_t)c->n_cells; /* grown as needed */
+    c->cell_faces = malloc(6 * (size_t)c->n_cells * sizeof *c->cell_faces);
     c->cell_of = malloc((size_t)(n_fine > 0 ? n_fine : 1) * sizeof *c->cell_of);
-    c->sums = malloc(5 * (size_t)c->n_cells * sizeof *c->sums);
-    if (c->faces == NULL || c->cell_of == NULL || c->sums == NULL) {
+    c->first = calloc((size_t)c->n_cells + 1, sizeof *c->first);
+    c->members = malloc((size_t)(n_fine > 0 ? n_fine : 1) * sizeof *c->members);
+    c->faces = malloc(3 * cap * sizeof *c->faces);
+    c->rgba = malloc(4 * cap);
+    c->cap = cap;
+    c->folded = malloc((size_t)c->n_cells);
+    c->cell_rgba = malloc(4 * (size_t)c->n_cells);
+    if (c->cell_faces == NULL || c->cell_of == NULL || c->first == NULL || c->members == NULL ||
+        c->faces == NULL || c->rgba == NULL || c->folded == NULL || c->cell_rgba == NULL) {
         anet_lod_coarse_free(c);
         anet_error_set(err, ANET_ENOMEM, "lod: no memory for a coarse mesh of %d cells", nci * ncj);
         return NULL;
@@ -195,10 +207,9 @@ anet_lod_coarse *anet_lod_coarse_alloc(int rows, int cols, int k, int n_fine, co
         for (int ci = 0; ci < nci; ci++) {
             int c0 = ci * k, c1 = c0 + k < cols - 1 ? c0 + k : cols - 1;
             int r0 = cj * k, r1 = r0 + k < rows - 1 ? r0 + k : rows - 1;
-            int cell = cj * nci + ci;
             int A = r0 * cols + c0, B = r0 * cols + c1, C = r1 * cols + c0, D = r1 * cols + c1;
             int f[6] = {A, B, D, A, D, C};
-            memcpy(c->faces + 6 * (size_t)cell, f, sizeof f);
+            memcpy(c->cell_faces + 6 * (size_t)(cj * nci + ci), f, sizeof f);
         }
     for (int t = 0; t < n_fine; t++) {
         int imin = cols, jmin = rows;
@@ -216,7 +227,16 @@ anet_lod_coarse *anet_lod_coarse_alloc(int rows, int cols, int k, int n_fine, co
         }
         int ci = imin / k < nci ? imin / k : nci - 1, cj = jmin / k < ncj ? jmin / k : ncj - 1;
         c->cell_of[t] = cj * nci + ci;
+        c->first[c->cell_of[t] + 1]++;
     }
+    for (int cell = 0; cell < c->n_cells; cell++)
+        c->first[cell + 1] += c->first[cell];
+    /* the members in order: the next place of each cell, in c->faces
+     * (3 cap >= n_cells ints) until the first mesh */
+    int *next = c->faces;
+    memcpy(next, c->first, (size_t)c->n_cells * sizeof *next);
+    for (int t = 0; t < n_fine; t++)
+        c->members[next[c->cell_of[t]]++] = t;
     return c;
 }
 
@@ -227,42 +247,134 @@ static double area2(const anet_draw_list *dl, int p, int q, int r)
            (dl->x[r] - dl->x[p]) * (dl->y[q] - dl->y[p]);
 }
 
-void anet_lod_coarse_colors(anet_lod_coarse *c, const anet_draw_list *dl,
-                            const unsigned char *fine_rgba, unsigned char *rgba)
+/* Room in c's mesh for more triangles: ANET_OK, or ANET_ENOMEM. */
+static int mesh_room(anet_lod_coarse *c, size_t need, anet_error *err)
 {
-    /* per cell: the sums of w R, w G, w B with w = alpha P (the ink of a
+    if (need <= c->cap)
+        return ANET_OK;
+    size_t cap = c->cap + c->cap / 2 > need ? c->cap + c->cap / 2 : need;
+    int *f = realloc(c->faces, 3 * cap * sizeof *f);
+    if (f != NULL)
+        c->faces = f;
+    unsigned char *q = f != NULL ? realloc(c->rgba, 4 * cap) : NULL;
+    if (q == NULL)
+        return anet_error_set(err, ANET_ENOMEM, "lod: no memory for %zu triangles", cap);
+    c->rgba = q;
+    c->cap = cap;
+    return ANET_OK;
+}
+
+/* The grid's node (i, j). */
+static int node_at(const anet_lod_coarse *c, int i, int j)
+{
+    return j * c->cols + i;
+}
+
+int anet_lod_coarse_mesh(anet_lod_coarse *c, const anet_draw_list *dl,
+                         const unsigned char *fine_rgba, anet_error *err)
+{
+    /* first every cell: whether it is folded (a triangle turned over, or
+     * the fine ones' areas summing to more than the cell's), else its
+     * colour from the sums of w R, w G, w B with w = alpha P (the ink of a
      * fine triangle's links), of w, and of alpha |A| (the area it inks) */
-    double *sum = c->sums;
-    memset(sum, 0, 5 * (size_t)c->n_cells * sizeof *sum);
     const double *x = dl->x, *y = dl->y;
-    for (int t = 0; t < c->n_fine; t++) {
-        const unsigned char *f = fine_rgba + 4 * (size_t)t;
-        const int *v = dl->faces + 3 * (size_t)t;
-        double perimeter = 0.0;
-        for (int e = 0; e < 3; e++) {
-            int p = v[e], q = v[(e + 1) % 3];
-            double dx = x[q] - x[p], dy = y[q] - y[p];
-            perimeter += sqrt(dx * dx + dy * dy);
-        }
-        double a = f[3] / 255.0, w = a * perimeter;
-        double *s = sum + 5 * (size_t)c->cell_of[t];
-        for (int k = 0; k < 3; k++)
-            s[k] += w * f[k];
-        s[3] += w;
-        s[4] += a * 0.5 * fabs(area2(dl, v[0], v[1], v[2]));
-    }
+    int nci = (c->cols - 2) / c->k + 1;
+    c->n_folded = 0;
     for (int cell = 0; cell < c->n_cells; cell++) {
-        const double *s = sum + 5 * (size_t)cell;
-        const int *v = c->faces + 6 * (size_t)cell;
-        double whole =
-            0.5 * (fabs(area2(dl, v[0], v[1], v[2])) + fabs(area2(dl, v[3], v[4], v[5])));
-        unsigned char out[4] = {0, 0, 0, 0};
-        if (s[3] > 0.0) {
+        const int *v = c->cell_faces + 6 * (size_t)cell;
+        double a1 = 0.5 * area2(dl, v[0], v[1], v[2]), a2 = 0.5 * area2(dl, v[3], v[4], v[5]);
+        double s[5] = {0.0, 0.0, 0.0, 0.0, 0.0}, drawn = 0.0;
+        int folded = !(a1 > 0.0 && a2 > 0.0);
+        for (int m = c->first[cell]; m < c->first[cell + 1] && !folded; m++) {
+            int t = c->members[m];
+            const unsigned char *f = fine_rgba + 4 * (size_t)t;
+            const int *u = dl->faces + 3 * (size_t)t;
+            double area = 0.5 * area2(dl, u[0], u[1], u[2]);
+            if (f[3] == 0)
+                continue;
+            if (area < 0.0) {
+                folded = 1;
+                break;
+            }
+            double perimeter = 0.0;
+            for (int e = 0; e < 3; e++) {
+                int p = u[e], q = u[(e + 1) % 3];
+                double dx = x[q] - x[p], dy = y[q] - y[p];
+                perimeter += sqrt(dx * dx + dy * dy);
+            }
+            double a = f[3] / 255.0, w = a * perimeter;
+            for (int k = 0; k < 3; k++)
+                s[k] += w * f[k];
+            s[3] += w;
+            s[4] += a * area;
+            drawn += area;
+        }
+        double whole = a1 + a2;
+        unsigned char *out = c->cell_rgba + 4 * (size_t)cell;
+        c->folded[cell] = (unsigned char)(folded || drawn > 1.05 * whole);
+        c->n_folded += c->folded[cell];
+        memset(out, 0, 4);
+        if (!c->folded[cell] && s[3] > 0.0) {
             for (int k = 0; k < 3; k++)
                 out[k] = (unsigned char)lround(s[k] / s[3]);
             out[3] = s[4] >= whole ? 255 : (unsigned char)lround(255.0 * s[4] / whole);
         }
-        memcpy(rgba + 8 * (size_t)cell, out, 4);
-        memcpy(rgba + 8 * (size_t)cell + 4, out, 4);
     }
+    /* then the triangles, in cell order: a folded cell's fine ones; a cell
+     * beside a folded one a fan from its middle node over its outline,
+     * which takes the grid's nodes on the sides it shares with folded
+     * cells (so the two meet without a gap); else its two coarse ones */
+    size_t n = 0;
+    for (int cell = 0; cell < c->n_cells; cell++) {
+        int cnt = c->first[cell + 1] - c->first[cell];
+        if (mesh_room(c, n + (size_t)(cnt > 4 * c->k + 4 ? cnt : 4 * c->k + 4), err) != ANET_OK)
+            return -1;
+        if (c->folded[cell]) {
+            for (int m = c->first[cell]; m < c->first[cell + 1]; m++) {
+                int t = c->members[m];
+                memcpy(c->faces + 3 * n, dl->faces + 3 * (size_t)t, 3 * sizeof *c->faces);
+                memcpy(c->rgba + 4 * n, fine_rgba + 4 * (size_t)t, 4);
+                n++;
+            }
+            continue;
+        }
+        int ci = cell % nci, cj = cell / nci, ncj = c->n_cells / nci;
+        int c0 = ci * c->k, c1 = c0 + c->k < c->cols - 1 ? c0 + c->k : c->cols - 1;
+        int r0 = cj * c->k, r1 = r0 + c->k < c->rows - 1 ? r0 + c->k : c->rows - 1;
+        /* the sides shared with folded cells: bottom, right, top, left */
+        int side[4] = {cj > 0 && c->folded[cell - nci], ci + 1 < nci && c->folded[cell + 1],
+                       cj + 1 < ncj && c->folded[cell + nci], ci > 0 && c->folded[cell - 1]};
+        const unsigned char *col = c->cell_rgba + 4 * (size_t)cell;
+        if (!(side[0] && c1 - c0 > 1) && !(side[2] && c1 - c0 > 1) && !(side[1] && r1 - r0 > 1) &&
+            !(side[3] && r1 - r0 > 1)) {
+            memcpy(c->faces + 3 * n, c->cell_faces + 6 * (size_t)cell, 6 * sizeof *c->faces);
+            memcpy(c->rgba + 4 * n, col, 4);
+            memcpy(c->rgba + 4 * n + 4, col, 4);
+            n += 2;
+            continue;
+        }
+        /* the outline counter-clockwise from (c0, r0) */
+        int ring[4 * ANET_LOD_MAX_STEP + 4], nr = 0, kmax = ANET_LOD_MAX_STEP;
+        for (int i = c0; i < c1; i++)
+            if (i == c0 || (side[0] && i - c0 < kmax))
+                ring[nr++] = node_at(c, i, r0);
+        for (int j = r0; j < r1; j++)
+            if (j == r0 || (side[1] && j - r0 < kmax))
+                ring[nr++] = node_at(c, c1, j);
+        for (int i = c1; i > c0; i--)
+            if (i == c1 || (side[2] && c1 - i < kmax))
+                ring[nr++] = node_at(c, i, r1);
+        for (int j = r1; j > r0; j--)
+            if (j == r1 || (side[3] && r1 - j < kmax))
+                ring[nr++] = node_at(c, c0, j);
+        int mid = node_at(c, c0 + (c1 - c0) / 2, r0 + (r1 - r0) / 2);
+        for (int e = 0; e < nr; e++) {
+            int tri[3] = {mid, ring[e], ring[(e + 1) % nr]};
+            memcpy(c->faces + 3 * n, tri, sizeof tri);
+            memcpy(c->rgba + 4 * n, col, 4);
+            n++;
+        }
+    }
+    c->n_faces = (int)n;
+    return c->n_faces;
 }

@@ -20,6 +20,8 @@
 #ifndef ANET_LOD_H
 #define ANET_LOD_H
 
+#include <stddef.h>
+
 #include "core/error.h"
 #include "render/render.h"
 
@@ -66,25 +68,37 @@ void anet_lod_face_colors(const anet_draw_list *dl, const int *face_links,
  * per triangle): the step k = floor(threshold / s) (anet_lod_threshold of
  * link_width, s = px_per_b), at least 1, so that its triangles too are at
  * most the threshold on screen: 1 down to 0.87 pixels per b at the
- * default width, 2 for the 1000 x 1000 sheet at 1280 x 720 (0.746). */
+ * default width, 2 for the 1000 x 1000 sheet at 1280 x 720 (0.746); at
+ * most ANET_LOD_MAX_STEP. */
 int anet_lod_step(double px_per_b, double link_width);
+#define ANET_LOD_MAX_STEP 64 /* the largest step (a sheet 40000 nodes wide in 1280 pixels) */
 
 /* The coarse mesh of step k of a sheet whose nodes form a rows x cols grid,
  * node (i, j) (column i, row j) of index j cols + i (sim/lattice.h's
- * numbering): nodes every k columns and rows and the last column and row;
- * the grid's cell of columns [c0, c1] and rows [r0, r1] is two triangles,
- * (c0, r0) (c1, r0) (c1, r1) and (c0, r0) (c1, r1) (c0, r1), their corners
- * nodes of the fine grid, so the draw list keeps its nodes. Each of the
- * fine triangles (3 node indices each, in fine_faces) belongs to the cell
- * of its lowest column and row. */
+ * numbering), its fine triangles counter-clockwise in the unfolded sheet
+ * (anet_lattice_faces): cells of the grid's nodes every k columns and rows
+ * (and the last column and row), the cell of columns [c0, c1] and rows
+ * [r0, r1] two triangles, (c0, r0) (c1, r0) (c1, r1) and (c0, r0) (c1, r1)
+ * (c0, r1), their corners nodes of the fine grid (the draw list keeps its
+ * nodes). Each fine triangle belongs to the cell of its lowest column and
+ * row. Where the sheet folds within a cell, the coarse triangles cannot show
+ * it (the fine ones reach beyond them): such a cell is drawn by its fine
+ * triangles (anet_lod_coarse_mesh). */
 typedef struct {
     int k, rows, cols;
-    int n_cells; /* cells; the coarse triangles are 2 a cell */
-    int n_faces;
-    int *faces;   /* 3 node indices a coarse triangle */
-    int *cell_of; /* per fine triangle: its cell */
+    int n_cells;
     int n_fine;
-    double *sums; /* scratch of anet_lod_coarse_colors: 4 a cell */
+    int *cell_faces; /* 6 node indices a cell: its two coarse triangles */
+    int *cell_of;    /* per fine triangle: its cell */
+    int *first;      /* per cell: its fine triangles are members[first[c] .. first[c + 1] - 1] */
+    int *members;
+    /* the mesh anet_lod_coarse_mesh made last */
+    int n_faces;
+    int *faces;                        /* 3 node indices a triangle */
+    unsigned char *rgba;               /* 4 bytes a triangle */
+    size_t cap;                        /* triangles faces and rgba have room for */
+    int n_folded;                      /* cells drawn by their fine triangles */
+    unsigned char *folded, *cell_rgba; /* per cell: folded; its colour */
 } anet_lod_coarse;
 
 /* NULL with err set (ANET_EINPUT for a grid of fewer than 2 rows or
@@ -93,16 +107,25 @@ anet_lod_coarse *anet_lod_coarse_alloc(int rows, int cols, int k, int n_fine, co
                                        anet_error *err);
 void anet_lod_coarse_free(anet_lod_coarse *c);
 
-/* The coarse triangles' colours (4 bytes each, both of a cell alike) from
- * the fine triangles' (fine_rgba, as anet_lod_face_colors made them for
- * dl, whose nodes are the grid's): the mean of its fine triangles' colours
- * weighted by their alpha times their perimeter (their links' length: a
- * contracted triangle's links count for less, between the links' count and
- * its area, which show its colour too much and too little against the
- * links drawn one by one: docs/rendering.md),
- * and as alpha the area they cover (alpha |A| summed) over the cell's, at
- * most 1 (a cell with holes covers less, as its fine triangles did). */
-void anet_lod_coarse_colors(anet_lod_coarse *c, const anet_draw_list *dl,
-                            const unsigned char *fine_rgba, unsigned char *rgba);
+/* The mesh to draw for dl (its nodes the grid's, its faces the fine
+ * triangles) with the fine triangles' colours fine_rgba (as
+ * anet_lod_face_colors made them) into c->faces, c->rgba, c->n_faces
+ * (returned; -1 with err set, ANET_ENOMEM), in cell order. A cell is drawn
+ * by its fine triangles when one of them or of its coarse ones is turned
+ * over (signed area of the other sign: folded) or their areas sum to more
+ * than 1.05 times the cell's (overlapping); else in one colour: the mean of
+ * its fine triangles' colours weighted by their alpha times their
+ * perimeter (their links' length: a contracted triangle's links count for
+ * less, between the links' count and its area, which show its colour too
+ * much and too little against the links drawn one by one:
+ * docs/rendering.md), and as alpha the area they cover (alpha |A| summed)
+ * over the cell's, at most 1 (a cell with holes covers less, as its fine
+ * triangles did); by its two coarse triangles, or where it borders a
+ * folded cell by a fan from its middle node over its outline through the
+ * grid's nodes on the sides it shares with folded cells, so that the two
+ * meet without a gap (a straight coarse edge beside fine ones would leave
+ * slivers). */
+int anet_lod_coarse_mesh(anet_lod_coarse *c, const anet_draw_list *dl,
+                         const unsigned char *fine_rgba, anet_error *err);
 
 #endif

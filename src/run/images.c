@@ -48,13 +48,12 @@ struct anet_images {
     int *face_links;          /* the links on each triangle's edges (render/lod.h), made at the
                                  first picture that draws the links as the triangles */
     unsigned char *face_rgba; /* their colours, per picture */
-    anet_lod_coarse *coarse;  /* the coarse mesh of the last step k > 1 drawn, and its colours */
-    unsigned char *coarse_rgba;
-    int faces_made;      /* faces (and n_faces) are made */
-    const char *lod;     /* how the last picture drew its links: "links", "faces", or
-                            NULL (none drawn) */
-    unsigned char *rgba; /* the largest image */
-    char *scene_text;    /* the resolved scene, for the PNG text chunks */
+    anet_lod_coarse *coarse;  /* the coarse mesh of the last step k > 1 drawn */
+    int faces_made;           /* faces (and n_faces) are made */
+    const char *lod;          /* how the last picture drew its links: "links", "faces", or
+                                 NULL (none drawn) */
+    unsigned char *rgba;      /* the largest image */
+    char *scene_text;         /* the resolved scene, for the PNG text chunks */
     /* snapshots */
     int n_snap;
     int64_t snap_step[ANET_MAX_SNAPSHOTS];
@@ -154,7 +153,6 @@ void anet_images_free(anet_images *im)
     free(im->face_links);
     free(im->face_rgba);
     anet_lod_coarse_free(im->coarse);
-    free(im->coarse_rgba);
     free(im->rgba);
     free(im->scene_text);
     free(im);
@@ -264,24 +262,16 @@ static int make_lod(anet_images *im, anet_error *err)
     return ANET_OK;
 }
 
-/* The coarse mesh of step k (render/lod.h) and room for its colours, made
- * when the step differs from the last one's. */
+/* The coarse mesh of step k (render/lod.h), made when the step differs
+ * from the last one's. */
 static int make_coarse(anet_images *im, int k, anet_error *err)
 {
     if (im->coarse != NULL && im->coarse->k == k)
         return ANET_OK;
     anet_lod_coarse_free(im->coarse);
-    free(im->coarse_rgba);
-    im->coarse_rgba = NULL;
     const anet_lattice *lat = im->sim->lat;
     im->coarse = anet_lod_coarse_alloc(lat->rows, lat->cols, k, im->n_faces, im->faces, err);
-    if (im->coarse == NULL)
-        return err->status;
-    im->coarse_rgba = malloc(4 * (size_t)im->coarse->n_faces);
-    if (im->coarse_rgba == NULL)
-        return anet_error_set(err, ANET_ENOMEM, "images: out of memory for %d triangles' colours",
-                              im->coarse->n_faces);
-    return ANET_OK;
+    return im->coarse != NULL ? ANET_OK : err->status;
 }
 
 int anet_images_lod_faces(const anet_scene_picture *pic, double px_per_b)
@@ -723,16 +713,17 @@ static int draw(anet_images *im, anet_renderer *r, const picture *p, double rang
         anet_lod_face_colors(&dl, im->face_links, &colors, px_per_b, im->face_rgba);
         dl.face_rgba = im->face_rgba;
         dl.face_overlap_shade = ANET_LOD_OVERLAP_SHADE;
-        /* triangles far under a pixel: every k-th node's (not under the
-         * stress's triangles, which need the fine ones) */
+        /* triangles far under a pixel: every k-th node's where the sheet
+         * does not fold (not under the stress's triangles, which need the
+         * fine ones) */
         int k = p->faces || im->n_faces == 0 ? 1 : anet_lod_step(px_per_b, pic->link_width);
         if (k > 1) {
             if ((rc = make_coarse(im, k, err)) != ANET_OK)
                 return rc;
-            anet_lod_coarse_colors(im->coarse, &dl, im->face_rgba, im->coarse_rgba);
-            dl.n_faces = im->coarse->n_faces;
+            if ((dl.n_faces = anet_lod_coarse_mesh(im->coarse, &dl, im->face_rgba, err)) < 0)
+                return err->status;
             dl.faces = im->coarse->faces;
-            dl.face_rgba = im->coarse_rgba;
+            dl.face_rgba = im->coarse->rgba;
         }
     }
     if ((rc = anet_renderer_draw(r, &dl, im->rgba, err)) != ANET_OK)
