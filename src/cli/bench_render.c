@@ -15,11 +15,10 @@
  * step k > 1 (anet_lod_step), faces: the coarse mesh of step k, its colours
  * from the fine ones (as lod = "faces" draws). Prints the frames per second
  * (wall clock, best repetition and median), the CPU time per frame of the
- * process, the ratios, the scale and what lod = "auto" picks there, and the
- * frames compared with the links' (anet_compare_images at its defaults and
- * the mean colours of a 16 x 16 grid of blocks); --out DIR writes them as
- * links.png, fine.png and faces.png. The drawing only: no text, legend or
- * encoder.
+ * process (and of the colours alone), the ratios, the scale and what lod = "auto" picks there, and
+ * the frames compared with the links' (anet_compare_images at its defaults and the mean colours of
+ * a 16 x 16 grid of blocks); --out DIR writes them as links.png, fine.png and faces.png. The
+ * drawing only: no text, legend or encoder.
  */
 #include <math.h>
 #include <stdio.h>
@@ -274,7 +273,7 @@ int anet_cli_bench_render(int argc, char **argv)
             cpu[way][rep] = process_cpu() - c0;
         }
     /* the colours alone, the CPU part of a frame of triangles */
-    double t_colors = anet_cli_now(), t_coarse = 0.0;
+    double t_colors = process_cpu(), t_coarse = 0.0;
     if (rc == ANET_OK) {
         anet_draw_list dl = {0};
         dl.n_nodes = bn.sim->lat->n_nodes;
@@ -285,12 +284,12 @@ int anet_cli_bench_render(int argc, char **argv)
         dl.faces = bn.faces;
         for (long k = 0; k < o.frames; k++)
             anet_lod_face_colors(&dl, bn.face_links, &bn.rd, bn.px_per_b, bn.face_rgba);
-        t_colors = (anet_cli_now() - t_colors) / o.frames;
-        t_coarse = anet_cli_now();
+        t_colors = (process_cpu() - t_colors) / o.frames;
+        t_coarse = process_cpu();
         for (long k = 0; bn.coarse != NULL && k < o.frames; k++)
             if (anet_lod_coarse_mesh(bn.coarse, &dl, bn.face_rgba, &err) < 0)
                 rc = err.status;
-        t_coarse = (anet_cli_now() - t_coarse) / o.frames;
+        t_coarse = (process_cpu() - t_coarse) / o.frames;
     }
     anet_compare_result cr[3];
     anet_compare_blocks_result br[3];
@@ -349,7 +348,7 @@ int anet_cli_bench_render(int argc, char **argv)
     for (int way = 0; way < ways; way++)
         printf(" %.1f %s%s", 1e3 * cpu_best[way] / o.frames, names[way],
                way + 1 < ways ? "," : " (all threads)\n");
-    printf("colors_ms: %.1f triangles' colours from the links, %.1f the coarse mesh's from "
+    printf("colors_cpu_ms: %.1f triangles' colours from the links, %.1f the coarse mesh from "
            "them (parts of those frames)\n",
            1e3 * t_colors, 1e3 * t_coarse);
     for (int way = 1; way < ways; way++) {

@@ -426,6 +426,8 @@ static const char general_help[] =
     "  bench [--steps N] [--rows R] [--cols C] [--method NAME] [--threads T]\n"
     "                      speed of the force kernel and of a method's step (on T threads)\n"
     "  bench --movie       speed of filming: render, encode and the pipeline at 720p\n"
+    "  bench --render [--rows R] [--cols C] [--frames N] [--steps S] [--out DIR]\n"
+    "                      a big sheet's 720p frame: every link against its triangles\n"
     "  compare EXPECTED.png ACTUAL.png [--diff OUT.png] [--json] [tolerances]\n"
     "                      compare two images for CI (exit 0 same, 1 different, 2 error)\n"
     "  accuracy [SCENE] [-o DIR] [--set KEY=VALUE]... [--time T] [--frozen] [--budget N]\n"
@@ -703,6 +705,8 @@ static const char figure_help[] =
 static const char bench_help[] =
     "usage: anet bench [--steps N] [--rows R] [--cols C] [--method NAME] [--threads T]\n"
     "       anet bench --movie\n"
+    "       anet bench --render [--rows R] [--cols C] [--frames N] [--steps S]\n"
+    "                           [--out DIR]\n"
     "\n"
     "Times the study's Heun step (or NAME) on the R x C (default 50 x 50) uniform\n"
     "sheet, phi = 0.2, telegraph switching on, single thread, and prints\n"
@@ -714,7 +718,15 @@ static const char bench_help[] =
     "\n"
     "--movie times filming the default scene: 300 frames of 1280 x 720 at its movie\n"
     "settings (crf 9, veryfast), wall clock, best of 3; prints render_fps, encode_fps,\n"
-    "movie_fps and pipeline_over_encoder (pipeline time / encoder-alone time).\n";
+    "movie_fps and pipeline_over_encoder (pipeline time / encoder-alone time).\n"
+    "\n"
+    "--render draws the default scene's sheet made R x C (default 1000 x 1000),\n"
+    "S steps in (default 200), in the movie's 1280 x 720 view, N frames (default 5)\n"
+    "each way, best of 3: every link, the triangles (the links' level of detail,\n"
+    "lod = \"faces\") and, where those are far under a pixel, the coarse mesh that\n"
+    "lod = \"faces\" draws; prints links_fps, fine_fps, faces_fps, their ratios and\n"
+    "CPU time per frame, and the frames compared; --out DIR writes them\n"
+    "(docs/benchmarks.md, \"Big sheets\").\n";
 
 static const char render_help[] =
     "usage: anet render TRAJ [SCENE] [-o DIR] [--set KEY=VALUE]... [--quiet] [--gl osmesa|egl]\n"
