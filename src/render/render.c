@@ -354,12 +354,19 @@ static int make_tris(anet_renderer *r, anet_error *err)
     return check_gl(r, "setting up the coloured triangles", err);
 }
 
-/* The stencil buffer of the drawing framebuffer (its samples), made once:
- * it counts the coloured triangles over each sample. */
+/* What the coloured triangles need, made at the first draw that has them
+ * (a renderer of links alone compiles no more programs than before): their
+ * pass (make_tris) and the stencil buffer of the drawing framebuffer (its
+ * samples), which counts them over each sample. */
 static int make_stencil(anet_renderer *r, anet_error *err)
 {
     if (r->rb_stencil != 0)
         return ANET_OK;
+    static const int tri_attrs[] = {2}; /* a_pos */
+    if (r->tris.prog == 0 && (make_pass(r, &r->tris, anet_shader_tris_vert, anet_shader_tris_frag,
+                                        "tris", "u_size", tri_attrs, 1, 0, err) != ANET_OK ||
+                              make_tris(r, err) != ANET_OK))
+        return err->status;
     const anet_gl *gl = &r->gl;
     gl->GenRenderbuffers(1, &r->rb_stencil);
     gl->BindRenderbuffer(GL_RENDERBUFFER, r->rb_stencil);
@@ -510,7 +517,6 @@ anet_renderer *anet_renderer_alloc(const anet_render_desc *desc, anet_error *err
     static const int link_attrs[] = {2, 2, 3}; /* a_p0, a_p1, a_color */
     static const int node_attrs[] = {2, 3};    /* a_center, a_color */
     static const int face_attrs[] = {2, 1};    /* a_pos, a_value */
-    static const int tri_attrs[] = {2};        /* a_pos */
     if (make_pass(r, &r->links, anet_shader_links_vert, anet_shader_links_frag, "links",
                   "u_half_width", link_attrs, 3, 1, err) != ANET_OK)
         goto fail;
@@ -521,10 +527,6 @@ anet_renderer *anet_renderer_alloc(const anet_render_desc *desc, anet_error *err
                   face_attrs, 2, 0, err) != ANET_OK)
         goto fail;
     if (make_colormap(r, err) != ANET_OK)
-        goto fail;
-    if (make_pass(r, &r->tris, anet_shader_tris_vert, anet_shader_tris_frag, "tris", "u_size",
-                  tri_attrs, 1, 0, err) != ANET_OK ||
-        make_tris(r, err) != ANET_OK)
         goto fail;
     if (make_target(r, &r->fbo_ms, &r->rb_ms, r->samples, err) != ANET_OK)
         goto fail;
@@ -866,13 +868,13 @@ int anet_renderer_draw(anet_renderer *r, const anet_draw_list *dl, unsigned char
     const anet_gl *gl = &r->gl;
 
     int tris = dl->n_faces > 0 && dl->face_rgba != NULL;
+    if (tris && (rc = make_stencil(r, err)) != ANET_OK)
+        return rc;
     if (tris && dl->n_faces > r->max_tex_buffer)
         return anet_error_set(err, ANET_EINPUT,
                               "render: %d coloured triangles exceed GL_MAX_TEXTURE_BUFFER_SIZE = "
                               "%d (%s)",
                               dl->n_faces, (int)r->max_tex_buffer, r->info);
-    if (tris && (rc = make_stencil(r, err)) != ANET_OK)
-        return rc;
     double v[4];
     view_of(r, dl, v);
     placement pl = {0.5 * (v[0] + v[1]), 0.5 * (v[2] + v[3]),
