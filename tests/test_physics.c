@@ -175,12 +175,13 @@ static void fused_evaluation_matches(void **state)
             for (int i = 0; i < n; i++) {
                 for (int k = 0; k < 4; k++)
                     assert_close(got[k][i], ref[k][i], 1e-13);
-                /* the updated positions: the forces' 1e-13 and a few ulps of
-                 * the position (up to 520 b on the widest sheet) */
+                /* the updated positions: 1e-13, or a few ulps of the
+                 * position where that is more (beyond 112 b: the widest
+                 * sheets reach 520 b) */
                 assert_close(got[4][i], sim->x[i] + 0.3 * g[0][i] - 0.7 * ref[0][i],
-                             1e-13 + 4 * DBL_EPSILON * fabs(sim->x[i]));
+                             fmax(1e-13, 4 * DBL_EPSILON * fabs(sim->x[i])));
                 assert_close(got[5][i], sim->y[i] + 0.3 * g[1][i] - 0.7 * ref[1][i],
-                             1e-13 + 4 * DBL_EPSILON * fabs(sim->y[i]));
+                             fmax(1e-13, 4 * DBL_EPSILON * fabs(sim->y[i])));
             }
             /* in place: the output may be the positions themselves (equal to
              * rounding: a few ulps of the position, the fused update being
