@@ -1234,6 +1234,31 @@ static void blue_red(const anet_png_image *img, double *blue, double *red)
 #define TOL_SHARE          0.05
 #define TOL_BLOCK_MEAN_FAR 12.0
 #define TOL_SHARE_FAR      0.10
+
+/* The links' drawing l against the triangles' f of the same state, in a
+ * grid of bw x bh blocks: every block's mean colour within TOL_BLOCK, their
+ * mean within tol_mean, and the blue and red shares within tol_share of
+ * the links'. */
+static void compare_lod(const anet_png_image *l, const anet_png_image *f, int bw, int bh,
+                        double tol_mean, double tol_share)
+{
+    anet_error err;
+    anet_error_reset(&err);
+    anet_compare_blocks_result br;
+    assert_int_equal(anet_compare_blocks(l->rgba, f->rgba, l->width, l->height, bw, bh, &br, &err),
+                     ANET_OK);
+    double lb, lr, fb, fr;
+    blue_red(l, &lb, &lr);
+    blue_red(f, &fb, &fr);
+    print_message("lod at %d x %d: blocks differ by at most %.1f (block %d, %d), %.2f on "
+                  "average; blue %.4f / %.4f, red %.4f / %.4f (links / faces)\n",
+                  l->width, l->height, br.max, br.worst_i, br.worst_j, br.mean, lb, fb, lr, fr);
+    assert_true(br.max <= TOL_BLOCK);
+    assert_true(br.mean <= tol_mean);
+    assert_true(fabs(fb - lb) <= tol_share * lb);
+    assert_true(fabs(fr - lr) <= tol_share * lr);
+}
+
 static void lod_faces_look_like_links(void **state)
 {
     (void)state;
@@ -1278,40 +1303,20 @@ static void lod_faces_look_like_links(void **state)
     assert_string_equal(text_of(&near, "anet:lod"), "links");
     assert_memory_equal(aut.rgba, faces.rgba, (size_t)320 * 172 * 4);
 
-    anet_compare_blocks_result br;
-    assert_int_equal(anet_compare_blocks(links.rgba, faces.rgba, 320, 172, 16, 16, &br, &err),
-                     ANET_OK);
-    double lb, lr, fb, fr;
+    compare_lod(&links, &faces, 16, 16, TOL_BLOCK_MEAN, TOL_SHARE);
+    double lb, lr;
     blue_red(&links, &lb, &lr);
-    blue_red(&faces, &fb, &fr);
-    print_message("lod 120 x 120 at 320 x 172: blocks differ by at most %.1f (block %d, %d), "
-                  "%.2f on average; blue %.4f / %.4f, red %.4f / %.4f (links / faces)\n",
-                  br.max, br.worst_i, br.worst_j, br.mean, lb, fb, lr, fr);
-    assert_true(br.max <= TOL_BLOCK);
-    assert_true(br.mean <= TOL_BLOCK_MEAN);
-    assert_true(fabs(fb - lb) <= TOL_SHARE * lb);
-    assert_true(fabs(fr - lr) <= TOL_SHARE * lr);
     assert_true(lr > 0.02 && lb > 0.3); /* the core red, the rest blue */
     /* at 160 x 86 (0.75 pixels per b) the triangles of every second node */
     anet_png_image far_l = read_sized(dir, "far_links.png", 160, 86);
     anet_png_image far_f = read_sized(dir, "far_faces.png", 160, 86);
-    assert_int_equal(anet_compare_blocks(far_l.rgba, far_f.rgba, 160, 86, 8, 8, &br, &err),
-                     ANET_OK);
-    blue_red(&far_l, &lb, &lr);
-    blue_red(&far_f, &fb, &fr);
-    print_message("lod 120 x 120 at 160 x 86: blocks differ by at most %.1f (block %d, %d), "
-                  "%.2f on average; blue %.4f / %.4f, red %.4f / %.4f (links / faces)\n",
-                  br.max, br.worst_i, br.worst_j, br.mean, lb, fb, lr, fr);
     /* the same blocks of 20 x 10.75 pixels (8 x 8 of them): the same
      * TOL_BLOCK; but about 24 of the 64 cross the outline, (24 x 20 + a
      * few in the core) / 64 = 8 on average: TOL_BLOCK_MEAN_FAR = 12; and the
      * band of 2 pixels around a sheet of about 95 x 80 pixels is 2 x 2 x
      * 175 / 7600 = 9.2% of the blue: TOL_SHARE_FAR = 0.10 (measured: 33.4,
      * 9.8, 6.5% and 5.1%) */
-    assert_true(br.max <= TOL_BLOCK);
-    assert_true(br.mean <= TOL_BLOCK_MEAN_FAR);
-    assert_true(fabs(fb - lb) <= TOL_SHARE_FAR * lb);
-    assert_true(fabs(fr - lr) <= TOL_SHARE_FAR * lr);
+    compare_lod(&far_l, &far_f, 8, 8, TOL_BLOCK_MEAN_FAR, TOL_SHARE_FAR);
     anet_png_image_free(&far_l);
     anet_png_image_free(&far_f);
     anet_png_image_free(&links);
