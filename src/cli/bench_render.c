@@ -46,14 +46,6 @@ typedef struct {
     const char *out;
 } render_opts;
 
-static int parse_whole(const char *opt, const char *v, long lo, long hi, long *out, anet_error *err)
-{
-    if (anet_cli_whole(v, lo, hi, out) != 0)
-        return anet_error_set(err, ANET_EUSAGE, "%s: expected an integer in [%ld, %ld], got '%s'",
-                              opt, lo, hi, v ? v : "");
-    return ANET_OK;
-}
-
 static int parse(int argc, char **argv, render_opts *o, anet_error *err)
 {
     *o = (render_opts){1000, 1000, 5, 200, NULL};
@@ -63,13 +55,13 @@ static int parse(int argc, char **argv, render_opts *o, anet_error *err)
         if (strcmp(a, "--render") == 0)
             continue;
         if (strcmp(a, "--rows") == 0)
-            rc = parse_whole(a, v, 2, 10000, &o->rows, err);
+            rc = anet_cli_int_option(a, v, 2, 10000, &o->rows, err);
         else if (strcmp(a, "--cols") == 0)
-            rc = parse_whole(a, v, 2, 10000, &o->cols, err);
+            rc = anet_cli_int_option(a, v, 2, 10000, &o->cols, err);
         else if (strcmp(a, "--frames") == 0)
-            rc = parse_whole(a, v, 1, 100000, &o->frames, err);
+            rc = anet_cli_int_option(a, v, 1, 100000, &o->frames, err);
         else if (strcmp(a, "--steps") == 0)
-            rc = parse_whole(a, v, 0, 100000000, &o->steps, err);
+            rc = anet_cli_int_option(a, v, 0, 100000000, &o->steps, err);
         else if (strcmp(a, "--out") == 0 && v != NULL)
             o->out = v;
         else

@@ -54,6 +54,12 @@ double anet_cli_number(const char *v);
  * 0, or -1 if it is not one. */
 int anet_cli_whole(const char *v, long lo, long hi, long *out);
 
+/* Option opt's value v as a whole number in [lo, hi] into *out: ANET_OK, or
+ * ANET_EUSAGE with err set ("OPT: expected an integer in [LO, HI], got
+ * 'V'"). */
+int anet_cli_int_option(const char *opt, const char *v, long lo, long hi, long *out,
+                        anet_error *err);
+
 /* What a list of numbers must be (anet_cli_number_list). */
 typedef struct {
     int max;    /* at most this many values */

@@ -55,14 +55,6 @@ static void sort_times(double *t)
     qsort(t, REPS, sizeof *t, by_value);
 }
 
-static int parse_int(const char *opt, const char *v, long lo, long hi, long *out, anet_error *err)
-{
-    if (anet_cli_whole(v, lo, hi, out) != 0)
-        return anet_error_set(err, ANET_EUSAGE, "%s: expected an integer in [%ld, %ld], got '%s'",
-                              opt, lo, hi, v ? v : "");
-    return ANET_OK;
-}
-
 /* anet_sim_advance up to step `to`: ANET_OK, or the status of the step
  * that failed with err saying so (there is then nothing to time). */
 static int bench_advance(anet_sim *sim, int64_t to, anet_error *err)
@@ -405,13 +397,13 @@ static int parse(int argc, char **argv, options *o, anet_error *err)
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int rc = ANET_OK;
         if (strcmp(a, "--steps") == 0)
-            rc = parse_int(a, v, 100, 100000000, &o->steps, err);
+            rc = anet_cli_int_option(a, v, 100, 100000000, &o->steps, err);
         else if (strcmp(a, "--rows") == 0)
-            rc = parse_int(a, v, 2, 10000, &o->rows, err);
+            rc = anet_cli_int_option(a, v, 2, 10000, &o->rows, err);
         else if (strcmp(a, "--cols") == 0)
-            rc = parse_int(a, v, 2, 10000, &o->cols, err);
+            rc = anet_cli_int_option(a, v, 2, 10000, &o->cols, err);
         else if (strcmp(a, "--threads") == 0)
-            rc = parse_int(a, v, 1, 256, &o->threads, err);
+            rc = anet_cli_int_option(a, v, 1, 256, &o->threads, err);
         else if (strcmp(a, "--method") == 0 && v != NULL)
             o->method = v;
         else

@@ -42,6 +42,15 @@ int anet_cli_whole(const char *v, long lo, long hi, long *out)
     return 0;
 }
 
+int anet_cli_int_option(const char *opt, const char *v, long lo, long hi, long *out,
+                        anet_error *err)
+{
+    if (anet_cli_whole(v, lo, hi, out) != 0)
+        return anet_error_set(err, ANET_EUSAGE, "%s: expected an integer in [%ld, %ld], got '%s'",
+                              opt, lo, hi, v ? v : "");
+    return ANET_OK;
+}
+
 static int number_of(const char *opt, const char *v, double *out, anet_error *err)
 {
     double x = anet_cli_number(v);
