@@ -91,6 +91,17 @@ void anet_cli_deterministic_env(void);
 int anet_cli_build(const char *path, const char *const *sets, int n_sets, anet_scene **scene,
                    anet_sim **sim, anet_error *err);
 
+/* anet_cli_build, also giving the heap the simulation took (the scene's
+ * own text not counted) in *sim_bytes when sim_bytes is not NULL. */
+int anet_cli_build_sized(const char *path, const char *const *sets, int n_sets, anet_scene **scene,
+                         anet_sim **sim, double *sim_bytes, anet_error *err);
+
+/* Whether o's overrides changed the time of some stages of a multi-stage
+ * protocol but not of others (a quick version that left stages at full
+ * length): the warning into buf, naming them and the steps they keep. */
+int anet_cli_stage_warning(const anet_cli_scene_opts *o, const anet_sim *sim, char *buf,
+                           size_t cap);
+
 /* For the commands that run studies (command: "accuracy", "limits",
  * "sweep", also their default output folder): the scene options among
  * args[0..n-1] (as anet_cli_parse_scene_opts with run = 1) into o, the
@@ -98,12 +109,6 @@ int anet_cli_build(const char *path, const char *const *sets, int n_sets, anet_s
  * The options only `anet run` takes (--compare-to, --update-golden,
  * --resume, --restart, --gl, --deterministic) are ANET_EUSAGE. The scene
  * (free with anet_scene_free), or NULL with err set. */
-/* Whether o's overrides changed the time of some stages of a multi-stage
- * protocol but not of others (a quick version that left stages at full
- * length): the warning into buf, naming them and the steps they keep. */
-int anet_cli_stage_warning(const anet_cli_scene_opts *o, const anet_sim *sim, char *buf,
-                           size_t cap);
-
 anet_scene *anet_cli_study_scene(int n, char **args, const char *command, anet_cli_scene_opts *o,
                                  anet_error *err);
 

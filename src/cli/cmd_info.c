@@ -4,7 +4,6 @@
  * the sheet, the method and its stability limits, the run's length, what
  * the run computes, and a warning when dt is beyond the method's limit.
  */
-#include <malloc.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -356,19 +355,15 @@ int anet_cmd_info(int argc, char **argv)
         return anet_cli_fail(&err);
     anet_scene *scene;
     anet_sim *sim;
-    /* the heap the scene and its simulation take, as the C library counts it */
-    struct mallinfo2 m0 = mallinfo2();
-    if (anet_cli_build(o.scene_path, o.sets, o.n_sets, &scene, &sim, &err) != ANET_OK)
+    double bytes = 0;
+    if (anet_cli_build_sized(o.scene_path, o.sets, o.n_sets, &scene, &sim, &bytes, &err) != ANET_OK)
         return anet_cli_fail(&err);
-    struct mallinfo2 m1 = mallinfo2();
-    double bytes = (double)(m1.uordblks + m1.hblkhd) - (double)(m0.uordblks + m0.hblkhd);
     stiffness s;
     int rc = measure(scene, sim, &s, &err);
     if (rc == ANET_OK) {
         print_sheet(scene, sim, &s);
-        printf("memory: %.4g MB (%.0f bytes a node; the scene and its simulation, before "
-               "outputs)\n",
-               bytes / 1e6, bytes / sim->lat->n_nodes);
+        printf("memory: %.4g MB (%.0f bytes a node; the simulation, before outputs)\n", bytes / 1e6,
+               bytes / sim->lat->n_nodes);
         const anet_forces *fw = anet_stepper_forces(sim->stepper);
         if (scene->dynamics.threads > 0)
             printf("threads: %d (dynamics.threads)\n", anet_forces_threads(fw));

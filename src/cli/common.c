@@ -1,3 +1,4 @@
+#include <malloc.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -362,12 +363,25 @@ int anet_cli_parse_scene_opts(int argc, char **argv, int run, anet_cli_scene_opt
 int anet_cli_build(const char *path, const char *const *sets, int n_sets, anet_scene **scene,
                    anet_sim **sim, anet_error *err)
 {
+    return anet_cli_build_sized(path, sets, n_sets, scene, sim, NULL, err);
+}
+
+int anet_cli_build_sized(const char *path, const char *const *sets, int n_sets, anet_scene **scene,
+                         anet_sim **sim, double *sim_bytes, anet_error *err)
+{
     *sim = NULL;
     *scene = anet_scene_load(path, sets, n_sets, err);
     if (*scene == NULL)
         return err->status;
     anet_scene_note_overrides(*scene, sets, n_sets);
+    /* the heap the simulation takes, as the C library counts it: the scene's
+     * own text (its file's name, its comments) is left out, so two scenes
+     * that build the same simulation report the same figure */
+    struct mallinfo2 m0 = mallinfo2();
     *sim = anet_sim_alloc(*scene, err);
+    struct mallinfo2 m1 = mallinfo2();
+    if (sim_bytes)
+        *sim_bytes = (double)(m1.uordblks + m1.hblkhd) - (double)(m0.uordblks + m0.hblkhd);
     if (*sim == NULL) {
         anet_scene_free(*scene);
         *scene = NULL;
@@ -530,8 +544,8 @@ static const char info_help[] =
     "frozen-state energy E = H + f sum|r_i - r_j| at the start, every active link\n"
     "counted ON: the worst case), lambda_max_springs (H alone), the stability\n"
     "limits dt_max_euler, dt_max_heun, dt_max_rk4 they imply, the steps, and what\n"
-    "the run will compute and write; memory (the heap the scene and its simulation\n"
-    "take, and per node), threads (what dynamics.threads or --threads gives) and\n"
+    "the run will compute and write; memory (the heap the simulation\n"
+    "takes, and per node), threads (what dynamics.threads or --threads gives) and\n"
     "kernel (avx512 or portable).\n";
 
 static const char compare_help[] =
