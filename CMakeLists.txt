@@ -228,6 +228,13 @@ target_link_options(movie_presets PRIVATE "LINKER:--wrap=anet_movie_open,--wrap=
 # clang, the library instrumented for coverage and ASan/UBSan.
 option(ANET_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(ANET_FUZZ)
+  # The force kernel's 24 AVX-512 row variants take clang 280 s to compile
+  # with ASan and UBSan (branch-probability passes over the checked vector
+  # code): here it is compiled with coverage only. No fuzz input reaches its
+  # indexing (the checkpoint target's sheet is fixed), and the sanitizers
+  # test builds it with both sanitizers and runs every kernel test on it.
+  set_source_files_properties(src/sim/forces.c PROPERTIES
+    COMPILE_OPTIONS "-fno-sanitize=address,undefined")
   foreach(t fuzz_scene fuzz_png fuzz_ckpt)
     add_executable(${t} tests/fuzz/${t}.c)
     target_link_libraries(${t} PRIVATE anet_core)
