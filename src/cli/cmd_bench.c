@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "cli/cli.h"
+#include "core/team.h"
 #include "io/movie.h"
 #include "render/render.h"
 #include "render/text.h"
@@ -417,8 +418,9 @@ static int parse(int argc, char **argv, options *o, anet_error *err)
 
 /* The default scene made the bench's sheet: rows x cols, uniform activity
  * at phi = 0.2 with telegraph switching, the method, one long force value.
- * As anet_cli_build. */
-static int build_sheet(const options *o, anet_scene **scene, anet_sim **sim, anet_error *err)
+ * As anet_cli_build_sized (*bytes: the simulation's heap). */
+static int build_sheet(const options *o, anet_scene **scene, anet_sim **sim, double *bytes,
+                       anet_error *err)
 {
     char s_rows[64], s_cols[64], s_method[96];
     snprintf(s_rows, sizeof s_rows, "network.rows=%ld", o->rows);
@@ -433,7 +435,8 @@ static int build_sheet(const options *o, anet_scene **scene, anet_sim **sim, ane
                           "activity.force=1.0",
                           "dynamics.threads=1",
                           "protocol=({time=1.0e9;})"};
-    return anet_cli_build(NULL, sets, (int)(sizeof sets / sizeof *sets), scene, sim, err);
+    return anet_cli_build_sized(NULL, sets, (int)(sizeof sets / sizeof *sets), scene, sim, bytes,
+                                err);
 }
 
 /* The times per step (seconds) of REPS repetitions, sorted by sort_times
@@ -550,7 +553,7 @@ fail:
 
 /* The sheet, the method and kernel, and the timings as `key: value`
  * lines (docs/benchmarks.md). */
-static void print_timings(const options *o, const anet_sim *sim, const timings *t)
+static void print_timings(const options *o, const anet_sim *sim, double bytes, const timings *t)
 {
     const anet_lattice *lat = sim->lat;
     const long steps = o->steps;
@@ -559,6 +562,8 @@ static void print_timings(const options *o, const anet_sim *sim, const timings *
     printf("method: %s\n", anet_stepper_type_of(sim->stepper)->name);
     printf("nodes: %d\nbonds: %d\nslots: %d\n", lat->n_nodes, lat->n_bonds, lat->n_slots);
     printf("kernel: %s\n", anet_forces_kernel(anet_stepper_forces(sim->stepper)));
+    printf("memory: %.4g MB (%.0f bytes a node: the simulation's heap, as anet info)\n",
+           bytes / 1e6, bytes / lat->n_nodes);
     printf("timing: thread CPU time, best of %d repetitions of %ld steps (median in "
            "brackets)\n",
            REPS, steps);
@@ -585,11 +590,72 @@ static double wall_now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+/* The memory bandwidth a run of this size gets on 1 and on T threads: a
+ * triad a = b + s c over three arrays as large together as the sheet's
+ * simulation (so the same level of the memory holds them), split over the
+ * team's members in blocks; 32 bytes an element moved (the store's line is
+ * read first); each member sweeps its block many times in one team run,
+ * so that the team's hand-over is not counted. */
+typedef struct {
+    double *a, *b, *c;
+    size_t n;
+    long sweeps; /* each member sweeps its block this often in one team run */
+} triad;
+
+static void triad_block(void *ctx, int index, int n)
+{
+    const triad *t = ctx;
+    size_t i0 = t->n * (size_t)index / (size_t)n, i1 = t->n * (size_t)(index + 1) / (size_t)n;
+    for (long s = 0; s < t->sweeps; s++)
+        for (size_t i = i0; i < i1; i++)
+            t->a[i] = t->b[i] + 1.5 * t->c[i] + (double)s;
+}
+
+/* Best GB/s of REPS alternating repetitions on 1 and on `threads` members
+ * into gb[0], gb[1]; ANET_OK or ANET_ENOMEM with err set. */
+static int bench_bandwidth(double bytes, int threads, double gb[2], anet_error *err)
+{
+    triad t = {0};
+    t.n = (size_t)(bytes / (3 * sizeof(double))) + 1024;
+    t.a = malloc(t.n * sizeof(double));
+    t.b = malloc(t.n * sizeof(double));
+    t.c = malloc(t.n * sizeof(double));
+    anet_team *team[2] = {anet_team_alloc(1), anet_team_alloc(threads)};
+    int rc = ANET_OK;
+    if (!t.a || !t.b || !t.c || !team[0] || !team[1])
+        rc = anet_error_set(err, ANET_ENOMEM, "bench: out of memory for the bandwidth triad");
+    else {
+        for (size_t i = 0; i < t.n; i++) {
+            t.a[i] = 0;
+            t.b[i] = (double)i;
+            t.c[i] = 1;
+        }
+        /* at least 2e8 bytes a repetition, so small arrays are timed long enough */
+        t.sweeps = (long)(2e8 / (32.0 * t.n)) + 1;
+        double best[2] = {1e30, 1e30};
+        for (int r = 0; r < REPS; r++)
+            for (int k = 0; k < 2; k++) {
+                double t0 = wall_now();
+                anet_team_run(team[k], triad_block, &t);
+                double dt = (wall_now() - t0) / t.sweeps;
+                best[k] = dt < best[k] ? dt : best[k];
+            }
+        for (int k = 0; k < 2; k++)
+            gb[k] = 32.0 * t.n / best[k] / 1e9;
+    }
+    anet_team_free(team[0]);
+    anet_team_free(team[1]);
+    free(t.a);
+    free(t.b);
+    free(t.c);
+    return rc;
+}
+
 /* Wall time per step of the whole step (switching included) on 1 and on
  * T threads, the same sheet switched between the two every repetition so
  * that both see the same machine; then whether two runs from the same
  * start, on 1 and on T threads, end with the same bits. */
-static int bench_threads(const options *o, anet_sim *sim, anet_error *err)
+static int bench_threads(const options *o, anet_sim *sim, double sim_bytes, anet_error *err)
 {
     anet_forces *fw = anet_stepper_forces(sim->stepper);
     double one[REPS], many[REPS], f_one[REPS], f_many[REPS];
@@ -669,6 +735,14 @@ static int bench_threads(const options *o, anet_sim *sim, anet_error *err)
     printf("ns_per_node_step_1_thread: %.3f\n", 1e9 * one[0] / n);
     printf("ns_per_node_step_%d_threads: %.3f\n", used, 1e9 * many[0] / n);
     printf("threads_same_bits: %s\n", same ? "yes" : "NO");
+    double gb[2] = {0, 0};
+    if ((rc = bench_bandwidth(sim_bytes, used, gb, err)) != ANET_OK)
+        return rc;
+    printf("memory_GB_per_s_1_thread: %.1f (a triad over %.3g MB, the simulation's size)\n", gb[0],
+           sim_bytes / 1e6);
+    printf("memory_GB_per_s_%d_threads: %.1f\n", used, gb[1]);
+    printf("speedup_threads_memory: %.2f (the ceiling of a step that waits on memory)\n",
+           gb[1] / gb[0]);
     return same
                ? ANET_OK
                : anet_error_set(err, ANET_ENUMERIC,
@@ -689,14 +763,15 @@ int anet_cmd_bench(int argc, char **argv)
         return bench_movie();
     anet_scene *scene;
     anet_sim *sim;
-    if (build_sheet(&o, &scene, &sim, &err) != ANET_OK)
+    double bytes = 0;
+    if (build_sheet(&o, &scene, &sim, &bytes, &err) != ANET_OK)
         return anet_cli_fail(&err);
     timings t;
     int rc = measure(scene, sim, o.steps, &t, &err);
     if (rc == ANET_OK)
-        print_timings(&o, sim, &t);
+        print_timings(&o, sim, bytes, &t);
     if (rc == ANET_OK && o.threads > 0)
-        rc = bench_threads(&o, sim, &err);
+        rc = bench_threads(&o, sim, bytes, &err);
     anet_cli_release(scene, sim);
     return rc == ANET_OK ? 0 : anet_cli_fail(&err);
 }

@@ -67,6 +67,20 @@ grep -q '^threads: 1 (auto' i50.txt || fail "auto gave more than one thread to 2
 grep -q '^threads: 2 (dynamics.threads)$' i100.txt || fail "info: $(grep threads i100.txt)"
 bytes=$(sed -n 's/^memory: .* (\([0-9]*\) bytes a node.*/\1/p' i100.txt)
 [ -n "$bytes" ] || fail "info prints no memory per node"
+# memory linear in the nodes: from 40 x 40 to 80 x 80 to 160 x 160 the
+# nodes grow by 4800 and then by 19200, so the heap's growth is 4 times
+# larger the second time (within 5 %: what is not per node is fixed)
+for n in 40 80 160; do
+    "$anet" info --set network.rows=$n --set network.cols=$n >m$n.txt || fail "info at $n x $n"
+    sed -n 's/^memory: .* (\([0-9]*\) bytes a node.*/\1/p' m$n.txt >b$n.txt
+    [ -s b$n.txt ] || fail "info at $n x $n prints no memory: $(cat m$n.txt)"
+done
+awk -v a="$(cat b40.txt)" -v b="$(cat b80.txt)" -v c="$(cat b160.txt)" 'BEGIN {
+    r = (c * 25600 - b * 6400) / (b * 6400 - a * 1600)
+    printf "threads_check.sh: heap growth 80 -> 160 over 40 -> 80: %.3f (4 if linear)\n", r
+    exit (r > 3.8 && r < 4.2) ? 0 : 1 }' || fail "memory is not linear in the nodes"
+grep -q '^memory: .* bytes a node' bench.txt || fail "bench prints no memory per node"
+grep -q '^speedup_threads_memory: [0-9][0-9.]* ' bench.txt || fail "bench prints no bandwidth ratio"
 # bad values: the option, the key
 if "$anet" run -q -o bad --threads 0 2>err.txt; then fail "--threads 0 accepted"; fi
 grep -q -- '--threads: expected an integer in \[1, 256\] or auto' err.txt || fail "$(cat err.txt)"
