@@ -334,6 +334,11 @@ int anet_cli_bench_render(int argc, char **argv)
            RENDER_REPS, o.frames);
     for (int way = 0; way < ways; way++)
         printf("%s_fps: %.2f (%.2f)\n", names[way], best[way], median[way]);
+    /* what lod = "auto" draws here: the links, or the triangles (the coarse
+     * mesh where there is one) */
+    int autow = bn.px_per_b > thr ? 0 : ways - 1;
+    printf("auto_fps: %.2f (%.2f) (lod = \"auto\" draws %s here)\n", best[autow], median[autow],
+           names[autow]);
     for (int way = 1; way < ways; way++)
         printf("%s_over_links: %.1f\n", names[way], best[way] / best[0]);
     printf("cpu_ms_per_frame:");

@@ -333,3 +333,9 @@ anet_cli_test(help_figure 0 "usage: anet figure ID[|]all .*--quick.*--scenes DIR
 # a run's files, byte for byte, on 1, 2 and 3 threads and resumed on another
 # count; bench's own bit check; info's threads and memory; bad values
 anet_script_test(threads threads_check.sh)
+# bench --render on a small sheet: the links drawn (auto draws them at
+# 15 pixels per b) and the triangles, compared
+anet_cli_test(bench_render 0
+  "auto draws links.*links_fps: [0-9.]+.*fine_fps: [0-9.]+.*auto_fps: [0-9.]+ .*\"auto\" draws links here.*blocks_fine: "
+  bench --render --rows 40 --cols 40 --steps 10 --frames 1)
+anet_cli_test(bench_render_bad_frames 2 "--frames" bench --render --frames 0)
