@@ -611,6 +611,30 @@ static void triad_block(void *ctx, int index, int n)
             t->a[i] = t->b[i] + 1.5 * t->c[i] + (double)s;
 }
 
+static void nothing(void *ctx, int index, int n)
+{
+    (void)ctx, (void)index, (void)n;
+}
+
+/* The best time (seconds) of one hand-over of a team of `threads`: a run of
+ * a function that does nothing, the caller's start to every member's end
+ * (each step of a sheet on T threads pays at least one). */
+static double bench_handover(int threads)
+{
+    anet_team *team = anet_team_alloc(threads);
+    double best = 1e30;
+    for (int r = 0; r < REPS && team != NULL; r++) {
+        const long runs = 20000;
+        double t0 = wall_now();
+        for (long k = 0; k < runs; k++)
+            anet_team_run(team, nothing, NULL);
+        double dt = (wall_now() - t0) / runs;
+        best = dt < best ? dt : best;
+    }
+    anet_team_free(team);
+    return best;
+}
+
 /* Best GB/s of REPS alternating repetitions on 1 and on `threads` members
  * into gb[0], gb[1]; ANET_OK or ANET_ENOMEM with err set. */
 static int bench_bandwidth(double bytes, int threads, double gb[2], anet_error *err)
@@ -743,6 +767,8 @@ static int bench_threads(const options *o, anet_sim *sim, double sim_bytes, anet
     printf("memory_GB_per_s_%d_threads: %.1f\n", used, gb[1]);
     printf("speedup_threads_memory: %.2f (the ceiling of a step that waits on memory)\n",
            gb[1] / gb[0]);
+    printf("us_per_handover_%d_threads: %.3f (a team run that does nothing; a step pays one)\n",
+           used, 1e6 * bench_handover(used));
     return same
                ? ANET_OK
                : anet_error_set(err, ANET_ENUMERIC,

@@ -81,6 +81,7 @@ awk -v a="$(cat b40.txt)" -v b="$(cat b80.txt)" -v c="$(cat b160.txt)" 'BEGIN {
     exit (r > 3.8 && r < 4.2) ? 0 : 1 }' || fail "memory is not linear in the nodes"
 grep -q '^memory: .* bytes a node' bench.txt || fail "bench prints no memory per node"
 grep -q '^speedup_threads_memory: [0-9][0-9.]* ' bench.txt || fail "bench prints no bandwidth ratio"
+grep -q '^us_per_handover_3_threads: [0-9][0-9.]* ' bench.txt || fail "bench prints no hand-over time"
 # bad values: the option, the key
 if "$anet" run -q -o bad --threads 0 2>err.txt; then fail "--threads 0 accepted"; fi
 grep -q -- '--threads: expected an integer in \[1, 256\] or auto' err.txt || fail "$(cat err.txt)"
