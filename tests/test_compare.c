@@ -338,6 +338,59 @@ static void test_threshold_ends(void **state)
     free(b);
 }
 
+/* The default threshold's boundary, computed here from pixelmatch's
+ * published YIQ weights (docs/ci.md: threshold 0.1, a pixel differs when
+ * its weighted YIQ distance exceeds 0.1^2 x 35215 = 352.15): one pixel of
+ * a white image made darker in one channel, or in all three, by the
+ * largest step still under the boundary is not counted, and by one more
+ * step it is, under the default options (detection on: a lone pixel on
+ * white is no anti-aliasing). */
+static double doc_yiq_delta(double dr, double dg, double db)
+{
+    double y = 0.29889531 * dr + 0.58662247 * dg + 0.11448223 * db;
+    double i = 0.59597799 * dr - 0.27417610 * dg - 0.32180189 * db;
+    double q = 0.21147017 * dr - 0.52261711 * dg + 0.31114694 * db;
+    return 0.5053 * y * y + 0.299 * i * i + 0.1957 * q * q;
+}
+
+static void test_default_threshold_boundary(void **state)
+{
+    (void)state;
+    const int w = 7, h = 7;
+    const double bound = 0.1 * 0.1 * 35215.0;
+    static const int dirs[4][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
+    unsigned char *a = alloc_image(w, h), *b = alloc_image(w, h);
+    fill(a, w, h, 255, 255, 255, 255);
+    for (int k = 0; k < 4; k++) {
+        const int *u = dirs[k];
+        int step = 0; /* the largest step under the boundary */
+        while (doc_yiq_delta(u[0] * (step + 1.0), u[1] * (step + 1.0), u[2] * (step + 1.0)) <=
+               bound)
+            step++;
+        assert_true(step > 0 && step < 255);
+        for (int extra = 0; extra <= 1; extra++) {
+            fill(b, w, h, 255, 255, 255, 255);
+            unsigned char *p = pixel(b, w, 3, 3);
+            for (int c = 0; c < 3; c++)
+                p[c] = (unsigned char)(255 - u[c] * (step + extra));
+            anet_compare_result r;
+            anet_error err;
+            anet_error_reset(&err);
+            assert_int_equal(anet_compare_images(a, b, w, h, NULL, &r, NULL, &err), ANET_OK);
+            print_message(
+                "direction (%d, %d, %d), step %d: distance %.2f against %.2f, %ld "
+                "counted\n",
+                u[0], u[1], u[2], step + extra,
+                doc_yiq_delta(u[0] * (step + extra), u[1] * (step + extra), u[2] * (step + extra)),
+                bound, (long)r.n_diff);
+            assert_int_equal(r.n_diff, extra);
+            assert_int_equal(r.n_aa, 0);
+        }
+    }
+    free(a);
+    free(b);
+}
+
 /* Test 3. The shallow line moved one pixel to the right: at each column the
  * line is 0.23 px lower, the kind of change a different rasteriser makes.
  * Only edge pixels change, each next to the white background that both
@@ -770,6 +823,7 @@ int main(void)
         cmocka_unit_test(test_one_pixel),
         cmocka_unit_test(test_alpha_over_white),
         cmocka_unit_test(test_threshold_ends),
+        cmocka_unit_test(test_default_threshold_boundary),
         cmocka_unit_test(test_line_shift_is_aa),
         cmocka_unit_test(test_line_one_pixel_across_is_tolerated),
         cmocka_unit_test(test_line_moved_is_diff),

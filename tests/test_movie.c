@@ -305,9 +305,9 @@ static void test_round_trip(void **state)
     /* a multiple of fps, so 1/fps is a whole number of ticks */
     assert_int_equal(dec.time_base.num, 1);
     assert_int_equal(dec.time_base.den % fps, 0);
-    /* exact in the files written; the test allows a frame */
-    assert_close(dec.duration, 2.0, 1.0 / fps);
-    assert_close(dec.stream_duration, 2.0, 1.0 / fps);
+    /* exact: n / fps = 2 s, to the container's microsecond */
+    assert_close(dec.duration, (double)n / fps, 1e-6);
+    assert_close(dec.stream_duration, (double)n / fps, 1e-6);
     print_message("duration: container %.6f s, stream %.6f s, time base 1/%d\n", dec.duration,
                   dec.stream_duration, dec.time_base.den);
 

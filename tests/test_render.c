@@ -136,6 +136,14 @@ static void expect_between(const unsigned char *img, int col, int row, const flo
     }
 }
 
+/* The default colours as docs/rendering.md gives them (written here, not
+ * taken from the code under test). */
+#define DOC_PASSIVE    "#1f59d9"
+#define DOC_ON         "#d91a1a"
+#define DOC_OFF        "#f2a6a6"
+#define DOC_NODE       "#404040"
+#define DOC_BACKGROUND "#ffffff"
+
 /* The colour c[0..2] is "#rrggbb" hex, to the float's last bit as the run
  * converts a scene's colours (src/run/images.c). */
 static void expect_hex(const float c[3], const char *hex, const char *what)
@@ -177,17 +185,20 @@ static void test_picture_colours(void **state)
         expect_hex(c.active_off, pics[i]->off_color, "active OFF");
         expect_hex(c.node, pics[i]->node_color, "node");
         expect_hex(c.background, pics[i]->background, "background");
-        expect_hex(c.passive, ANET_SCENE_PASSIVE_COLOR, "passive default");
+        /* the default scene's pictures in the documented colours */
+        expect_hex(c.passive, DOC_PASSIVE, "passive default");
+        expect_hex(c.active_on, DOC_ON, "active ON default");
+        expect_hex(c.active_off, DOC_OFF, "active OFF default");
     }
     static const anet_scene_picture none;
     anet_render_desc c;
     memset(&c, 0, sizeof c);
     anet_images_colors(&none, &c);
-    expect_hex(c.passive, ANET_SCENE_PASSIVE_COLOR, "passive");
-    expect_hex(c.active_on, ANET_SCENE_ON_COLOR, "active ON");
-    expect_hex(c.active_off, ANET_SCENE_OFF_COLOR, "active OFF");
-    expect_hex(c.node, ANET_SCENE_NODE_COLOR, "node");
-    expect_hex(c.background, ANET_SCENE_BACKGROUND_COLOR, "background");
+    expect_hex(c.passive, DOC_PASSIVE, "passive");
+    expect_hex(c.active_on, DOC_ON, "active ON");
+    expect_hex(c.active_off, DOC_OFF, "active OFF");
+    expect_hex(c.node, DOC_NODE, "node");
+    expect_hex(c.background, DOC_BACKGROUND, "background");
     anet_scene_free(sc);
 }
 

@@ -118,6 +118,61 @@ static void snapshots_written(void **state)
     free_sim(sim);
 }
 
+/* A run's snapshot in the documented default colours (docs/rendering.md,
+ * written here as literals, not taken from the code): a 6 x 6 sheet whose
+ * links are all passive, all active and ON, or all active and OFF (frozen
+ * switching, p_on 1 or 0), drawn 24 px wide so that they cover the
+ * sheet's inside; the 9 x 9 pixels at the picture's centre are the
+ * colour within 2/255. */
+static void run_snapshot_colours(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *phi, *p_on, *what;
+        unsigned char rgb[3];
+    } cases[] = {{"activity.phi=0.0", "activity.p_on=1.0", "passive #1f59d9", {31, 89, 217}},
+                 {"activity.phi=1.0", "activity.p_on=1.0", "active ON #d91a1a", {217, 26, 26}},
+                 {"activity.phi=1.0", "activity.p_on=0.0", "active OFF #f2a6a6", {242, 166, 166}}};
+    for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
+        const char *sets[] = {"network.rows=6",
+                              "network.cols=6",
+                              "network.jitter=0.0",
+                              "activity.pattern=\"uniform\"",
+                              cases[c].phi,
+                              cases[c].p_on,
+                              "activity.switching=\"frozen\"",
+                              "protocol=({time=0.1;})",
+                              "outputs.snapshot=({file=\"c.png\"; at=0.0; width=160; height=120; "
+                              "link_width=24.0; " NO_MARKS "})"};
+        anet_sim *sim = make_sim(sets, (int)(sizeof sets / sizeof *sets));
+        anet_error err;
+        anet_error_reset(&err);
+        char dir[512], path[600];
+        snprintf(dir, sizeof dir, "%s/colours%zu", root, c);
+        anet_run_desc desc = {dir, "test", NULL, NULL, NULL, 0, 0, NULL, NULL};
+        assert_int_equal(anet_run_scene(sim->scene, sim, &desc, &err), ANET_OK);
+        snprintf(path, sizeof path, "%s/c.png", dir);
+        anet_png_image img = {0};
+        assert_int_equal(anet_png_read(path, &img, &err), ANET_OK);
+        const unsigned char *corner = img.rgba;
+        if (corner[0] != 255 || corner[1] != 255 || corner[2] != 255)
+            fail_msg("%s: the corner is (%d, %d, %d), not the background #ffffff", cases[c].what,
+                     corner[0], corner[1], corner[2]);
+        for (int row = img.height / 2 - 4; row <= img.height / 2 + 4; row++)
+            for (int col = img.width / 2 - 4; col <= img.width / 2 + 4; col++) {
+                const unsigned char *q = img.rgba + 4 * ((size_t)row * img.width + col);
+                for (int k = 0; k < 3; k++)
+                    if (abs(q[k] - cases[c].rgb[k]) > 2)
+                        fail_msg("%s: pixel (col %d, row %d) = (%d, %d, %d), expected (%d, %d, "
+                                 "%d) within 2",
+                                 cases[c].what, col, row, q[0], q[1], q[2], cases[c].rgb[0],
+                                 cases[c].rgb[1], cases[c].rgb[2]);
+            }
+        anet_png_image_free(&img);
+        free_sim(sim);
+    }
+}
+
 static void bad_snapshot_outputs(void **state)
 {
     (void)state;
@@ -334,8 +389,8 @@ static void movie_written(void **state)
     assert_int_equal(d.format, AV_PIX_FMT_YUV420P);
     assert_int_equal(d.width, 160);
     assert_int_equal(d.height, 120);
-    assert_int_equal(d.frames, 13); /* t = 0, 0.25, ..., 3.0 */
-    assert_close(d.duration, 13 / 10.0, 0.1 + 1e-9);
+    assert_int_equal(d.frames, 13);            /* t = 0, 0.25, ..., 3.0 */
+    assert_close(d.duration, 13 / 10.0, 1e-6); /* frames / fps, exact */
     anet_png_image t0 = {0}, end = {0};
     snprintf(path, sizeof path, "%s/t0.png", dir);
     assert_int_equal(anet_png_read(path, &t0, &err), ANET_OK);
@@ -1347,6 +1402,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(snapshots_written),
+        cmocka_unit_test(run_snapshot_colours),
         cmocka_unit_test(bad_snapshot_outputs),
         cmocka_unit_test(movie_written),
         cmocka_unit_test(network_heatmap_written),

@@ -29,6 +29,8 @@ anet_cli_test(unknown_command 2 "unknown command 'frobnicate'" frobnicate)
 anet_cli_test(unknown_option 2 "unknown option '--frob'" run --frob)
 anet_cli_test(two_scenes 2 "more than one scene" info tiny.scene tiny.scene)
 anet_cli_test(missing_scene 4 "no_such.scene: cannot read" info no_such.scene)
+# 50 x 50: 50 x 49 horizontal bonds and 49 x 99 to the next rows, 7301;
+# mean coordination 2 x 7301 / 2500
 anet_cli_test(info_default 0 "nodes: 2500.*bonds: 7301.*mean_coordination: 5.8408" info)
 anet_cli_test(info_fields 0
   "active_links: [0-9]+.*phi: 0\\.2.*active_nodes: [0-9]+.*lambda_max: [0-9.]+.*lambda_max_springs: [0-9.]+.*dt_max_euler: .*dt_max_heun: .*dt_max_rk4: .*steps: 200000"
@@ -258,6 +260,9 @@ function(anet_python_test name script modules package)
                     "(scripts/install-deps.sh --test installs it)")
   endif()
 endfunction()
+# bond counts of diluted sheets derived from the lattice and the dilution
+# stream's draws (dilution_check.py), not copied from anet's output
+anet_python_test(dilution_counts dilution_check.py "re" "python3")
 # extended XYZ read by ASE
 anet_python_test(trajectory_ase trajectory_check.py "ase.io" "python3-ase")
 find_program(ANET_FFMPEG ffmpeg)

@@ -43,11 +43,13 @@ grep -v '^# command' t1/resolved.scene | grep -q threads && fail "resolved.scene
 "$anet" run -o st $sheet --threads 3 >st.log 2>&1 &
 pid=$!
 i=0
-while [ ! -d st/checkpoint ] && [ $i -lt 200 ]; do
-    sleep 0.05
+while [ ! -d st/checkpoint ] && [ $i -lt 400 ]; do
+    sleep 0.02
     i=$((i + 1))
 done
-sleep 0.3
+# the first checkpoint is at t = 5 of 30: stop soon after it (an idle
+# machine runs the whole 3000 steps in 0.4 s)
+sleep 0.03
 kill -INT $pid 2>/dev/null || true
 wait $pid || true
 grep -q 'interrupted at t = ' st.log || fail "the run on 3 threads was not stopped part way: $(tail -1 st.log)"
@@ -65,21 +67,26 @@ grep -q '^speedup_threads: [0-9.]*$' bench.txt || fail "bench prints no speed-up
 grep -q '^threads: 1 (auto' i50.txt || fail "auto gave more than one thread to 2500 nodes"
 "$anet" info --set network.rows=100 --set network.cols=100 --threads 2 >i100.txt
 grep -q '^threads: 2 (dynamics.threads)$' i100.txt || fail "info: $(grep threads i100.txt)"
-bytes=$(sed -n 's/^memory: .* (\([0-9]*\) bytes a node.*/\1/p' i100.txt)
-[ -n "$bytes" ] || fail "info prints no memory per node"
 # memory linear in the nodes: from 40 x 40 to 80 x 80 to 160 x 160 the
 # nodes grow by 4800 and then by 19200, so the heap's growth is 4 times
 # larger the second time (within 5 %: what is not per node is fixed)
-for n in 40 80 160; do
-    "$anet" info --set network.rows=$n --set network.cols=$n >m$n.txt || fail "info at $n x $n"
-    sed -n 's/^memory: .* (\([0-9]*\) bytes a node.*/\1/p' m$n.txt >b$n.txt
-    [ -s b$n.txt ] || fail "info at $n x $n prints no memory: $(cat m$n.txt)"
-done
-awk -v a="$(cat b40.txt)" -v b="$(cat b80.txt)" -v c="$(cat b160.txt)" 'BEGIN {
-    r = (c * 25600 - b * 6400) / (b * 6400 - a * 1600)
-    printf "threads_check.sh: heap growth 80 -> 160 over 40 -> 80: %.3f (4 if linear)\n", r
-    exit (r > 3.8 && r < 4.2) ? 0 : 1 }' || fail "memory is not linear in the nodes"
-grep -q '^memory: .* bytes a node' bench.txt || fail "bench prints no memory per node"
+if grep -q '^memory: unknown (the C library counts no heap' i100.txt; then
+    # a sanitized build: ASan's allocator serves malloc, mallinfo2 counts nothing
+    echo "threads_check.sh: memory not checked in this build: $(grep '^memory:' i100.txt)"
+    grep -q '^memory: unknown' bench.txt || fail "bench prints another memory than info"
+else
+    grep -q '^memory: .* MB ([0-9]* bytes a node' i100.txt || fail "info prints no memory per node"
+    for n in 40 80 160; do
+        "$anet" info --set network.rows=$n --set network.cols=$n >m$n.txt || fail "info at $n x $n"
+        sed -n 's/^memory: .* (\([0-9]*\) bytes a node.*/\1/p' m$n.txt >b$n.txt
+        [ -s b$n.txt ] || fail "info at $n x $n prints no memory: $(cat m$n.txt)"
+    done
+    awk -v a="$(cat b40.txt)" -v b="$(cat b80.txt)" -v c="$(cat b160.txt)" 'BEGIN {
+        r = (c * 25600 - b * 6400) / (b * 6400 - a * 1600)
+        printf "threads_check.sh: heap growth 80 -> 160 over 40 -> 80: %.3f (4 if linear)\n", r
+        exit (r > 3.8 && r < 4.2) ? 0 : 1 }' || fail "memory is not linear in the nodes"
+    grep -q '^memory: .* bytes a node' bench.txt || fail "bench prints no memory per node"
+fi
 grep -q '^speedup_threads_memory: [0-9][0-9.]* ' bench.txt || fail "bench prints no bandwidth ratio"
 grep -q '^us_per_handover_3_threads: [0-9][0-9.]* ' bench.txt || fail "bench prints no hand-over time"
 # bad values: the option, the key
