@@ -1064,6 +1064,8 @@ static void adaptive_steps_onto_switches(void **state)
                   "1e-4 %.3e (ratio %.2f)\n",
                   e3, e4, e3 / e4);
     assert_true(e3 / e4 > 6.0 && e3 / e4 < 14.0);
+    /* within the tolerance, and never worse for a tighter one (the steps
+     * are cut short by the switches, so the error can stay where it is) */
     double prev = INFINITY;
     for (int k = 0; k < 3; k++) {
         double tol = pow(10.0, -5.0 - 2.0 * k);
@@ -1075,34 +1077,44 @@ static void adaptive_steps_onto_switches(void **state)
         double e = rms_from(a, 0.0, exact->x, exact->y);
         print_message("adaptive at tolerance %.0e: error %.3e, %ld steps, %ld force evaluations\n",
                       tol, e, steps, evals);
-        assert_true(e < 10.0 * tol);
+        assert_true(e < tol);
+        assert_true(e <= 1.1 * prev);
+        prev = e;
     }
     free_sim(exact);
 
     /* frozen states (no switches to cut the steps short): the error follows
      * the tolerance, against rk4 at dt = 1e-4 */
-    anet_sim *ref = sheet("rk4", 1e-4, 0.6);
-    anet_sim_advance(ref, 10000);
-    for (int k = 0; k < 3; k++) {
-        double tol = pow(10.0, -4.0 - 2.0 * k);
-        char ts[64];
-        snprintf(ts, sizeof ts, "dynamics.tolerance=%g", tol);
-        anet_sim *a = sheet_with("adaptive", 1.0, 0.6, "activity.switching=\"frozen\"", ts);
-        anet_sim_advance(a, 1); /* one interval of 1: its own steps inside */
-        anet_stepper_counters ac;
-        anet_stepper_get_counters(a->stepper, &ac);
-        long evals = anet_stepper_force_evals(a->stepper), steps = ac.ode_steps;
-        double e = rms_from(a, 0.0, ref->x, ref->y);
-        print_message("adaptive, frozen states, tolerance %.0e: error %.3e, %ld steps, %ld force "
-                      "evaluations\n",
-                      tol, e, steps, evals);
-        assert_true(e < 10.0 * tol);
-        if (k == 0)
-            assert_true(e > 1e-3 * tol); /* it does use its tolerance */
-        prev = e;
+    /* for three seeds of the frozen states: at every tolerance the error
+     * is below it and above a thousandth of it (the method spends what it
+     * is allowed), and it falls at least 10 times for 100 times tighter */
+    for (int seed = 1; seed <= 3; seed++) {
+        char ss[64];
+        snprintf(ss, sizeof ss, "activity.seed=%d", seed);
+        anet_sim *ref = sheet_with2("rk4", 1e-4, 0.6, "activity.switching=\"frozen\"", ss, NULL);
+        anet_sim_advance(ref, 10000);
+        prev = INFINITY;
+        for (int k = 0; k < 3; k++) {
+            double tol = pow(10.0, -4.0 - 2.0 * k);
+            char ts[64];
+            snprintf(ts, sizeof ts, "dynamics.tolerance=%g", tol);
+            anet_sim *a =
+                sheet_with2("adaptive", 1.0, 0.6, "activity.switching=\"frozen\"", ts, ss);
+            anet_sim_advance(a, 1); /* one interval of 1: its own steps inside */
+            anet_stepper_counters ac;
+            anet_stepper_get_counters(a->stepper, &ac);
+            long evals = anet_stepper_force_evals(a->stepper), steps = ac.ode_steps;
+            double e = rms_from(a, 0.0, ref->x, ref->y);
+            print_message("adaptive, frozen states (seed %d), tolerance %.0e: error %.3e (%.3f of "
+                          "it), %ld steps, %ld force evaluations\n",
+                          seed, tol, e, e / tol, steps, evals);
+            assert_true(e < tol);
+            assert_true(e > 1e-3 * tol);
+            assert_true(e < 0.1 * prev);
+            prev = e;
+        }
+        free_sim(ref);
     }
-    (void)prev;
-    free_sim(ref);
 }
 
 /* ---- the stepper interface ---- */
