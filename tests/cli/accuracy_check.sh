@@ -29,6 +29,27 @@ done
 for f in work_precision.png convergence.png; do
     "$anet" compare "$work/$f" "$work/$f" > /dev/null || fail "$f is not a readable PNG"
 done
+# the charts draw every method's six points (gnuplot's SVG of the same script)
+python3 "$here/chart_check.py" "$work/convergence.svg" 6 '^euler ' '^heun ' '^heun-full ' \
+    '^rk4 ' '^rkc ' '^backward-euler ' || fail "convergence.svg lacks a method's points"
+python3 "$here/chart_check.py" "$work/work_precision.svg" 6 '^euler$' '^heun$' '^heun-full$' \
+    '^rk4$' '^rkc$' '^backward-euler$' '^adaptive$' || fail "work_precision.svg lacks a method's points"
+# the orders fitted here from accuracy.csv (least squares of log error on
+# log dt), not taken from anet's own fit
+fit() {
+    awk -F, -v m="$1" 'NR > 1 && $1 == m && $2 > 0 && $4 > 0 {
+        x = log($2); y = log($4); n++; sx += x; sy += y; sxx += x * x; sxy += x * y }
+        END { if (n < 3) exit 1; printf "%.3f", (n * sxy - sx * sy) / (n * sxx - sx * sx) }' \
+        "$work/accuracy.csv"
+}
+refit() { # method lo hi
+    o=$(fit "$1") || fail "accuracy.csv: fewer than 3 points for $1"
+    echo "accuracy_check.sh: $1: order $o fitted from accuracy.csv"
+    awk -v o="$o" -v lo="$2" -v hi="$3" 'BEGIN { exit !(o >= lo && o <= hi) }' \
+        || fail "$1: order $o (from accuracy.csv) outside [$2, $3]"
+}
+refit euler 0.8 1.2; refit heun 0.8 1.3; refit heun-full 1.8 2.5; refit rk4 3.6 4.6
+refit rkc 1.8 2.5; refit backward-euler 0.8 1.2
 rows=$(($(wc -l < "$work/accuracy.csv") - 1))
 [ "$rows" = 42 ] || fail "accuracy.csv has $rows rows, expected 42 (7 methods x 6)"
 grep -q '^rk4,' "$work/accuracy.csv" || fail "no rk4 rows"

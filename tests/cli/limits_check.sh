@@ -43,5 +43,20 @@ done
 for f in limits.png limits_force.png; do
     "$anet" compare "$work/$f" "$work/$f" > /dev/null || fail "$f is not a readable PNG"
 done
+# the charts' series (gnuplot's SVG of the same script): each method's
+# measured limit against its prediction, the diagonal, the force chart's
+# measured limits
+python3 "$here/chart_check.py" "$work/limits.svg" 1 '^euler: c / ' '^heun: c / ' \
+    '^heun-full: c / ' '^rk4: c / ' || fail "limits.svg lacks a method's points"
+python3 "$here/chart_check.py" "$work/limits.svg" 2 '^measured = predicted$' \
+    || fail "limits.svg lacks its diagonal"
+python3 "$here/chart_check.py" "$work/limits_force.svg" 1 '^T = 20: measured$' \
+    || fail "limits_force.svg lacks the measured limits"
+# the CSV's own arithmetic, recomputed: predicted = c / lambda_max, ratio =
+# measured / predicted (to its 5 printed digits)
+awk -F, 'NR > 1 && $4 > 0 {
+    p = $6 / $4; if ((($7 - p) / p) ^ 2 > 1e-12) { print "predicted " $0; exit 1 }
+    r = $8 / $7; if ((r - $9) ^ 2 > 1e-8) { print "ratio " $0; exit 1 } }' "$csv" \
+    || fail "limits.csv: a predicted limit or ratio does not follow from its row"
 printf '%s\n' "$out" | grep -Eq '^ +0\.5 +0 +[0-9]+ +[0-9.]+ rk4 ' || fail "no table row for f = 0.5, T = 0, rk4"
 echo "limits_check.sh: ok"

@@ -26,6 +26,10 @@ awk -F, '$1 == "rkc02" && !($4 == 2 && $6 > 0) { exit 1 }' "$csv" || fail "rkc02
 awk -F, '$1 == "relax" && $4 != 1 { exit 1 }' "$csv" || fail "relax runs once"
 [ -s "$work/speedup.svg" ] || fail "no speedup.svg"
 "$anet" compare "$work/speedup.png" "$work/speedup.png" > /dev/null || fail "speedup.png is not a PNG"
+# every set-up's five forces drawn (gnuplot's SVG of the same script)
+python3 "$here/tests/cli/chart_check.py" "$work/speedup.svg" 5 '^heun dt 0\.01 \(the study\)' \
+    '^rkc dt 0\.2 ' '^rkc dt 0\.5 ' 'for 2000 per force' '^mean-field ' '^relax ' \
+    || fail "speedup.svg lacks a set-up's points"
 sh "$here/scripts/speedup_sweep.sh" -s 0 "$anet" 2> "$work/err.txt" && fail "-s 0 accepted"
 grep -q -- "-s needs a whole number" "$work/err.txt" || fail "no message for -s 0"
 sh "$here/scripts/speedup_sweep.sh" -o "$work/x" /nonexistent/anet 2> "$work/err.txt" && fail "missing anet accepted"

@@ -64,6 +64,9 @@ done
 grep -q '<svg' "$work/steady/steady_work_precision.svg" || fail "steady_work_precision.svg is not SVG"
 "$anet" compare "$work/steady/steady_work_precision.png" "$work/steady/steady_work_precision.png" \
     > /dev/null || fail "steady_work_precision.png is not a readable PNG"
+# its series (gnuplot's SVG of the same script): the methods' cases and the reference
+python3 "$here/chart_check.py" "$work/steady/steady_work_precision.svg" 2 '^heun$' '^rk4$' \
+    '^rkc$' '^adaptive$' '^reference ' || fail "steady_work_precision.svg lacks a series"
 printf '%s\n' "$out" | grep -q '^reference: heun dt = 0.01: Rg = ' || fail "no reference line"
 printf '%s\n' "$out" | grep -q '^as accurate as the reference can tell' || fail "no summary line"
 
@@ -78,7 +81,18 @@ awk -F, 'NR > 1 { n++; f[n] = $1
                   if (!($3 > 0) || ($8 != "yes" && $8 != "no") || ($9 != "yes" && $9 != "no")) exit 1 }
          END { exit !(n == 2 && f[1] == 0.5 && f[2] == 2) }' "$a" \
     || fail "agreement.csv rows: $(cat "$a")"
+# agrees = the difference within the stochastic runs' 95% half-width,
+# recomputed; and at f = 0.5 the mean field must agree: for small
+# displacements the springs respond linearly, so the time-averaged shape
+# is the shape under the mean force P f (the mean field) within the
+# stochastic runs' interval
+awk -F, 'NR > 1 { mf = ($6 ^ 2 <= $3 ^ 2) ? "yes" : "no"; qs = ($7 ^ 2 <= $3 ^ 2) ? "yes" : "no"
+                  if ($8 != mf || $9 != qs) { print "agreement flags " $0; exit 1 }
+                  if ($1 == 0.5 && $8 != "yes") { print "mean field off at f = 0.5: " $0; exit 1 } }' \
+    "$a" || fail "agreement.csv: the verdicts"
 grep -q '<svg' "$work/agree/agreement.svg" || fail "agreement.svg is not SVG"
+python3 "$here/chart_check.py" "$work/agree/agreement.svg" 2 '^stochastic: ' '^quasi-static ' \
+    || fail "agreement.svg lacks the forces' points"
 # its legend above the plot, where it covers no data point or error bar
 grep -q "^set key tmargin horizontal" "$work/agree/agreement.gp" || fail "agreement.gp: the key is not above the plot"
 "$anet" compare "$work/agree/agreement.png" "$work/agree/agreement.png" > /dev/null \
