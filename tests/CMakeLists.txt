@@ -162,7 +162,8 @@ if(ANET_SANITIZED)
          cli_sweep_scene_defects cli_interrupt cli_render cli_resume cli_movie_fidelity
          cli_golden_tiny cli_golden_recoloured_link cli_golden_moved_links cli_golden_missing
          golden_report_chromium golden_threads_identical golden_compare_files
-         cli_golden_portable_kernel cli_golden_deterministic cli_golden_softpipe
+         cli_golden_portable_kernel cli_golden_deterministic cli_golden_softpipe cli_golden_exact
+         cli_bench_render
          cli_timing_line cli_scene_stochasticity_core_quick cli_scene_defects_core_quick
          cli_scene_defects_core_picture cli_scene_stochasticity_core_picture
          cli_golden_tiny_pixelmatch cli_figure_steady cli_figure_pictures cli_figure_samples

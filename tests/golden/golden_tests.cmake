@@ -101,3 +101,9 @@ else()
   anet_cli_test(render_gl_no_osmesa 2 "^anet: --gl: ${no_osmesa}"
     render ${GOLDEN_OUT}/no_osmesa/trajectory.xyz --gl osmesa)
 endif()
+# exact: under --deterministic every golden is drawn again pixel for pixel
+# (threshold 0, anti-aliasing counted, no differing pixel allowed), on the
+# Mesa this suite runs with (docs/ci.md, "Exact goldens")
+anet_cli_test(golden_exact 0 "threshold 0, anti-aliasing counted.*links.png +ok +0 .*text.png +ok +0 .*lattice.png +ok +0 .*network.png +ok +0 .*every image within the tolerance"
+  run ${GOLDEN}/golden.scene -o ${GOLDEN_OUT}/exact --quiet --deterministic
+  --compare-to ${GOLDEN}/expected --threshold 0 --no-aa --max-diff-pixels 0)
