@@ -32,9 +32,9 @@ anet_cli_test(missing_scene 4 "no_such.scene: cannot read" info no_such.scene)
 # 50 x 50: 50 x 49 horizontal bonds and 49 x 99 to the next rows, 7301;
 # mean coordination 2 x 7301 / 2500
 anet_cli_test(info_default 0 "nodes: 2500.*bonds: 7301.*mean_coordination: 5.8408" info)
-anet_cli_test(info_fields 0
-  "active_links: [0-9]+.*phi: 0\\.2.*active_nodes: [0-9]+.*lambda_max: [0-9.]+.*lambda_max_springs: [0-9.]+.*dt_max_euler: .*dt_max_heun: .*dt_max_rk4: .*steps: 200000"
-  info)
+# the figures that follow from theory: the lattice's stiffness bound 6,
+# the explicit limits 2 / lambda_max and 2.7853 / lambda_max, phi
+anet_script_test(info_fields info_check.sh)
 anet_cli_test(info_set 0 "nodes: 144.*steps: 2000" info --set network.rows=12 --set network.cols=12
   "--set=protocol.[0].time=20.0")
 # a dt beyond the predicted limit: refused, naming it; run anyway when allowed,
@@ -77,9 +77,8 @@ anet_cli_test(auto_bare_law_rkc 0
   "note: dynamics.method = \"auto\" picked rkc at dt = 0.01: .*beyond 0.95 of heun's limit"
   run tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_auto "--set=dynamics.method=\"auto\""
   --set activity.cutoff=1e-9 "--set=protocol.[0].average_from=1.0" "--set=protocol.[0].time=2.0")
-anet_cli_test(rkc_large_dt 0 ""
-  run tiny.scene -o ${CMAKE_CURRENT_BINARY_DIR}/cli_rkc --quiet --set dynamics.dt=1.0
-  "--set=dynamics.method=\"rkc\"")
+# rkc far beyond the explicit limit: stable, and near a fine rk4 run
+anet_script_test(rkc_large_dt rkc_check.sh)
 anet_cli_test(unwritable_output 4 "cannot create"
   run tiny.scene -o /proc/anet-cannot-write --quiet)
 anet_cli_test(state_after_end 2 "outputs.state.at: time 500 is after the end"
