@@ -5,6 +5,7 @@
 #include "testutil.h"
 
 #include "sim/hessian.h"
+#include "core/stats.h"
 #include "sim/observables.h"
 #include "sim/stability.h"
 #include "sim/stepper.h"
@@ -864,6 +865,68 @@ static void events_convergence(void **state)
     free_sim(ref);
 }
 
+/* ---- the stochastic steady state against linear response ---- */
+
+/* A 12 x 12 sheet whose bonds are all active, each switching ON and OFF
+ * (telegraph, P = 0.5, tau = 1) with a small force f. To first order in f
+ * the springs respond linearly, so the time-averaged sheet is the sheet
+ * under the mean force P f on every bond: uniform contraction, every bond
+ * at 1 - P f / K, Rg = (1 - P f) Rg0 (Rg0 of the flat sheet, in closed form
+ * here). What is left is of second order: about -3e-3 b at f = 0.1 (five
+ * seeds here, +- 2.7e-3), so 1.3e-4 at f = 0.02, under the 2e-4 allowed.
+ * Five seeds' time averages, after the free sheet's slow modes have
+ * relaxed (t = 20 is not enough: it leaves <Rg> 1.7e-3 b too large), must
+ * meet (1 - P f) Rg0 within their 95 % interval plus 2e-4 b. */
+#define F_LIN   0.02
+#define WARM    20000 /* t = 200; from t = 500 <Rg> moves by 2e-5 */
+#define SAMPLES 2000  /* t = 200 .. 400 */
+static void uniform_steady_state_is_linear_response(void **state)
+{
+    (void)state;
+    const int rows = 12, cols = 12, n = rows * cols;
+    double sx = 0, sy = 0, sxx = 0;
+    for (int j = 0; j < rows; j++)
+        for (int i = 0; i < cols; i++) {
+            double x = i + 0.5 * (j % 2), y = j * sqrt(3.0) / 2.0;
+            sx += x;
+            sy += y;
+            sxx += x * x + y * y;
+        }
+    const double rg0 = sqrt(sxx / n - (sx / n) * (sx / n) - (sy / n) * (sy / n));
+    const double want = (1.0 - 0.5 * F_LIN) * rg0;
+    double avg[5];
+    for (int seed = 1; seed <= 5; seed++) {
+        char ss[64];
+        snprintf(ss, sizeof ss, "activity.seed=%d", seed);
+        const char *base[] = {"network.rows=12",
+                              "network.cols=12",
+                              "activity.pattern=\"uniform\"",
+                              "activity.phi=1.0",
+                              "activity.p_on=0.5",
+                              "activity.tau=1.0",
+                              "activity.switching=\"telegraph\"",
+                              ss};
+        anet_sim *sim = with_method(base, 8, "heun", 0.01, F_LIN);
+        anet_sim_advance(sim, WARM); /* many relaxation times */
+        double sum = 0.0;
+        int k = 0;
+        for (; k < SAMPLES; k++) { /* every 0.1 */
+            anet_sim_advance(sim, sim->step + 10);
+            double rg;
+            anet_obs_rg(n, sim->x, sim->y, NULL, &rg, NULL, NULL);
+            sum += rg;
+        }
+        avg[seed - 1] = sum / k;
+        free_sim(sim);
+    }
+    double mean, half;
+    anet_stats_ci95(avg, 5, &mean, &half);
+    print_message("uniform, all active, f = %g, P = 0.5: <Rg> %.6f +- %.6f (5 seeds) against "
+                  "(1 - P f) Rg0 = %.6f (Rg0 %.6f)\n",
+                  F_LIN, mean, half, want, rg0);
+    assert_true(fabs(mean - want) <= half + 2e-4);
+}
+
 /* ---- relax: FIRE to the mean-field steady state ---- */
 
 /* Largest |bond length - L| over the kept bonds. */
@@ -1258,6 +1321,7 @@ int main(void)
         cmocka_unit_test(rkc_stages_and_interval),
         cmocka_unit_test(rkc_stable_beyond_heun),
         cmocka_unit_test(events_convergence),
+        cmocka_unit_test(uniform_steady_state_is_linear_response),
         cmocka_unit_test(relax_finds_the_steady_state),
         cmocka_unit_test(explicit_methods_fail_just_beyond_their_limit),
         cmocka_unit_test(explicit_methods_are_the_tables),
