@@ -412,9 +412,10 @@ static void convergence_orders(void **state)
 
 /* The 12 x 12 active core of tests/cli/tiny.scene at f = 0.8 (the sheet of
  * the work-precision charts) with switching sw, method m and tolerance tol. */
-static anet_sim *auto_sheet(const char *sw, const char *m, double tol)
+static anet_sim *auto_sheet(const char *sw, const char *m, double tol, int seed)
 {
-    char s1[64], s2[64], s3[64], s4[64];
+    char s1[64], s2[64], s3[64], s4[64], s5[64];
+    snprintf(s5, sizeof s5, "activity.seed=%d", seed);
     /* without switching in time, an interval long enough for adaptive to
      * choose its own steps */
     snprintf(s4, sizeof s4, "dynamics.dt=%g",
@@ -432,8 +433,9 @@ static anet_sim *auto_sheet(const char *sw, const char *m, double tol)
                           s2,
                           s3,
                           s4,
+                          s5,
                           "protocol=( { time = 20.0; } )"};
-    return make_sim(sets, 11);
+    return make_sim(sets, 12);
 }
 
 /* auto picks by the kind of scene (sim.c, docs/methods.md) and what it
@@ -446,30 +448,35 @@ static void auto_meets_its_tolerance(void **state)
         const char *sw;
         double tol;
         const char *want;
-    } cases[] = {{"events", 1e-3, "heun"},
+    } cases[] = {{"events", 3e-3, "heun"},
+                 {"events", 1e-3, "adaptive"},
                  {"events", 1e-6, "adaptive"},
                  {"mean-field", 1e-6, "adaptive"},
                  {"frozen", 1e-4, "adaptive"}};
-    for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
-        anet_sim *ref = auto_sheet(cases[c].sw, "adaptive", 1e-11);
-        anet_sim *a = auto_sheet(cases[c].sw, "auto", cases[c].tol);
-        assert_string_equal(anet_stepper_type_of(a->stepper)->name, cases[c].want);
-        assert_true(strlen(a->auto_reason) > 40);
-        int64_t steps = anet_sim_time_to_step(a, 1.0);
-        anet_sim_advance(ref, steps);
-        double err = rms_from(a, 1.0, ref->x, ref->y);
-        print_message("auto, %-10s tolerance %g: %s, error at t = 1 %.3g\n", cases[c].sw,
-                      cases[c].tol, cases[c].want, err);
-        if (!(err <= cases[c].tol))
-            fail_msg("auto with %s switching at tolerance %g (%s): error %.3g", cases[c].sw,
-                     cases[c].tol, cases[c].want, err);
-        free_sim(ref);
-    }
+    /* each for five seeds of the switching: the pick must meet its
+     * tolerance on every realisation, not on one */
+    for (size_t c = 0; c < sizeof cases / sizeof *cases; c++)
+        for (int seed = 1; seed <= 5; seed++) {
+            anet_sim *ref = auto_sheet(cases[c].sw, "adaptive", 1e-11, seed);
+            anet_sim *a = auto_sheet(cases[c].sw, "auto", cases[c].tol, seed);
+            assert_string_equal(anet_stepper_type_of(a->stepper)->name, cases[c].want);
+            assert_true(strlen(a->auto_reason) > 40);
+            int64_t steps = anet_sim_time_to_step(a, 1.0);
+            anet_sim_advance(ref, steps);
+            double err = rms_from(a, 1.0, ref->x, ref->y);
+            print_message("auto, %-10s tolerance %g, seed %d: %s, error at t = 1 %.3g\n",
+                          cases[c].sw, cases[c].tol, seed, cases[c].want, err);
+            if (!(err <= cases[c].tol))
+                fail_msg("auto with %s switching at tolerance %g (%s), seed %d: error %.3g",
+                         cases[c].sw, cases[c].tol, cases[c].want, seed, err);
+            free_sim(ref);
+        }
     /* the study's 50 x 50 core at f = 2 with events switching (the 50 x 50
-     * chart's sheet): auto's estimate 0.12 f dt = 2.4e-3 at dt = 0.01; at
-     * 3e-3 a fixed step, rkc rather than heun, as f = 2 folds the core
-     * below the default soft length, beyond heun's limit once folded */
-    const double tols50[] = {3e-3, 1e-3};
+     * chart's sheet): auto's bound 0.3 f dt = 6e-3 at dt = 0.01; at 1e-2 a
+     * fixed step, rkc rather than heun, as f = 2 folds the core below the
+     * default soft length, beyond heun's limit once folded; at 3e-3,
+     * adaptive */
+    const double tols50[] = {1e-2, 3e-3};
     const char *want50[] = {"rkc", "adaptive"};
     for (int c = 0; c < 2; c++) {
         char tl[64];
@@ -498,7 +505,7 @@ static void auto_meets_its_tolerance(void **state)
     }
     /* telegraph: the study's heun within its limit; rkc when the bare law's
      * folding bonds put heun's limit below dt */
-    anet_sim *t = auto_sheet("telegraph", "auto", 1e-6);
+    anet_sim *t = auto_sheet("telegraph", "auto", 1e-6, 1);
     assert_string_equal(anet_stepper_type_of(t->stepper)->name, "heun");
     assert_non_null(strstr(t->auto_reason, "first order in dt"));
     free_sim(t);
@@ -530,7 +537,7 @@ static void auto_meets_its_tolerance(void **state)
     assert_null(strstr(t->auto_reason, "steady-state protocol"));
     free_sim(t);
     /* a method named in the scene is never replaced */
-    t = auto_sheet("telegraph", "rk4", 1e-6);
+    t = auto_sheet("telegraph", "rk4", 1e-6, 1);
     assert_string_equal(anet_stepper_type_of(t->stepper)->name, "rk4");
     assert_string_equal(t->auto_reason, "");
     free_sim(t);

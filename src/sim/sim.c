@@ -76,12 +76,13 @@ static int build_segments(anet_sim *sim, anet_error *err)
 
 /* Where fixed-step methods meet a tolerance with events switching: every
  * one of them applies a switch up to dt late, an RMS error at the charts'
- * T = 1 of about AUTO_SWITCH_ERROR f dt, f the largest force (docs/methods.md,
- * work-precision with events: 12 x 12 core at f = 0.8, rk4 3.5e-4 and euler
- * 5.2e-4 at dt = 0.0078, 0.056 to 0.083 f dt; 50 x 50 core at f = 2, heun
- * 8.2e-4 at dt = 0.0036 and 3.0e-3 at 0.014, 0.11 f dt: the bound takes the
- * larger, rounded up). */
-#define AUTO_SWITCH_ERROR 0.12
+ * T = 1 of up to AUTO_SWITCH_ERROR f dt, f the largest force. The error
+ * depends on the realisation: over twelve seeds of the 12 x 12 core at
+ * f = 0.8, heun at dt = 0.01 gave 0.078 to 0.226 f dt (half of them above
+ * the 0.12 once taken from one seed); the bound is the largest, with a
+ * third more for the seeds not tried (docs/methods.md; test_physics,
+ * auto_meets_its_tolerance, checks five seeds). */
+#define AUTO_SWITCH_ERROR 0.3
 
 /* The fit behind anet_sim_fold_lambda (sim.h). */
 #define FOLD_A     10.0
