@@ -934,6 +934,62 @@ static void uniform_steady_state_is_linear_response(void **state)
     assert_true(fabs(mean - want) <= half + 2e-4);
 }
 
+/* One active bond (a 1 x 2 sheet) switching ON and OFF (telegraph, P = 0.5,
+ * tau = 1) with force f. While its length stays above the soft length its
+ * equation is linear, dL/dt = -2 (K (L - 1) + f s), s the 0/1 state, so
+ * its time average is exactly the mean field's 1 - P f / K. Where the ON
+ * state would pull it through zero (f > K), the soft law weakens the pull
+ * (f s(L) with s(L) <= 1), so the true length stays above the linear one
+ * at every instant and its average above 1 - P f / K: the mean field must
+ * disagree. At f = 0.5 (ON target 0.5) the average must meet 0.75 within
+ * five seeds' 95 % interval; at f = 1.5 (ON target -0.5) it must exceed
+ * the mean field's 0.25 by more than the interval. */
+static double dimer_mean_length(double f, int seed, double t_end)
+{
+    char fs[48], ss[48];
+    snprintf(fs, sizeof fs, "activity.force=%g", f);
+    snprintf(ss, sizeof ss, "activity.seed=%d", seed);
+    const char *sets[] = {"network.rows=1",
+                          "network.cols=2",
+                          "activity.pattern=\"uniform\"",
+                          "activity.phi=1.0",
+                          "activity.switching=\"telegraph\"",
+                          "activity.p_on=0.5",
+                          "activity.tau=1.0",
+                          fs,
+                          ss};
+    anet_sim *sim = make_sim(sets, 9);
+    anet_sim_advance(sim, 1000); /* t = 10 */
+    double sum = 0.0;
+    long k = 0;
+    for (; k < (long)(t_end * 100); k++) { /* every step */
+        anet_sim_advance(sim, sim->step + 1);
+        sum += hypot(sim->x[1] - sim->x[0], sim->y[1] - sim->y[0]);
+    }
+    free_sim(sim);
+    return sum / k;
+}
+
+static void dimer_mean_field_agrees_where_linear(void **state)
+{
+    (void)state;
+    const double forces[] = {0.5, 1.5};
+    for (int c = 0; c < 2; c++) {
+        double avg[5], mean, half;
+        for (int seed = 1; seed <= 5; seed++)
+            avg[seed - 1] = dimer_mean_length(forces[c], seed, 2000.0);
+        anet_stats_ci95(avg, 5, &mean, &half);
+        double mf = 1.0 - 0.5 * forces[c];
+        print_message("dimer, telegraph P = 0.5, f = %g: <L> %.5f +- %.5f (5 seeds), mean field "
+                      "%.5f\n",
+                      forces[c], mean, half, mf);
+        if (c == 0)
+            assert_true(fabs(mean - mf) <= half);
+        else
+            assert_true(mean - mf > half);
+    }
+}
+
 /* ---- relax: FIRE to the mean-field steady state ---- */
 
 /* Largest |bond length - L| over the kept bonds. */
@@ -1329,6 +1385,7 @@ int main(void)
         cmocka_unit_test(rkc_stable_beyond_heun),
         cmocka_unit_test(events_convergence),
         cmocka_unit_test(uniform_steady_state_is_linear_response),
+        cmocka_unit_test(dimer_mean_field_agrees_where_linear),
         cmocka_unit_test(relax_finds_the_steady_state),
         cmocka_unit_test(explicit_methods_fail_just_beyond_their_limit),
         cmocka_unit_test(explicit_methods_are_the_tables),
