@@ -1211,9 +1211,13 @@ static void adaptive_steps_onto_switches(void **state)
 
     /* frozen states (no switches to cut the steps short): the error follows
      * the tolerance, against rk4 at dt = 1e-4 */
-    /* for three seeds of the frozen states: at every tolerance the error
-     * is below it and above a thousandth of it (the method spends what it
-     * is allowed), and it falls at least 10 times for 100 times tighter */
+    /* for three seeds of the frozen states: the error follows the
+     * tolerance. GSL's control keeps each step's estimated local error
+     * under tol with a safety margin; the RMS error after the interval
+     * came out 1.2 % to 5.5 % of tol at every seed and tolerance here, so
+     * it must lie within [tol / 300, tol / 5] (a factor 3.6 each way: a
+     * tolerance read 10 times looser or tighter fails) and fall at least
+     * 10 times for 100 times tighter */
     for (int seed = 1; seed <= 3; seed++) {
         char ss[64];
         snprintf(ss, sizeof ss, "activity.seed=%d", seed);
@@ -1234,8 +1238,8 @@ static void adaptive_steps_onto_switches(void **state)
             print_message("adaptive, frozen states (seed %d), tolerance %.0e: error %.3e (%.3f of "
                           "it), %ld steps, %ld force evaluations\n",
                           seed, tol, e, e / tol, steps, evals);
-            assert_true(e < tol);
-            assert_true(e > 1e-3 * tol);
+            assert_true(e < tol / 5.0);
+            assert_true(e > tol / 300.0);
             assert_true(e < 0.1 * prev);
             prev = e;
         }
