@@ -600,21 +600,26 @@ static void centre_of_mass_does_not_drift(void **state)
 
 /* ---- zero-length bonds and the soft length ---- */
 
-/* An isolated active bond (a 1 x 2 sheet, ON for good) with force f and soft
- * length ls (NULL: the default), stepped by the study's heun at dt = 0.01. */
-static anet_sim *active_dimer(double f, const char *law)
+/* One active bond (a 1 x 2 sheet) with force f and up to four more
+ * settings (NULL ends them), stepped by the study's heun at dt = 0.01. */
+static anet_sim *one_bond(double f, const char *a, const char *b, const char *c, const char *d)
 {
     char fs[48];
     snprintf(fs, sizeof fs, "activity.force=%g", f);
-    const char *sets[] = {"network.rows=1",
-                          "network.cols=2",
-                          "activity.pattern=\"uniform\"",
-                          "activity.phi=1.0",
-                          "activity.switching=\"frozen\"",
-                          "activity.p_on=1.0",
-                          fs,
-                          law};
-    return make_sim(sets, law ? 8 : 7);
+    const char *sets[9] = {"network.rows=1", "network.cols=2", "activity.pattern=\"uniform\"",
+                           "activity.phi=1.0", fs};
+    const char *more[4] = {a, b, c, d};
+    int n = 5;
+    for (int k = 0; k < 4 && more[k] != NULL; k++)
+        sets[n++] = more[k];
+    return make_sim(sets, n);
+}
+
+/* An isolated active bond, ON for good, with force f and soft length ls
+ * (NULL: the default). */
+static anet_sim *active_dimer(double f, const char *law)
+{
+    return one_bond(f, "activity.switching=\"frozen\"", "activity.p_on=1.0", law, NULL);
 }
 
 /* Steps the dimer `steps` steps from its current state; returns the final
@@ -946,19 +951,10 @@ static void uniform_steady_state_is_linear_response(void **state)
  * the mean field's 0.25 by more than the interval. */
 static double dimer_mean_length(double f, int seed, double t_end)
 {
-    char fs[48], ss[48];
-    snprintf(fs, sizeof fs, "activity.force=%g", f);
+    char ss[48];
     snprintf(ss, sizeof ss, "activity.seed=%d", seed);
-    const char *sets[] = {"network.rows=1",
-                          "network.cols=2",
-                          "activity.pattern=\"uniform\"",
-                          "activity.phi=1.0",
-                          "activity.switching=\"telegraph\"",
-                          "activity.p_on=0.5",
-                          "activity.tau=1.0",
-                          fs,
-                          ss};
-    anet_sim *sim = make_sim(sets, 9);
+    anet_sim *sim = one_bond(f, "activity.switching=\"telegraph\"", "activity.p_on=0.5",
+                             "activity.tau=1.0", ss);
     anet_sim_advance(sim, 1000); /* t = 10 */
     double sum = 0.0;
     long k = 0;
