@@ -100,18 +100,28 @@ static void snapshots_written(void **state)
         assert_non_null(sc);
         assert_non_null(strstr(sc, "rows = 8;"));
         /* the corner is background; passive links are blue (b > r), active
-         * ones red or, OFF, pale red (r > b); count both */
+         * ones red or, OFF, pale red (r > b); count both, and the pixels
+         * in the documented colours themselves (within 2/255: the lines'
+         * centres), passive #1f59d9 and active ON #d91a1a or OFF #f2a6a6 */
         const unsigned char *p = img.rgba;
         assert_true(p[0] == 255 && p[1] == 255 && p[2] == 255);
-        int blue = 0, red = 0;
+        static const unsigned char doc[3][3] = {{31, 89, 217}, {217, 26, 26}, {242, 166, 166}};
+        int blue = 0, red = 0, exact[3] = {0, 0, 0};
         for (int i = 0; i < img.width * img.height; i++) {
             const unsigned char *q = img.rgba + 4 * i;
             blue += q[2] > q[0] + 60;
             red += q[0] > q[2] + 60;
+            for (int c = 0; c < 3; c++)
+                exact[c] += abs(q[0] - doc[c][0]) <= 2 && abs(q[1] - doc[c][1]) <= 2 &&
+                            abs(q[2] - doc[c][2]) <= 2;
         }
-        print_message("%s: %d blue, %d red pixels\n", want[k].file, blue, red);
+        print_message("%s: %d blue, %d red pixels; %d passive, %d ON, %d OFF in the documented "
+                      "colours\n",
+                      want[k].file, blue, red, exact[0], exact[1], exact[2]);
         assert_true(blue > 50);
         assert_true(red > 5);
+        for (int c = 0; c < 3; c++) /* both states are drawn, at P = 0.5 */
+            assert_true(exact[c] > 0);
         anet_png_image_free(&img);
     }
     assert_true(no_temporaries(dir));
