@@ -91,10 +91,11 @@ void anet_cli_deterministic_env(void);
 int anet_cli_build(const char *path, const char *const *sets, int n_sets, anet_scene **scene,
                    anet_sim **sim, anet_error *err);
 
-/* What info and bench print for the memory when the C library counts no
- * heap (mallinfo2 gives 0: a sanitizer's allocator serves malloc). */
-#define ANET_CLI_HEAP_UNKNOWN                                                                      \
-    "unknown (the C library counts no heap here: this build's malloc is a sanitizer's)"
+/* The `memory:` line of info and bench: the simulation's heap (from
+ * anet_cli_build_sized) and per node, or "unknown" when the C library
+ * counts no heap (mallinfo2 gives 0: a sanitizer's allocator serves
+ * malloc). */
+void anet_cli_print_memory(double bytes, int n_nodes);
 
 /* anet_cli_build, also giving the heap the simulation took (the scene's
  * own text not counted) in *sim_bytes when sim_bytes is not NULL. */

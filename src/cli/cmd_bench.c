@@ -562,11 +562,7 @@ static void print_timings(const options *o, const anet_sim *sim, double bytes, c
     printf("method: %s\n", anet_stepper_type_of(sim->stepper)->name);
     printf("nodes: %d\nbonds: %d\nslots: %d\n", lat->n_nodes, lat->n_bonds, lat->n_slots);
     printf("kernel: %s\n", anet_forces_kernel(anet_stepper_forces(sim->stepper)));
-    if (bytes > 0)
-        printf("memory: %.4g MB (%.0f bytes a node: the simulation's heap, as anet info)\n",
-               bytes / 1e6, bytes / lat->n_nodes);
-    else
-        printf("memory: %s\n", ANET_CLI_HEAP_UNKNOWN);
+    anet_cli_print_memory(bytes, lat->n_nodes);
     printf("timing: thread CPU time, best of %d repetitions of %ld steps (median in "
            "brackets)\n",
            REPS, steps);

@@ -362,11 +362,7 @@ int anet_cmd_info(int argc, char **argv)
     int rc = measure(scene, sim, &s, &err);
     if (rc == ANET_OK) {
         print_sheet(scene, sim, &s);
-        if (bytes > 0)
-            printf("memory: %.4g MB (%.0f bytes a node; the simulation, before outputs)\n",
-                   bytes / 1e6, bytes / sim->lat->n_nodes);
-        else
-            printf("memory: %s\n", ANET_CLI_HEAP_UNKNOWN);
+        anet_cli_print_memory(bytes, sim->lat->n_nodes);
         const anet_forces *fw = anet_stepper_forces(sim->stepper);
         if (scene->dynamics.threads > 0)
             printf("threads: %d (dynamics.threads)\n", anet_forces_threads(fw));

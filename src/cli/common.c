@@ -375,8 +375,8 @@ int anet_cli_build_sized(const char *path, const char *const *sets, int n_sets, 
         return err->status;
     anet_scene_note_overrides(*scene, sets, n_sets);
     /* the heap the simulation takes, as the C library counts it: the scene's
-     * own text (its file's name, its comments) is left out, so two scenes
-     * that build the same simulation report the same figure */
+     * own text (its file's name, its comments) is left out. The C library's
+     * own lazy allocations may still fall inside (a few hundred bytes). */
     struct mallinfo2 m0 = mallinfo2();
     *sim = anet_sim_alloc(*scene, err);
     struct mallinfo2 m1 = mallinfo2();
@@ -388,6 +388,16 @@ int anet_cli_build_sized(const char *path, const char *const *sets, int n_sets, 
         return err->status;
     }
     return ANET_OK;
+}
+
+void anet_cli_print_memory(double bytes, int n_nodes)
+{
+    if (bytes > 0)
+        printf("memory: %.4g MB (%.0f bytes a node; the simulation, before outputs)\n", bytes / 1e6,
+               bytes / n_nodes);
+    else
+        printf("memory: unknown (the C library counts no heap here: this build's malloc is a "
+               "sanitizer's)\n");
 }
 
 void anet_cli_release(anet_scene *scene, anet_sim *sim)
